@@ -1,0 +1,61 @@
+"""``run_table``: one row per run bag (settings and climb summary), as CSV or Markdown."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+from typing import Any
+
+from soaring_sim.bag_io import BagError, read_run
+from soaring_sim.summary import climb_summary
+
+COLUMNS = ('bag', 'species', 'objective', 'phi_deg', 't_f_s', 'delta_E_J', 'CL_min', 'CL_max',
+           'n_max', 'steps', 'across_wind_m', 'upwind_m')
+
+
+def run_row(bag: Path) -> dict[str, Any]:
+    """Settings and summary of one graph run bag, read back from its /bird/state stream."""
+    record = read_run(bag)
+    state = record.streams.get('/bird/state')
+    if state is None or len(state) < 2:
+        raise BagError(f'{bag} has no /bird/state stream with 2 or more states')
+    summary = climb_summary(
+        t_s=state.stamp_ns / 1e9, E_J=state.position_of('E'), C_L=state.position_of('C_L'),
+        n=state.position_of('n'), x_m=state.position_of('x'), y_m=state.position_of('y'))
+    return {'bag': str(bag), 'species': record.run.get('species', ''),
+            'objective': record.run.get('objective', ''),
+            'phi_deg': record.run.get('phi_deg', '')} | summary
+
+
+def write_markdown(rows: list[dict[str, Any]], stream: Any) -> None:
+    """A GitHub-style table of ``rows``."""
+    stream.write('| ' + ' | '.join(COLUMNS) + ' |\n')
+    stream.write('|' + '---|' * len(COLUMNS) + '\n')
+    for row in rows:
+        cells = [f'{row[c]:.4g}' if isinstance(row[c], float) else str(row[c]) for c in COLUMNS]
+        stream.write('| ' + ' | '.join(cells) + ' |\n')
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog='run_table', description=__doc__)
+    parser.add_argument('bags', nargs='+', type=Path, help='rosbag2 directories of graph runs')
+    parser.add_argument('--format', choices=('csv', 'markdown'), default='markdown')
+    args = parser.parse_args(argv)
+    try:
+        rows = [run_row(bag) for bag in args.bags]
+    except BagError as exc:
+        print(f'run_table: {exc}', file=sys.stderr)
+        return 2
+    if args.format == 'csv':
+        writer = csv.DictWriter(sys.stdout, fieldnames=COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+    else:
+        write_markdown(rows, sys.stdout)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,21 @@
+from setuptools import find_packages, setup
+
+package_name = 'bio_compare'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+    ],
+    install_requires=['numpy', 'rosbags>=0.11', 'soaring_sim'],
+    zip_safe=True,
+    maintainer='soaring developers',
+    maintainer_email='dev@soaring.local',
+    description='Reading run bags into tables; comparisons with field data',
+    license='Apache-2.0',
+    python_requires='>=3.11',
+    entry_points={'console_scripts': ['run_table = bio_compare.run_table:main']},
+)

@@ -1,0 +1,1 @@
+"""Extremum-seeking control of the lift coefficient: the law, and its ROS 2 node."""

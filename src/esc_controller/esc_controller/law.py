@@ -1,0 +1,48 @@
+"""The ESC law of the paper, eq. (8)-(9), for the lift-coefficient channel.
+
+u2 = b21(J) sqrt(omega) a1 u21(t) + b22 sqrt(omega) a2 u22(t) with b21 = J, b22 = 1.
+
+Dither pair: u21 = sin(omega t), u22 = cos(omega t). Lie-bracket averaging of this pair gives
+dC_L/dt ~ +(a1 a2 / 2) dJ/dC_L, so with a1, a2 > 0 the law climbs the gradient of J (maximises
+it); the pair in the other order (u21 = cos, u22 = sin) gives -(a1 a2 / 2) dJ/dC_L and minimises.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, kw_only=True)
+class EscGains:
+    """Tuning of the law: dither angular frequency in rad/s and the two amplitudes."""
+
+    omega_radps: float
+    a1: float
+    a2: float
+
+    def __post_init__(self) -> None:
+        for name in ('omega_radps', 'a1', 'a2'):
+            value = getattr(self, name)
+            if not math.isfinite(value) or value <= 0.0:
+                raise ValueError(f'ESC gain {name} must be a positive finite number, got {value!r}')
+
+
+def dither_pair(t_s: FloatArray | float, omega_radps: float) -> tuple[FloatArray, FloatArray]:
+    """(u21, u22) = (sin(omega t), cos(omega t)): the order that maximises J."""
+    phase = omega_radps * np.asarray(t_s, dtype=np.float64)
+    return np.sin(phase), np.cos(phase)
+
+
+def lift_rate_command(
+    t_s: FloatArray | float, J: FloatArray | float, gains: EscGains
+) -> FloatArray:
+    """dC_L/dt in 1/s for measured objective J at time t (scalar or batch)."""
+    u21, u22 = dither_pair(t_s, gains.omega_radps)
+    sqrt_w = math.sqrt(gains.omega_radps)
+    return np.asarray(J) * sqrt_w * gains.a1 * u21 + sqrt_w * gains.a2 * u22

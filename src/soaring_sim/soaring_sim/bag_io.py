@@ -1,0 +1,192 @@
+"""rosbag2 bags of a run: writing serialized messages as they crossed DDS, and reading them back.
+
+Bags are rosbag2 directories (metadata.yaml version 9, MCAP storage) written with rosbags. The
+run's settings sit in ``custom_data['soaring.run']`` as JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from rosbags.highlevel import AnyReader
+from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability
+from rosbags.interfaces import QosTime
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import Stores, get_typestore
+
+from .model import FloatArray
+
+RUN_KEY = 'soaring.run'
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+STAMPED_TYPES = frozenset(
+    {'sensor_msgs/msg/JointState', 'nav_msgs/msg/Odometry', 'rosgraph_msgs/msg/Clock'}
+)
+"""Types whose CDR payload starts with a builtin_interfaces/Time (header stamp or clock)."""
+
+
+class BagError(Exception):
+    """A bag that cannot be read; the message is one line naming the reason."""
+
+
+def cdr_leading_stamp_ns(data: bytes | memoryview) -> int:
+    """The Time that opens a little-endian CDR payload (after the 4-byte encapsulation), in ns."""
+    sec, nanosec = struct.unpack_from('<iI', data, 4)
+    return sec * 1_000_000_000 + nanosec
+
+
+def reliable_qos(*, depth: int, transient_local: bool) -> Qos:
+    """The QoS the project's publishers offer, in rosbags' form for metadata.yaml."""
+    infinite = QosTime(sec=0x7FFFFFFF, nsec=0xFFFFFFFF)
+    return Qos(
+        history=QosHistory.KEEP_LAST,
+        depth=depth,
+        reliability=QosReliability.RELIABLE,
+        durability=QosDurability.TRANSIENT_LOCAL if transient_local else QosDurability.VOLATILE,
+        deadline=infinite,
+        lifespan=infinite,
+        liveliness=QosLiveliness.AUTOMATIC,
+        liveliness_lease_duration=infinite,
+        avoid_ros_namespace_conventions=False,
+    )
+
+
+class BagRecorder:
+    """Append serialized messages to a new MCAP rosbag2 bag; close() writes metadata.yaml."""
+
+    def __init__(self, path: Path, custom_data: dict[str, str]) -> None:
+        if path.exists():
+            raise BagError(f'bag {path} already exists')
+        self._writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+        for key, value in custom_data.items():
+            self._writer.set_custom_data(key, value)
+        self._writer.open()
+        self._connections: dict[str, Any] = {}
+        self.counts: dict[str, int] = {}
+
+    def add_topic(self, topic: str, msgtype: str, qos: Qos) -> None:
+        """Register a topic once, before its first message."""
+        self._connections[topic] = self._writer.add_connection(
+            topic, msgtype, typestore=TYPESTORE, offered_qos_profiles=[qos]
+        )
+        self.counts[topic] = 0
+
+    def write(self, topic: str, timestamp_ns: int, data: bytes | memoryview) -> None:
+        """Store one serialized message as received."""
+        self._writer.write(self._connections[topic], timestamp_ns, data)
+        self.counts[topic] += 1
+
+    def close(self) -> None:
+        """Finish the MCAP file and write metadata.yaml (safe to call twice)."""
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None  # type: ignore[assignment]
+
+
+@dataclass(kw_only=True)
+class JointStream:
+    """One JointState topic as arrays: stamps, the name list, and position/velocity rows."""
+
+    stamp_ns: np.ndarray
+    names: list[str]
+    position: FloatArray
+    velocity: FloatArray
+
+    def __len__(self) -> int:
+        return len(self.stamp_ns)
+
+    def position_of(self, name: str) -> FloatArray:
+        """The position column of ``name``."""
+        return self.position[:, self.names.index(name)]
+
+
+@dataclass(kw_only=True)
+class RunRecord:
+    """What a run bag holds: its settings and each JointState topic as arrays."""
+
+    run: dict[str, Any]
+    streams: dict[str, JointStream] = field(default_factory=dict)
+    counts: dict[str, int] = field(default_factory=dict)
+
+
+def read_custom_run(bag: Path) -> dict[str, Any]:
+    """The JSON object under custom_data['soaring.run'] ({} when absent)."""
+    with _open_reader(bag) as reader:
+        return _run_from_reader(reader)
+
+
+def read_run(bag: Path) -> RunRecord:
+    """Read a run bag; JointState topics become JointStream arrays."""
+    with _open_reader(bag) as reader:
+        record = RunRecord(run=_run_from_reader(reader))
+        rows: dict[str, list[Any]] = {}
+        for connection in reader.connections:
+            record.counts[connection.topic] = record.counts.get(connection.topic, 0)
+        joint = [c for c in reader.connections if c.msgtype == 'sensor_msgs/msg/JointState']
+        for connection, _, raw in reader.messages(connections=reader.connections):
+            record.counts[connection.topic] += 1
+            if connection in joint:
+                msg = reader.deserialize(raw, connection.msgtype)
+                rows.setdefault(connection.topic, []).append(msg)
+        for topic, msgs in rows.items():
+            record.streams[topic] = JointStream(
+                stamp_ns=np.array([m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+                                   for m in msgs], dtype=np.int64),
+                names=list(msgs[0].name),
+                position=_rows(m.position for m in msgs),
+                velocity=_rows(m.velocity for m in msgs),
+            )
+        return record
+
+
+def _rows(arrays: Any) -> FloatArray:
+    rows = [np.asarray(a, dtype=np.float64) for a in arrays]
+    width = max((len(r) for r in rows), default=0)
+    out = np.full((len(rows), width), np.nan)
+    for i, r in enumerate(rows):
+        out[i, : len(r)] = r
+    return out
+
+
+def _run_from_reader(reader: AnyReader) -> dict[str, Any]:
+    storage = getattr(reader.readers[0], 'storage', None)
+    custom = getattr(getattr(storage, 'metadata', None), 'custom', None) or {}
+    text = custom.get(RUN_KEY) if isinstance(custom, dict) else None
+    if not text:
+        return {}
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise BagError(f'custom_data {RUN_KEY!r} is not JSON: {exc}') from None
+    return value if isinstance(value, dict) else {}
+
+
+class _open_reader:
+    """AnyReader as a context manager whose failures are one-line BagErrors."""
+
+    def __init__(self, bag: Path) -> None:
+        self.bag = Path(bag)
+        self.reader: AnyReader | None = None
+
+    def __enter__(self) -> AnyReader:
+        if not self.bag.exists():
+            raise BagError(f'no such bag: {self.bag}')
+        try:
+            self.reader = AnyReader([self.bag], default_typestore=TYPESTORE)
+            self.reader.open()
+        except Exception as exc:  # rosbags raises several unrelated types for bad files
+            raise BagError(f'cannot read bag {self.bag}: {_one_line(exc)}') from None
+        return self.reader
+
+    def __exit__(self, *exc: object) -> None:
+        if self.reader is not None:
+            self.reader.close()
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return text[0] if text else type(exc).__name__

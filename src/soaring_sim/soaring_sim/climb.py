@@ -1,0 +1,162 @@
+"""One windward climb in closed loop: the step the dynamics node takes, and the in-process loop.
+
+Step k of a lockstep run, in the graph and here alike:
+  1. the vehicle reports state x_k at t_k = k dt (with edot and Wdot computed from it);
+  2. the sensor measures J_k from x_k;
+  3. the ESC answers with u_k = dC_L/dt at t_k;
+  4. the vehicle integrates one RK4 step with u_k held, giving x_{k+1}, then checks the end.
+The final state is also measured and answered, so every stream has one message per state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from esc_controller.law import EscGains, lift_rate_command
+from wind_sensor.measurement import SOURCE_QUANTITY, NoiseModel, measure
+
+from .config import ClimbConfig
+from .derived import DERIVED_NAMES, derived_quantities
+from .integrator import rk4_step
+from .model import CL, GAMMA, N_STATES, PHI, PSI, VA, Z, Airframe, FloatArray, LogWind
+from .model import state_derivative
+from .simtime import stamp_seconds, step_stamp_ns
+
+END_REASONS = ('climb_end', 'stall', 'ground_strike', 'time_limit', 'diverged')
+"""climb_end: the flight path angle has come back down to 0 after climbing (the top of the
+windward climb); stall: V_a fell to V_min_mps; ground_strike: z fell to h0; time_limit: t_max_s
+reached; diverged: a state became non-finite."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Plant:
+    """Everything the vehicle step needs, precomputed once from a config."""
+
+    airframe: Airframe
+    wind: LogWind
+    dt_s: float
+    CL_min: float
+    CL_max: float
+    V_min_mps: float
+    t_max_s: float
+
+    @classmethod
+    def from_config(cls, config: ClimbConfig) -> Plant:
+        return cls(
+            airframe=config.airframe(),
+            wind=config.wind(),
+            dt_s=config.dt_s,
+            CL_min=config.CL_min,
+            CL_max=config.CL_max,
+            V_min_mps=config.V_min_mps,
+            t_max_s=config.t_max_s,
+        )
+
+
+def initial_state(config: ClimbConfig) -> FloatArray:
+    """x_0 at (0, 0, z0) with the configured speed, angles and C_L."""
+    x = np.zeros(N_STATES)
+    x[Z] = config.z0_m
+    x[VA] = config.V0_mps
+    x[GAMMA] = math.radians(config.gamma0_deg)
+    x[PSI] = math.radians(config.psi0_deg)
+    x[PHI] = math.radians(config.phi_deg)
+    x[CL] = config.CL0
+    return x
+
+
+def limited_lift_rate(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> FloatArray:
+    """The commanded dC_L/dt, zeroed where C_L sits on a limit and the command pushes past it."""
+    u = np.asarray(u_CL_per_s, dtype=np.float64)
+    blocked = ((x[CL] >= plant.CL_max) & (u > 0.0)) | ((x[CL] <= plant.CL_min) & (u < 0.0))
+    return np.where(blocked, 0.0, u)
+
+
+def advance(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> FloatArray:
+    """x_{k+1} from x_k under a held lift-rate command (roll rate 0, as in the paper)."""
+
+    def rhs(xs: FloatArray) -> FloatArray:
+        u_CL = limited_lift_rate(xs, u_CL_per_s, plant)
+        return state_derivative(xs, 0.0, u_CL, plant.airframe, plant.wind)
+
+    x_next = rk4_step(rhs, x, plant.dt_s)
+    x_next[CL] = np.clip(x_next[CL], plant.CL_min, plant.CL_max)
+    return x_next
+
+
+def end_reason(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> str | None:
+    """Why the climb ends at state ``x`` (reached from ``x_prev``), or None to go on."""
+    if not np.all(np.isfinite(x)):
+        return 'diverged'
+    if x[Z] <= plant.wind.h0_m:
+        return 'ground_strike'
+    if x[VA] <= plant.V_min_mps:
+        return 'stall'
+    if x_prev[GAMMA] > 0.0 >= x[GAMMA]:
+        return 'climb_end'
+    if t_s >= plant.t_max_s - 1e-9 * plant.dt_s:
+        return 'time_limit'
+    return None
+
+
+@dataclass(kw_only=True)
+class Trajectory:
+    """A flown climb: one row per state, with the measurement and command answering it."""
+
+    t_s: FloatArray
+    x: FloatArray
+    """shape (N, 8), columns in STATE_NAMES order"""
+    derived: FloatArray
+    """shape (N, 6), columns in DERIVED_NAMES order"""
+    J: FloatArray
+    u_CL_per_s: FloatArray
+    end_reason: str
+    extra: dict[str, float] = field(default_factory=dict)
+
+    def column(self, name: str) -> FloatArray:
+        """A derived quantity by name."""
+        return self.derived[:, DERIVED_NAMES.index(name)]
+
+
+class Controller:
+    """Sensor and ESC of one run, applied to one state at a time (the in-process stand-in for
+    the sensor and ESC nodes; both call the same functions)."""
+
+    def __init__(self, config: ClimbConfig) -> None:
+        self.source = DERIVED_NAMES.index(SOURCE_QUANTITY[config.objective])
+        self.noise = NoiseModel(sigma=config.noise_sigma)
+        self.rng = np.random.default_rng(config.seed)
+        self.gains = EscGains(omega_radps=config.omega_radps, a1=config.a1, a2=config.a2)
+
+    def respond(self, t_s: float, derived: FloatArray) -> tuple[float, float]:
+        """(J, dC_L/dt) for one state's derived quantities."""
+        J = float(measure(derived[self.source], self.noise, self.rng))
+        return J, float(lift_rate_command(t_s, J, self.gains))
+
+
+def fly_climb(config: ClimbConfig) -> Trajectory:
+    """Fly one climb in this process with the same cores as the ROS graph."""
+    plant = Plant.from_config(config)
+    controller = Controller(config)
+    x = initial_state(config)
+    ts, xs, ds, Js, us = [], [], [], [], []
+    k = 0
+    reason: str | None = None
+    while True:
+        t = stamp_seconds(step_stamp_ns(k, plant.dt_s))
+        d = derived_quantities(x, plant.airframe, plant.wind)
+        J, u = controller.respond(t, d)
+        ts.append(t), xs.append(x), ds.append(d), Js.append(J), us.append(u)
+        if reason is not None:
+            break
+        x_next = advance(x, u, plant)
+        k += 1
+        reason = end_reason(x, x_next, stamp_seconds(step_stamp_ns(k, plant.dt_s)), plant)
+        x = x_next
+    return Trajectory(
+        t_s=np.array(ts), x=np.array(xs), derived=np.array(ds), J=np.array(Js),
+        u_CL_per_s=np.array(us), end_reason=reason,
+    )

@@ -1,0 +1,125 @@
+"""Settings of one windward climb, their defaults, and the checks every driver applies.
+
+The same dataclass feeds the in-process loop, the batch engine and (as ROS parameters) every node
+of the graph; a bad value is refused with one line naming it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from .model import Airframe, LogWind
+from .species import get_airframe
+
+OBJECTIVES = ('edot', 'wdot')
+
+
+@dataclass(frozen=True, kw_only=True)
+class ClimbConfig:
+    """One windward climb: bird, wind, initial state, ESC tuning, sensor and stepping.
+
+    Angles in degrees, lengths in m, speeds in m/s, times in s. ``m_kg``, ``S_m2`` and ``AR`` of
+    0 mean "the species' value" (supplement Table 1).
+    """
+
+    species: str = 'WAN'
+    m_kg: float = 0.0
+    S_m2: float = 0.0
+    AR: float = 0.0
+    objective: str = 'edot'
+    phi_deg: float = 10.0
+    VW_ref_mps: float = 10.0
+    z_ref_m: float = 31.5
+    h0_m: float = 1e-3
+    z0_m: float = 1.0
+    V0_mps: float = 16.0
+    gamma0_deg: float = 10.0
+    psi0_deg: float = 90.0
+    CL0: float = 0.5
+    CL_min: float = 0.0
+    CL_max: float = 1.5
+    omega_radps: float = 20.0
+    a1: float = 1.0
+    a2: float = 0.1
+    noise_sigma: float = 0.0
+    seed: int = 0
+    dt_s: float = 0.005
+    t_max_s: float = 30.0
+    V_min_mps: float = 4.0
+
+    def airframe(self) -> Airframe:
+        """The species' airframe with any positive overrides applied."""
+        base = get_airframe(self.species)
+        return dataclasses.replace(
+            base,
+            m_kg=self.m_kg or base.m_kg,
+            S_m2=self.S_m2 or base.S_m2,
+            AR=self.AR or base.AR,
+        )
+
+    def wind(self) -> LogWind:
+        """The logarithmic wind profile of this climb."""
+        return LogWind(VW_ref_mps=self.VW_ref_mps, z_ref_m=self.z_ref_m, h0_m=self.h0_m)
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain dict of every field, for ROS parameters, JSON and bag metadata."""
+        return dataclasses.asdict(self)
+
+
+_POSITIVE = ('dt_s', 't_max_s', 'omega_radps', 'a1', 'a2', 'z_ref_m', 'h0_m', 'z0_m', 'V0_mps')
+_NON_NEGATIVE = ('m_kg', 'S_m2', 'AR', 'VW_ref_mps', 'noise_sigma', 'V_min_mps')
+
+
+def validate(config: ClimbConfig) -> ClimbConfig:
+    """Return ``config`` unchanged or raise ValueError with a one-line reason."""
+    for field in dataclasses.fields(config):
+        value = getattr(config, field.name)
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f'{field.name} must be finite, got {value!r}')
+    config.airframe()  # unknown species raises here
+    if config.objective not in OBJECTIVES:
+        raise ValueError(f"objective must be 'edot' or 'wdot', got {config.objective!r}")
+    for name in _POSITIVE:
+        if getattr(config, name) <= 0.0:
+            raise ValueError(f'{name} must be > 0, got {getattr(config, name)!r}')
+    for name in _NON_NEGATIVE:
+        if getattr(config, name) < 0.0:
+            raise ValueError(f'{name} must be >= 0, got {getattr(config, name)!r}')
+    if config.z0_m <= config.h0_m:
+        raise ValueError(f'z0_m ({config.z0_m}) must be above h0_m ({config.h0_m})')
+    if config.z_ref_m <= config.h0_m:
+        raise ValueError(f'z_ref_m ({config.z_ref_m}) must be above h0_m ({config.h0_m})')
+    if not config.CL_min < config.CL_max:
+        raise ValueError(f'CL_min ({config.CL_min}) must be below CL_max ({config.CL_max})')
+    if not config.CL_min <= config.CL0 <= config.CL_max:
+        raise ValueError(f'CL0 ({config.CL0}) must lie in [CL_min, CL_max]')
+    if not -90.0 < config.gamma0_deg < 90.0 or not -90.0 < config.phi_deg < 90.0:
+        raise ValueError('gamma0_deg and phi_deg must lie strictly between -90 and 90')
+    if config.V0_mps <= config.V_min_mps:
+        raise ValueError(f'V0_mps ({config.V0_mps}) must exceed V_min_mps ({config.V_min_mps})')
+    if config.t_max_s < config.dt_s:
+        raise ValueError(f't_max_s ({config.t_max_s}) must be at least dt_s ({config.dt_s})')
+    if config.seed < 0:
+        raise ValueError(f'seed must be >= 0, got {config.seed}')
+    return config
+
+
+def config_from_mapping(values: dict[str, Any]) -> ClimbConfig:
+    """Build and validate a config from a mapping; unknown keys are refused by name."""
+    names = {f.name: f for f in dataclasses.fields(ClimbConfig)}
+    unknown = sorted(set(values) - set(names))
+    if unknown:
+        raise ValueError(f'unknown setting(s): {", ".join(unknown)}')
+    typed: dict[str, Any] = {}
+    for key, value in values.items():
+        kind = type(getattr(ClimbConfig(), key))
+        try:
+            typed[key] = kind(value) if kind is not str else str(value)
+        except (TypeError, ValueError):
+            raise ValueError(f'{key} must be a {kind.__name__}, got {value!r}') from None
+        if kind is int and isinstance(value, float):
+            raise ValueError(f'{key} must be an integer, got {value!r}')
+    return validate(ClimbConfig(**typed))

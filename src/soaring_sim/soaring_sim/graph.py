@@ -1,0 +1,181 @@
+"""Start the four nodes of a run as separate OS processes, supervise them, and stop them cleanly.
+
+There is no ``ros2 launch`` in a pip install, so this module is the launcher: the recorder first,
+then sensor, ESC and dynamics, all given one parameters file. If a node dies, the others are
+stopped within seconds and the failure names it; on Ctrl-C every node is interrupted, and the
+recorder closes its bag.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .config import ClimbConfig
+
+NODE_MODULES = {
+    'recorder': 'soaring_sim.recorder_node',
+    'wind_sensor': 'wind_sensor.sensor_node',
+    'esc_controller': 'esc_controller.esc_node',
+    'dynamics': 'soaring_sim.dynamics_node',
+}
+"""Start order: the recorder must be listening before the vehicle starts."""
+DONE_PREFIX = 'dynamics: done '
+STOP_GRACE_S = 5.0
+READY_TIMEOUT_S = 20.0
+
+
+class GraphError(Exception):
+    """The graph could not run to the end; the message names the node and the reason."""
+
+
+@dataclass(kw_only=True)
+class GraphRun:
+    """Outcome of one graph run."""
+
+    bag: Path
+    exit_codes: dict[str, int | None]
+    done: dict[str, Any] = field(default_factory=dict)
+    """What the dynamics node reported at the end (reason, steps, wall_s)."""
+    interrupted: bool = False
+
+
+def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
+    """The environment for the nodes: DDS discovery kept on loopback unless the user chose."""
+    env = dict(os.environ if base is None else base)
+    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    env['PYTHONUNBUFFERED'] = '1'
+    prefix = sys.prefix
+    paths = [p for p in env.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p]
+    if prefix not in paths:
+        env['AMENT_PREFIX_PATH'] = os.pathsep.join([prefix, *paths])
+    return env
+
+
+def write_params_file(config: ClimbConfig, path: Path, extra: dict[str, Any]) -> Path:
+    """One ROS parameters file for every node (``/**`` matches them all)."""
+    params = config.as_dict() | extra
+    path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}, sort_keys=False))
+    return path
+
+
+def node_command(name: str, params_file: Path, remaps: list[str] | None = None) -> list[str]:
+    """argv that starts node ``name`` in this interpreter with the parameters file."""
+    ros_args = ['--ros-args', '--params-file', str(params_file), *(remaps or [])]
+    return [sys.executable, '-m', NODE_MODULES[name], *ros_args]
+
+
+class _Supervisor:
+    """The running node processes, their logs, and how to stop them."""
+
+    def __init__(self, log_dir: Path, env: dict[str, str]) -> None:
+        self.log_dir = log_dir
+        self.env = env
+        self.procs: dict[str, subprocess.Popen[bytes]] = {}
+
+    def start(self, name: str, argv: list[str]) -> None:
+        log = open(self.log_dir / f'{name}.log', 'wb')
+        self.procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT,
+                                            stdin=subprocess.DEVNULL, env=self.env)
+        log.close()
+
+    def log_text(self, name: str) -> str:
+        return (self.log_dir / f'{name}.log').read_text(errors='replace')
+
+    def wait_for_line(self, name: str, text: str, timeout_s: float) -> None:
+        deadline = time.monotonic() + timeout_s
+        while text not in self.log_text(name):
+            if self.procs[name].poll() is not None:
+                raise GraphError(f'{name} exited with code {self.procs[name].returncode} at start: '
+                                 f'{self.last_line(name)}')
+            if time.monotonic() > deadline:
+                raise GraphError(f'{name} not ready after {timeout_s:g} s')
+            time.sleep(0.02)
+
+    def last_line(self, name: str) -> str:
+        lines = [ln for ln in self.log_text(name).splitlines() if ln.strip()]
+        return lines[-1] if lines else '(no output)'
+
+    def stop(self, names: list[str], sig: int = signal.SIGINT) -> None:
+        """Signal the named nodes, wait, then kill any that remain."""
+        for name in names:
+            if self.procs[name].poll() is None:
+                self.procs[name].send_signal(sig)
+        deadline = time.monotonic() + STOP_GRACE_S
+        for name in names:
+            try:
+                self.procs[name].wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                self.procs[name].kill()
+                self.procs[name].wait()
+
+    def codes(self) -> dict[str, int | None]:
+        return {name: proc.poll() for name, proc in self.procs.items()}
+
+
+def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
+              progress: bool = True) -> GraphRun:
+    """Fly ``config`` through the ROS 2 graph, recording to ``out_dir/bag``."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    log_dir = out_dir / 'logs'
+    log_dir.mkdir(exist_ok=True)
+    bag = out_dir / 'bag'
+    if bag.exists():
+        raise GraphError(f'{bag} already exists; choose another --out')
+    params = write_params_file(config, out_dir / 'params.yaml',
+                               {'bag_path': str(bag), 'required_state_subscribers': 2})
+    sup = _Supervisor(log_dir, ros_environment())
+    say = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else (lambda _: None)
+    try:
+        sup.start('recorder', node_command('recorder', params))
+        sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
+        for name in ('wind_sensor', 'esc_controller', 'dynamics'):
+            sup.start(name, node_command(name, params))
+        say(f'graph: {len(sup.procs)} nodes started (logs in {log_dir})')
+        _supervise(sup, timeout_s)
+    except KeyboardInterrupt:
+        say('graph: interrupted; stopping nodes and closing the bag')
+        sup.stop(list(sup.procs))
+        return GraphRun(bag=bag, exit_codes=sup.codes(), interrupted=True)
+    except GraphError:
+        sup.stop([n for n in ('dynamics', 'wind_sensor', 'esc_controller', 'recorder')
+                  if n in sup.procs])
+        raise
+    done_lines = [ln for ln in sup.log_text('dynamics').splitlines() if ln.startswith(DONE_PREFIX)]
+    done = json.loads(done_lines[-1][len(DONE_PREFIX):]) if done_lines else {}
+    return GraphRun(bag=bag, exit_codes=sup.codes(), done=done)
+
+
+def _supervise(sup: _Supervisor, timeout_s: float) -> None:
+    """Return when every node has exited cleanly; raise GraphError naming a node that failed."""
+    deadline = time.monotonic() + timeout_s
+    drain_deadline: float | None = None
+    while True:
+        codes = sup.codes()
+        for name, code in codes.items():
+            if code not in (None, 0):
+                raise GraphError(f'node {name} died (exit code {code}): {sup.last_line(name)}')
+        if all(code == 0 for code in codes.values()):
+            return
+        if codes['dynamics'] == 0 and drain_deadline is None:
+            drain_deadline = time.monotonic() + STOP_GRACE_S
+        elif codes['dynamics'] is None:
+            early = [n for n, c in codes.items() if c == 0]
+            if early:
+                raise GraphError(f'node {early[0]} exited before the climb ended: '
+                                 f'{sup.last_line(early[0])}')
+        if drain_deadline is not None and time.monotonic() > drain_deadline:
+            sup.stop([n for n, c in codes.items() if c is None])
+            return
+        if time.monotonic() > deadline:
+            raise GraphError(f'run did not finish within {timeout_s:g} s')
+        time.sleep(0.05)

@@ -1,0 +1,169 @@
+"""``soaring_graph``: fly one windward climb through the ROS 2 graph, record it, and summarise it.
+
+Writes into --out: bag/ (rosbag2, MCAP), summary.json, climb.png, params.yaml and logs/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .bag_io import BagError, read_run
+from .climb import fly_climb
+from .config import ClimbConfig, config_from_mapping
+from .derived import PUBLISHED_NAMES
+from .graph import GraphError, run_graph
+from .plots import plot_climb
+from .summary import climb_summary, format_summary
+from .version import code_version
+
+EXIT_BAD_INPUT = 2
+EXIT_GRAPH_FAILED = 3
+EXIT_INTERRUPTED = 130
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog='soaring_graph',
+        description='Fly one ESC windward climb through the ROS 2 graph (dynamics, sensor, ESC '
+                    'and recorder as separate processes, lockstep), record it to an MCAP '
+                    'rosbag2 bag and summarise it.',
+        epilog='Any setting of soaring_sim.config.ClimbConfig can be given with --set, e.g. '
+               '--set VW_ref_mps=8 --set dt_s=0.001. DDS discovery stays on loopback unless '
+               'ROS_AUTOMATIC_DISCOVERY_RANGE is set.')
+    parser.add_argument('--out', type=Path, default=None,
+                        help='output directory (default: runs/<species>-<objective>-<time>)')
+    parser.add_argument('--species', help='WAN (=WAN_a), WAN_a, BBA, GHA or WAN_b (default WAN)')
+    parser.add_argument('--objective', choices=('edot', 'wdot'), help='J measured (default edot)')
+    parser.add_argument('--phi-deg', type=float, help='fixed roll angle in deg (default 10)')
+    parser.add_argument('--set', dest='settings', action='append', default=[], metavar='KEY=VALUE',
+                        help='any other climb setting; repeatable')
+    parser.add_argument('--params-file', type=Path,
+                        help='YAML of settings: a flat mapping or a ROS parameters file')
+    parser.add_argument('--in-process', action='store_true',
+                        help='fly the same cores in this process instead of the graph (no bag)')
+    parser.add_argument('--timeout-s', type=float, default=600.0,
+                        help='give up on a graph run after this wall time (default 600)')
+    return parser
+
+
+def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
+    """Merge --params-file, then --set, then the named options (later wins)."""
+    values: dict[str, Any] = {}
+    if args.params_file is not None:
+        values |= _read_settings_file(args.params_file)
+    for item in args.settings:
+        key, sep, text = item.partition('=')
+        if not sep:
+            raise ValueError(f'--set expects KEY=VALUE, got {item!r}')
+        values[key.strip()] = yaml.safe_load(text)
+    for key, value in (('species', args.species), ('objective', args.objective),
+                       ('phi_deg', args.phi_deg)):
+        if value is not None:
+            values[key] = value
+    return values
+
+
+def _read_settings_file(path: Path) -> dict[str, Any]:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ValueError(f'cannot read {path}: {exc.strerror}') from None
+    except yaml.YAMLError as exc:
+        raise ValueError(f'{path} is not YAML: {str(exc).splitlines()[0]}') from None
+    if isinstance(data, dict) and len(data) == 1:
+        inner = next(iter(data.values()))
+        if isinstance(inner, dict) and 'ros__parameters' in inner:
+            data = inner['ros__parameters']
+    if not isinstance(data, dict):
+        raise ValueError(f'{path} must hold a mapping of settings')
+    return data
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        config = config_from_mapping(settings_from_args(args))
+    except ValueError as exc:
+        print(f'soaring_graph: {exc}', file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = args.out or Path('runs') / (f'{config.species}-{config.objective}-'
+                                      f'{datetime.now():%Y%m%d-%H%M%S}')
+    if (out / 'bag').exists():
+        print(f'soaring_graph: {out / "bag"} already exists; choose another --out',
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        if args.in_process:
+            columns, wall_s, extra = _fly_in_process(config)
+        else:
+            columns, wall_s, extra = _fly_graph(config, out, args.timeout_s)
+    except GraphError as exc:
+        print(f'soaring_graph: graph failed: {exc}', file=sys.stderr)
+        return EXIT_GRAPH_FAILED
+    except BagError as exc:
+        print(f'soaring_graph: {exc}', file=sys.stderr)
+        return EXIT_GRAPH_FAILED
+    except _Interrupted as exc:
+        print(f'soaring_graph: interrupted; partial bag kept at {exc}', file=sys.stderr)
+        return EXIT_INTERRUPTED
+    summary = _write_outputs(config, out, columns, wall_s, extra)
+    print(f'{config.species} {config.objective} phi={config.phi_deg:g} deg -> {out}')
+    print(format_summary(summary))
+    return 0
+
+
+class _Interrupted(Exception):
+    pass
+
+
+def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float):
+    run = run_graph(config, out, timeout_s=timeout_s)
+    if run.interrupted:
+        raise _Interrupted(run.bag)
+    record = read_run(run.bag)
+    state = record.streams.get('/bird/state')
+    if state is None or len(state) < 2:
+        raise BagError(f'bag {run.bag} holds fewer than 2 states')
+    columns = {name: state.position_of(name) for name in PUBLISHED_NAMES}
+    columns['t'] = state.stamp_ns / 1e9
+    wall_s = float(run.done.get('wall_s', float('nan')))
+    extra = {'mode': 'lockstep graph', 'end_reason': run.done.get('reason'),
+             'bag': str(run.bag), 'message_counts': record.counts}
+    return columns, wall_s, extra
+
+
+def _fly_in_process(config: ClimbConfig):
+    started = time.perf_counter()
+    trajectory = fly_climb(config)
+    wall_s = time.perf_counter() - started
+    values = {name: trajectory.x[:, i] for i, name in enumerate(PUBLISHED_NAMES[:8])}
+    values |= {name: trajectory.column(name) for name in PUBLISHED_NAMES[8:]}
+    values['t'] = trajectory.t_s
+    return values, wall_s, {'mode': 'in-process', 'end_reason': trajectory.end_reason}
+
+
+def _write_outputs(config: ClimbConfig, out: Path, c: dict[str, Any], wall_s: float,
+                   extra: dict[str, Any]) -> dict[str, Any]:
+    out.mkdir(parents=True, exist_ok=True)
+    climb = climb_summary(t_s=c['t'], E_J=c['E'], C_L=c['C_L'], n=c['n'], x_m=c['x'], y_m=c['y'])
+    summary = {'species': config.species, 'objective': config.objective,
+               'phi_deg': config.phi_deg} | climb | {
+        'wall_s': wall_s, 'rtf': climb['t_f_s'] / wall_s if wall_s > 0 else float('nan'),
+        'dt_s': config.dt_s, 'code_version': code_version()} | extra
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+    plot_climb(out / 'climb.png',
+               title=f'{config.species}, J_{config.objective}, phi = {config.phi_deg:g} deg',
+               t_s=c['t'], x_m=c['x'], y_m=c['y'], z_m=c['z'], E_J=c['E'], C_L=c['C_L'])
+    return summary
+
+
+if __name__ == '__main__':
+    sys.exit(main())

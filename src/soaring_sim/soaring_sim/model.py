@@ -1,0 +1,153 @@
+"""Point-mass soaring model of Martini, Kunwar & Eisa (2026), eq. (1)-(5), in SI units.
+
+Every function works on one state (shape ``(8,)``) or a batch (shape ``(8, N)``): the state
+index is the first axis, so ``x[Z]`` is a scalar or a length-N array with the same code.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+G_MPS2 = 9.81
+RHO_KGPM3 = 1.24
+CD0 = 0.02
+OSWALD_E = 0.9
+
+STATE_NAMES: tuple[str, ...] = ('x', 'y', 'z', 'V_a', 'gamma', 'psi', 'phi', 'C_L')
+"""State order; angles in rad, positions in m, airspeed in m/s."""
+X, Y, Z, VA, GAMMA, PSI, PHI, CL = range(8)
+N_STATES = len(STATE_NAMES)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Airframe:
+    """Mass and wing geometry of one bird or vehicle."""
+
+    name: str
+    m_kg: float
+    S_m2: float
+    AR: float
+    CD0: float = CD0
+    oswald_e: float = OSWALD_E
+
+    @property
+    def k_induced(self) -> float:
+        """Induced-drag factor 1/(pi AR e)."""
+        return 1.0 / (np.pi * self.AR * self.oswald_e)
+
+
+@dataclass(frozen=True, kw_only=True)
+class LogWind:
+    """Logarithmic shear W(z) = VW_ref ln(z/h0)/ln(z_ref/h0), blowing toward -y."""
+
+    VW_ref_mps: float
+    z_ref_m: float
+    h0_m: float
+
+    @property
+    def shear_scale_mps(self) -> float:
+        """VW_ref / ln(z_ref/h0), the wind gained per e-fold of height."""
+        return self.VW_ref_mps / np.log(self.z_ref_m / self.h0_m)
+
+    def speed_mps(self, z_m: FloatArray | float) -> FloatArray:
+        """Wind speed W at height z (z is clipped to h0, below which the log law is void)."""
+        return self.shear_scale_mps * np.log(np.maximum(z_m, self.h0_m) / self.h0_m)
+
+    def rate_mps2(self, z_m: FloatArray | float, zdot_mps: FloatArray | float) -> FloatArray:
+        """Wind rate Wdot = VW_ref zdot / (z ln(z_ref/h0)) seen by a body moving at zdot."""
+        return self.shear_scale_mps * np.asarray(zdot_mps) / np.maximum(z_m, self.h0_m)
+
+
+def lift_drag_N(
+    x: FloatArray, airframe: Airframe, rho_kgpm3: float = RHO_KGPM3
+) -> tuple[FloatArray, FloatArray]:
+    """Lift and drag in N, eq. (3)."""
+    q_S = 0.5 * rho_kgpm3 * x[VA] ** 2 * airframe.S_m2
+    lift = q_S * x[CL]
+    drag = q_S * (airframe.CD0 + airframe.k_induced * x[CL] ** 2)
+    return lift, drag
+
+
+def wind_rate_mps2(x: FloatArray, wind: LogWind) -> FloatArray:
+    """Wdot along the trajectory, from the state alone."""
+    zdot = x[VA] * np.sin(x[GAMMA])
+    return wind.rate_mps2(x[Z], zdot)
+
+
+def state_derivative(
+    x: FloatArray,
+    u_phi_radps: FloatArray | float,
+    u_CL_per_s: FloatArray | float,
+    airframe: Airframe,
+    wind: LogWind,
+    *,
+    g_mps2: float = G_MPS2,
+    rho_kgpm3: float = RHO_KGPM3,
+) -> FloatArray:
+    """Right-hand side xdot = f(x) + b1 u1 + b2 u2 of eq. (1)-(2)."""
+    va, gamma, psi, phi = x[VA], x[GAMMA], x[PSI], x[PHI]
+    m = airframe.m_kg
+    lift, drag = lift_drag_N(x, airframe, rho_kgpm3)
+    wdot = wind_rate_mps2(x, wind)
+    cos_g, sin_g = np.cos(gamma), np.sin(gamma)
+    cos_p, sin_p = np.cos(psi), np.sin(psi)
+    dx = np.empty_like(x)
+    dx[X] = va * cos_g * cos_p
+    dx[Y] = va * cos_g * sin_p - wind.speed_mps(x[Z])
+    dx[Z] = va * sin_g
+    dx[VA] = (-drag - m * g_mps2 * sin_g + m * wdot * cos_g * sin_p) / m
+    dx[GAMMA] = (lift * np.cos(phi) - m * g_mps2 * cos_g - m * wdot * sin_g * sin_p) / (m * va)
+    dx[PSI] = (lift * np.sin(phi) + m * wdot * cos_p) / (m * va * cos_g)
+    dx[PHI] = u_phi_radps
+    dx[CL] = u_CL_per_s
+    return dx
+
+
+def specific_energy_m(x: FloatArray, g_mps2: float = G_MPS2) -> FloatArray:
+    """Specific energy e = z + V_a^2/(2g), eq. (6), in m."""
+    return x[Z] + x[VA] ** 2 / (2.0 * g_mps2)
+
+
+def energy_rate_mps(
+    x: FloatArray, airframe: Airframe, wind: LogWind, g_mps2: float = G_MPS2
+) -> FloatArray:
+    """edot = -D V_a/(m g) + V_a Wdot cos(gamma) sin(psi)/g, eq. (7), in m/s."""
+    _, drag = lift_drag_N(x, airframe)
+    wdot = wind_rate_mps2(x, wind)
+    return (
+        -drag * x[VA] / (airframe.m_kg * g_mps2)
+        + x[VA] * wdot * np.cos(x[GAMMA]) * np.sin(x[PSI]) / g_mps2
+    )
+
+
+def load_factor(x: FloatArray, airframe: Airframe, g_mps2: float = G_MPS2) -> FloatArray:
+    """Load factor n = L/(m g)."""
+    lift, _ = lift_drag_N(x, airframe)
+    return lift / (airframe.m_kg * g_mps2)
+
+
+def ground_velocity_mps(x: FloatArray, wind: LogWind) -> FloatArray:
+    """Inertial velocity (xdot, ydot, zdot), shape (3,) or (3, N)."""
+    cos_g = np.cos(x[GAMMA])
+    return np.stack(
+        [
+            x[VA] * cos_g * np.cos(x[PSI]),
+            x[VA] * cos_g * np.sin(x[PSI]) - wind.speed_mps(x[Z]),
+            x[VA] * np.sin(x[GAMMA]),
+        ]
+    )
+
+
+def ground_speed_mps(x: FloatArray, wind: LogWind) -> FloatArray:
+    """Magnitude of the inertial velocity."""
+    return np.linalg.norm(ground_velocity_mps(x, wind), axis=0)
+
+
+def total_energy_J(x: FloatArray, airframe: Airframe, g_mps2: float = G_MPS2) -> FloatArray:
+    """Total mechanical energy E = m g e in J."""
+    return airframe.m_kg * g_mps2 * specific_energy_m(x, g_mps2)
