@@ -3,7 +3,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="$ROOT/.venv"
-PACKAGES=(esc_controller wind_sensor soaring_sim bio_compare)
+PACKAGES=(soaring_common esc_controller wind_sensor soaring_sim bio_compare)
 
 _stamp() {
   cat "$ROOT/requirements.lock" "$ROOT"/src/*/setup.py "$ROOT"/src/*/package.xml | sha256sum | cut -d' ' -f1

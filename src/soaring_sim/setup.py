@@ -10,7 +10,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
     ],
-    install_requires=['numpy', 'PyYAML', 'matplotlib', 'rosbags>=0.11', 'wind_sensor', 'esc_controller'],
+    install_requires=['numpy', 'PyYAML', 'matplotlib', 'rosbags>=0.11', 'soaring_common', 'wind_sensor', 'esc_controller'],
     zip_safe=True,
     maintainer='soaring developers',
     maintainer_email='dev@soaring.local',

@@ -12,23 +12,24 @@ import math
 import sys
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
+from soaring_common.contract import COMMAND_TOPIC, LINK_QOS, MEASUREMENT_TOPIC
+from soaring_common.params import declare_all, fail
+from soaring_common.spin import spin_until
+
 from .law import EscGains, lift_rate_command
-from .messages import command_msg, measured_value, stamp_seconds
+from .messages import command_msg, measured_value, measurement_time_s
 
 NODE_NAME = 'esc_controller'
-QOS = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE,
-                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
-PARAMETERS = {
-    'omega_radps': (20.0, 'dither angular frequency, rad/s'),
-    'a1': (1.0, 'gain of the J-weighted dither sin(omega t)'),
-    'a2': (0.1, 'amplitude of the plain dither cos(omega t)'),
+DEFAULTS = {'omega_radps': 20.0, 'a1': 1.0, 'a2': 0.1}
+DOCS = {
+    'omega_radps': 'dither angular frequency, rad/s',
+    'a1': 'gain of the J-weighted dither sin(omega t)',
+    'a2': 'amplitude of the plain dither cos(omega t)',
 }
 
 
@@ -37,20 +38,16 @@ class EscNode(Node):
 
     def __init__(self) -> None:
         super().__init__(NODE_NAME)
-        values = {
-            name: self.declare_parameter(
-                name, default, ParameterDescriptor(description=doc, dynamic_typing=True)).value
-            for name, (default, doc) in PARAMETERS.items()
-        }
+        values = declare_all(self, DEFAULTS, DOCS)
         try:
             self.gains = EscGains(**{k: float(v) for k, v in values.items()})
         except TypeError:
             raise ValueError(f'ESC gains must be numbers, got {values}') from None
         self.last_finite_J = 0.0
         self.non_finite_count = 0
-        self.pub = self.create_publisher(JointState, '/esc/command', QOS)
-        self.sub = self.create_subscription(JointState, '/sensor/measurement', self.on_measurement,
-                                            QOS)
+        self.pub = self.create_publisher(JointState, COMMAND_TOPIC, LINK_QOS)
+        self.sub = self.create_subscription(JointState, MEASUREMENT_TOPIC, self.on_measurement,
+                                            LINK_QOS)
         self.seen_sensor = False
         self.done = False
         self.create_timer(0.2, self.watch_sensor)
@@ -63,7 +60,7 @@ class EscNode(Node):
         else:
             self.non_finite_count += 1
             J = self.last_finite_J
-        u = float(lift_rate_command(stamp_seconds(measurement), J, self.gains))
+        u = float(lift_rate_command(measurement_time_s(measurement), J, self.gains))
         self.pub.publish(command_msg(measurement, u))
 
     def watch_sensor(self) -> None:
@@ -77,12 +74,9 @@ def main(argv: list[str] | None = None) -> None:
     try:
         node = EscNode()
     except ValueError as exc:
-        print(f'{NODE_NAME}: bad parameter: {exc}', file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(2)
+        fail(NODE_NAME, f'bad parameter: {exc}')
     try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
+        spin_until(node, [node.sub], lambda: node.done)
     except (KeyboardInterrupt, ExternalShutdownException):
         rclpy.try_shutdown()
         sys.exit(130)

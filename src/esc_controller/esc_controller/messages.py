@@ -6,7 +6,8 @@ import math
 
 from sensor_msgs.msg import JointState
 
-COMMAND_NAME = 'C_L'
+from soaring_common.contract import COMMAND_NAME, stamp_ns_of
+from soaring_common.simtime import stamp_seconds
 
 
 def measured_value(msg: JointState) -> float:
@@ -14,9 +15,9 @@ def measured_value(msg: JointState) -> float:
     return float(msg.position[0]) if len(msg.position) else math.nan
 
 
-def stamp_seconds(msg: JointState) -> float:
-    """Header stamp in s, computed as the vehicle computes it (integer ns / 1e9)."""
-    return (msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec) / 1_000_000_000
+def measurement_time_s(msg: JointState) -> float:
+    """Header stamp in s, converted as the vehicle converts it."""
+    return stamp_seconds(stamp_ns_of(msg.header.stamp))
 
 
 def command_msg(measurement: JointState, u_CL_per_s: float) -> JointState:

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from esc_controller.law import EscGains, lift_rate_command
+from soaring_common.simtime import stamp_seconds, step_stamp_ns
 from wind_sensor.measurement import SOURCE_QUANTITY, NoiseModel, measure
 
 from .config import ClimbConfig
@@ -23,7 +24,6 @@ from .derived import DERIVED_NAMES, derived_quantities
 from .integrator import rk4_step
 from .model import CL, GAMMA, N_STATES, PHI, PSI, VA, Z, Airframe, FloatArray, LogWind
 from .model import state_derivative
-from .simtime import stamp_seconds, step_stamp_ns
 
 END_REASONS = ('climb_end', 'stall', 'ground_strike', 'time_limit', 'diverged')
 """climb_end: the flight path angle has come back down to 0 after climbing (the top of the
@@ -76,10 +76,14 @@ def limited_lift_rate(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plan
 
 
 def advance(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> FloatArray:
-    """x_{k+1} from x_k under a held lift-rate command (roll rate 0, as in the paper)."""
+    """x_{k+1} from x_k under a held lift-rate command (roll rate 0, as in the paper).
+
+    The command is limited once, at x_k, and held over the step; C_L is then clipped to its
+    limits, so a command that would carry C_L past a limit stops it there.
+    """
+    u_CL = limited_lift_rate(x, u_CL_per_s, plant)
 
     def rhs(xs: FloatArray) -> FloatArray:
-        u_CL = limited_lift_rate(xs, u_CL_per_s, plant)
         return state_derivative(xs, 0.0, u_CL, plant.airframe, plant.wind)
 
     x_next = rk4_step(rhs, x, plant.dt_s)

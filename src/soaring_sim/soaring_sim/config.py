@@ -69,14 +69,20 @@ class ClimbConfig:
         return dataclasses.asdict(self)
 
 
+_KIND_NAMES = {float: 'a number', int: 'an integer', str: 'a string'}
 _POSITIVE = ('dt_s', 't_max_s', 'omega_radps', 'a1', 'a2', 'z_ref_m', 'h0_m', 'z0_m', 'V0_mps')
 _NON_NEGATIVE = ('m_kg', 'S_m2', 'AR', 'VW_ref_mps', 'noise_sigma', 'V_min_mps')
 
 
 def validate(config: ClimbConfig) -> ClimbConfig:
     """Return ``config`` unchanged or raise ValueError with a one-line reason."""
+    defaults = ClimbConfig()
     for field in dataclasses.fields(config):
         value = getattr(config, field.name)
+        kind = type(getattr(defaults, field.name))
+        accepted = (int, float) if kind is float else kind
+        if isinstance(value, bool) or not isinstance(value, accepted):
+            raise ValueError(f'{field.name} must be {_KIND_NAMES[kind]}, got {value!r}')
         if isinstance(value, float) and not math.isfinite(value):
             raise ValueError(f'{field.name} must be finite, got {value!r}')
     config.airframe()  # unknown species raises here
@@ -116,10 +122,12 @@ def config_from_mapping(values: dict[str, Any]) -> ClimbConfig:
     typed: dict[str, Any] = {}
     for key, value in values.items():
         kind = type(getattr(ClimbConfig(), key))
-        try:
-            typed[key] = kind(value) if kind is not str else str(value)
-        except (TypeError, ValueError):
-            raise ValueError(f'{key} must be a {kind.__name__}, got {value!r}') from None
-        if kind is int and isinstance(value, float):
-            raise ValueError(f'{key} must be an integer, got {value!r}')
+        if isinstance(value, str) and kind is not str:
+            try:
+                value = kind(value)  # text from a command line
+            except ValueError:
+                raise ValueError(f'{key} must be {_KIND_NAMES[kind]}, got {value!r}') from None
+        if kind is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)  # 20 for 20.0, as ROS parameters and YAML give it
+        typed[key] = value
     return validate(ClimbConfig(**typed))

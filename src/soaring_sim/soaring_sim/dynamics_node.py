@@ -15,19 +15,23 @@ import time
 
 import rclpy
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from soaring_common.contract import (CLOCK_TOPIC, COMMAND_TOPIC, LINK_QOS, ODOM_TOPIC,
+                                     STATE_TOPIC, stamp_ns_of)
+from soaring_common.params import EXIT_PEER_LOST, declare_all, fail
+from soaring_common.simtime import stamp_seconds, step_stamp_ns
+from soaring_common.spin import spin_until
+
 from .climb import Plant, advance, end_reason, initial_state
 from .config import ClimbConfig, config_from_mapping
 from .derived import derived_quantities
-from .messages import clock_msg, command_from_msg, odom_msg, stamp_ns_of, state_msg
+from .messages import clock_msg, command_from_msg, odom_msg, state_msg
 from .model import ground_velocity_mps
-from .ros_params import EXIT_PEER_LOST, LINK_QOS, declare_all, fail
-from .simtime import stamp_seconds, step_stamp_ns
 
 NODE_NAME = 'dynamics'
 PLANT_FIELDS = (
@@ -80,11 +84,13 @@ class DynamicsNode(Node):
         self.done = False
         self.error: str | None = None
         self.started = False
+        self.first_command_at = math.nan
         self.last_progress = time.monotonic()
-        self.clock_pub = self.create_publisher(Clock, '/clock', LINK_QOS)
-        self.state_pub = self.create_publisher(JointState, '/bird/state', LINK_QOS)
-        self.odom_pub = self.create_publisher(Odometry, '/bird/odom', LINK_QOS)
-        self.create_subscription(JointState, '/esc/command', self.on_command, LINK_QOS)
+        self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, LINK_QOS)
+        self.state_pub = self.create_publisher(JointState, STATE_TOPIC, LINK_QOS)
+        self.odom_pub = self.create_publisher(Odometry, ODOM_TOPIC, LINK_QOS)
+        self.command_sub = self.create_subscription(JointState, COMMAND_TOPIC, self.on_command,
+                                                    LINK_QOS)
         self.create_timer(0.05, self.supervise)
 
     def supervise(self) -> None:
@@ -92,7 +98,7 @@ class DynamicsNode(Node):
         now = time.monotonic()
         if not self.started:
             if (self.count_subscribers(self.state_pub.topic_name) >= self.required_subscribers
-                    and self.count_publishers('/esc/command') >= 1):
+                    and self.count_publishers(self.command_sub.topic_name) >= 1):
                 self.started = True
                 self.last_progress = now
                 self.publish_state()
@@ -100,7 +106,7 @@ class DynamicsNode(Node):
                 self.error = 'no sensor/ESC found on /bird/state and /esc/command'
             return
         if now - self.last_progress > self.command_timeout_s:
-            missing = 'ESC node gone' if self.count_publishers('/esc/command') == 0 else \
+            missing = 'ESC node gone' if self.count_publishers(self.command_sub.topic_name) == 0 else \
                 'sensor or ESC node silent'
             self.error = (f'no command for state {self.k} within {self.command_timeout_s:g} s '
                           f'({missing})')
@@ -108,8 +114,9 @@ class DynamicsNode(Node):
     def publish_state(self) -> None:
         self.stamp_ns = step_stamp_ns(self.k, self.plant.dt_s)
         derived = derived_quantities(self.x, self.plant.airframe, self.plant.wind)
-        self.clock_pub.publish(clock_msg(self.stamp_ns))
+        # State first: it is on the critical path of the loop; clock and odometry are not.
         self.state_pub.publish(state_msg(self.stamp_ns, self.x, derived))
+        self.clock_pub.publish(clock_msg(self.stamp_ns))
         self.odom_pub.publish(odom_msg(self.stamp_ns, self.x,
                                        ground_velocity_mps(self.x, self.plant.wind)))
 
@@ -118,6 +125,8 @@ class DynamicsNode(Node):
         if not self.started or self.done or stamp_ns_of(msg.header.stamp) != self.stamp_ns:
             return
         self.last_progress = time.monotonic()
+        if self.k == 0:
+            self.first_command_at = self.last_progress
         if self.reason is not None:
             self.done = True
             return
@@ -144,25 +153,26 @@ def main(argv: list[str] | None = None) -> None:
         node = DynamicsNode()
     except ValueError as exc:
         fail(NODE_NAME, f'bad parameter: {exc}')
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
     try:
-        while rclpy.ok() and not node.started and node.error is None:
-            executor.spin_once(timeout_sec=0.1)
+        spin_until(node, [node.command_sub], lambda: node.started or node.error is not None)
         started = time.monotonic()
-        while rclpy.ok() and not node.done and node.error is None:
-            executor.spin_once(timeout_sec=0.1)
+        spin_until(node, [node.command_sub], lambda: node.done or node.error is not None)
     except (KeyboardInterrupt, ExternalShutdownException):
         print(f'{NODE_NAME}: interrupted at step {node.k}', file=sys.stderr, flush=True)
         rclpy.try_shutdown()
         sys.exit(130)
     if node.error is not None:
         fail(NODE_NAME, node.error, EXIT_PEER_LOST)
-    wall_s = time.monotonic() - started
+    finished = time.monotonic()
+    wall_s = finished - started
+    # Steps after the first: the first command also waits for the sensor-ESC link to be
+    # discovered, a start-up cost rather than a stepping one.
+    stepping_s = finished - node.first_command_at
     node.flush()
     t_f = stamp_seconds(node.stamp_ns)
     node.get_logger().info(f'climb ended ({node.reason}) after {node.k} steps, t_f = {t_f:.3f} s')
-    done = {'reason': node.reason, 'steps': node.k, 't_f_s': t_f, 'wall_s': wall_s}
+    done = {'reason': node.reason, 'steps': node.k, 't_f_s': t_f, 'wall_s': wall_s,
+            'first_step_s': wall_s - stepping_s, 'steady_steps_per_s': (node.k - 1) / stepping_s}
     print(f'{NODE_NAME}: done {json.dumps(done)}', flush=True)
     node.destroy_node()
     rclpy.try_shutdown()

@@ -32,6 +32,7 @@ NODE_MODULES = {
 DONE_PREFIX = 'dynamics: done '
 STOP_GRACE_S = 5.0
 READY_TIMEOUT_S = 20.0
+RECORDER_NICENESS = 10
 
 
 class GraphError(Exception):
@@ -82,10 +83,11 @@ class _Supervisor:
         self.env = env
         self.procs: dict[str, subprocess.Popen[bytes]] = {}
 
-    def start(self, name: str, argv: list[str]) -> None:
+    def start(self, name: str, argv: list[str], *, niceness: int = 0) -> None:
         log = open(self.log_dir / f'{name}.log', 'wb')
-        self.procs[name] = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT,
-                                            stdin=subprocess.DEVNULL, env=self.env)
+        self.procs[name] = subprocess.Popen(
+            argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=self.env,
+            preexec_fn=(lambda: os.nice(niceness)) if niceness else None)
         log.close()
 
     def log_text(self, name: str) -> str:
@@ -136,7 +138,9 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
     sup = _Supervisor(log_dir, ros_environment())
     say = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else (lambda _: None)
     try:
-        sup.start('recorder', node_command('recorder', params))
+        # The recorder is off the lockstep critical path and its QoS buffers what it has not
+        # taken yet, so it yields the CPU to the loop on a 2-core machine.
+        sup.start('recorder', node_command('recorder', params), niceness=RECORDER_NICENESS)
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
         for name in ('wind_sensor', 'esc_controller', 'dynamics'):
             sup.start(name, node_command(name, params))

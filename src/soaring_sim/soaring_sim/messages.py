@@ -5,29 +5,17 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from builtin_interfaces.msg import Time
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from soaring_common.contract import COMMAND_NAME, time_msg
+
 from .derived import PUBLISHED_NAMES
 from .model import FloatArray, GAMMA, PHI, PSI, X, Y, Z
-from .simtime import split_stamp
 
 WORLD_FRAME = 'world'
 BODY_FRAME = 'bird'
-COMMAND_NAME = 'C_L'
-
-
-def time_msg(stamp_ns: int) -> Time:
-    """builtin_interfaces/Time of a nanosecond stamp."""
-    sec, nanosec = split_stamp(stamp_ns)
-    return Time(sec=sec, nanosec=nanosec)
-
-
-def stamp_ns_of(stamp: Time) -> int:
-    """Nanosecond stamp of a builtin_interfaces/Time."""
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 def clock_msg(stamp_ns: int) -> Clock:

@@ -20,18 +20,22 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from soaring_common.contract import (CLOCK_TOPIC, COMMAND_TOPIC, LINK_DEPTH, LINK_QOS,
+                                     MEASUREMENT_TOPIC, ODOM_TOPIC, STATE_TOPIC)
+from soaring_common.params import declare_all, fail
+from soaring_common.spin import spin_until
+
 from .bag_io import RUN_KEY, BagError, BagRecorder, cdr_leading_stamp_ns, reliable_qos
 from .config import ClimbConfig, config_from_mapping
-from .ros_params import LINK_QOS, declare_all, fail
 from .version import code_version
 
 NODE_NAME = 'recorder'
 TOPICS = {
-    '/clock': (Clock, 'rosgraph_msgs/msg/Clock'),
-    '/bird/state': (JointState, 'sensor_msgs/msg/JointState'),
-    '/bird/odom': (Odometry, 'nav_msgs/msg/Odometry'),
-    '/sensor/measurement': (JointState, 'sensor_msgs/msg/JointState'),
-    '/esc/command': (JointState, 'sensor_msgs/msg/JointState'),
+    CLOCK_TOPIC: (Clock, 'rosgraph_msgs/msg/Clock'),
+    STATE_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
+    ODOM_TOPIC: (Odometry, 'nav_msgs/msg/Odometry'),
+    MEASUREMENT_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
+    COMMAND_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
 }
 IDLE_BEFORE_CLOSE_S = 0.5
 
@@ -58,7 +62,7 @@ class RecorderNode(Node):
         if not bag_path:
             raise ValueError('bag_path is required')
         config = config_from_mapping(values)
-        qos = reliable_qos(depth=LINK_QOS.depth, transient_local=True)
+        qos = reliable_qos(depth=LINK_DEPTH, transient_local=True)
         try:
             self.bag = BagRecorder(Path(bag_path), {RUN_KEY: json.dumps(run_metadata(config))})
         except BagError as exc:
@@ -97,8 +101,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f'{NODE_NAME}: ready', flush=True)
     code = 0
     try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
+        spin_until(node, node.subs, lambda: node.done)
     except (KeyboardInterrupt, ExternalShutdownException):
         code = 130
     finally:

@@ -10,23 +10,24 @@ import sys
 
 import numpy as np
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
+
+from soaring_common.contract import LINK_QOS, MEASUREMENT_TOPIC, STATE_TOPIC
+from soaring_common.params import declare_all, fail
+from soaring_common.spin import spin_until
 
 from .measurement import MEASUREMENT_NAMES, SOURCE_QUANTITY, NoiseModel, check_objective, measure
 from .messages import measurement_msg, quantity_from_state
 
 NODE_NAME = 'wind_sensor'
-QOS = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE,
-                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
-PARAMETERS = {
-    'objective': ('edot', "'edot' (energy rate, m/s) or 'wdot' (wind shear rate, m/s^2)"),
-    'noise_sigma': (0.0, 'standard deviation of additive Gaussian noise, units of J'),
-    'seed': (0, 'seed of the noise generator (int >= 0)'),
+DEFAULTS = {'objective': 'edot', 'noise_sigma': 0.0, 'seed': 0}
+DOCS = {
+    'objective': "'edot' (energy rate, m/s) or 'wdot' (wind shear rate, m/s^2)",
+    'noise_sigma': 'standard deviation of additive Gaussian noise, units of J',
+    'seed': 'seed of the noise generator (int >= 0)',
 }
 
 
@@ -35,11 +36,7 @@ class SensorNode(Node):
 
     def __init__(self) -> None:
         super().__init__(NODE_NAME)
-        values = {
-            name: self.declare_parameter(
-                name, default, ParameterDescriptor(description=doc, dynamic_typing=True)).value
-            for name, (default, doc) in PARAMETERS.items()
-        }
+        values = declare_all(self, DEFAULTS, DOCS)
         self.objective = check_objective(str(values['objective']))
         self.noise = NoiseModel(sigma=float(values['noise_sigma']))
         if not isinstance(values['seed'], int) or values['seed'] < 0:
@@ -47,8 +44,8 @@ class SensorNode(Node):
         self.rng = np.random.default_rng(values['seed'])
         self.quantity = SOURCE_QUANTITY[self.objective]
         self.name = MEASUREMENT_NAMES[self.objective]
-        self.pub = self.create_publisher(JointState, '/sensor/measurement', QOS)
-        self.sub = self.create_subscription(JointState, '/bird/state', self.on_state, QOS)
+        self.pub = self.create_publisher(JointState, MEASUREMENT_TOPIC, LINK_QOS)
+        self.sub = self.create_subscription(JointState, STATE_TOPIC, self.on_state, LINK_QOS)
         self.seen_vehicle = False
         self.done = False
         self.create_timer(0.2, self.watch_vehicle)
@@ -69,12 +66,9 @@ def main(argv: list[str] | None = None) -> None:
     try:
         node = SensorNode()
     except (ValueError, TypeError) as exc:
-        print(f'{NODE_NAME}: bad parameter: {exc}', file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(2)
+        fail(NODE_NAME, f'bad parameter: {exc}')
     try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
+        spin_until(node, [node.sub], lambda: node.done)
     except (KeyboardInterrupt, ExternalShutdownException):
         rclpy.try_shutdown()
         sys.exit(130)

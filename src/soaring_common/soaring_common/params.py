@@ -10,19 +10,9 @@ from typing import Any, NoReturn
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 EXIT_BAD_PARAMETER = 2
 EXIT_PEER_LOST = 3
-
-LINK_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=10000,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
-"""QoS of every link of the graph: reliable, and transient-local so that a node or recorder that
-joins late still gets the run from its first message."""
 
 
 def declare_all(node: Node, defaults: Mapping[str, Any], docs: Mapping[str, str]) -> dict[str, Any]:

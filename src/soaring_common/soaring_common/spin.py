@@ -1,0 +1,53 @@
+"""A low-latency spin loop for nodes on the lockstep critical path.
+
+rclpy's executors rebuild their wait set on every ``spin_once``, which costs about 180 us per
+message hop here (measured: 620 us against 260 us for a ping-pong round trip between two
+processes). This loop waits on the hot subscriptions with one persistent wait set and hands
+everything else (timers, parameter services, events) to a normal executor every
+``housekeeping_s``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.subscription import Subscription
+
+
+def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool], *,
+               housekeeping_s: float = 0.05) -> None:
+    """Serve ``hot`` subscriptions with low latency until ``done()`` or ROS shutdown."""
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    wait_set = _rclpy.WaitSet(len(hot), 0, 0, 0, 0, 0, node.context.handle)
+    next_housekeeping = time.monotonic()
+    try:
+        while rclpy.ok(context=node.context) and not done():
+            timeout_ns = max(0, int((next_housekeeping - time.monotonic()) * 1e9))
+            wait_set.clear_entities()
+            for sub in hot:
+                wait_set.add_subscription(sub.handle)
+            wait_set.wait(timeout_ns)
+            for sub in hot:
+                _drain(sub)
+            if time.monotonic() >= next_housekeeping:
+                executor.spin_once(timeout_sec=0.0)
+                next_housekeeping = time.monotonic() + housekeeping_s
+    finally:
+        executor.remove_node(node)
+        executor.shutdown(timeout_sec=0.0)
+
+
+def _drain(sub: Subscription) -> None:
+    """Take and handle every message waiting on ``sub``."""
+    while True:
+        with sub.handle:
+            taken = sub.handle.take_message(sub.msg_type, sub.raw)
+        if taken is None:
+            return
+        sub.callback(taken[0])

@@ -1,0 +1,49 @@
+"""Test-wide setup: DDS on loopback, and a ROS domain of each test's own.
+
+Domains are claimed with a lock file per domain id, so parallel test runs on one machine (and
+the tests of one run) never share a domain.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+FIXTURES = ROOT.parent / 'shared' / 'fixtures'
+LOCK_DIR = Path(os.environ.get('TMPDIR', '/tmp')) / 'soaring-ros-domains'
+DOMAIN_RANGE = range(1, 101)
+
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+
+
+def _claim_domain() -> tuple[int, int]:
+    """(domain id, open lock fd) of a domain no other process holds."""
+    LOCK_DIR.mkdir(parents=True, exist_ok=True)
+    start = int(os.environ.get('ROS_DOMAIN_ID', '1'))
+    for offset in range(len(DOMAIN_RANGE)):
+        domain = DOMAIN_RANGE[(start - 1 + offset) % len(DOMAIN_RANGE)]
+        fd = os.open(LOCK_DIR / f'{domain}.lock', os.O_CREAT | os.O_RDWR, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            continue
+        return domain, fd
+    raise RuntimeError('no free ROS domain id in 1..100')
+
+
+@pytest.fixture
+def ros_domain(monkeypatch: pytest.MonkeyPatch) -> Iterator[int]:
+    """A ROS_DOMAIN_ID held by this test alone, exported to the processes it starts."""
+    domain, fd = _claim_domain()
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain))
+    monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    try:
+        yield domain
+    finally:
+        os.close(fd)

@@ -1,0 +1,117 @@
+"""ESC law of eq. (8)-(9): gain checks, the dither order that maximises, batch/scalar agreement."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+from esc_controller.law import EscGains, FloatArray, dither_pair, lift_rate_command
+
+OMEGA = 50.0
+GAINS = EscGains(omega_radps=OMEGA, a1=1.0, a2=1.0)
+C_STAR = 0.8
+PERIOD_S = 2.0 * math.pi / OMEGA
+STEPS_PER_PERIOD = 100
+DT_S = PERIOD_S / STEPS_PER_PERIOD
+
+Rate = Callable[[float, FloatArray], FloatArray]
+
+
+def _integrate(rate: Rate, c0: list[float], periods: int) -> FloatArray:
+    """RK4 of dc/dt = rate(t, c) over whole dither periods; rows are the samples, (n+1, len(c0))."""
+    c = np.array(c0, dtype=np.float64)
+    out = [c]
+    for k in range(periods * STEPS_PER_PERIOD):
+        t = k * DT_S
+        k1 = rate(t, c)
+        k2 = rate(t + 0.5 * DT_S, c + 0.5 * DT_S * k1)
+        k3 = rate(t + 0.5 * DT_S, c + 0.5 * DT_S * k2)
+        k4 = rate(t + DT_S, c + DT_S * k3)
+        c = c + (DT_S / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        out.append(c)
+    return np.array(out)
+
+
+def _mean_over_last_periods(c: FloatArray, periods: int) -> FloatArray:
+    """Average of each column over the last whole dither periods (dither averages out)."""
+    return np.mean(c[-periods * STEPS_PER_PERIOD :], axis=0)
+
+
+def _concave(c: FloatArray) -> FloatArray:
+    return -((c - C_STAR) ** 2)
+
+
+def _convex(c: FloatArray) -> FloatArray:
+    return (c - C_STAR) ** 2
+
+
+@pytest.mark.parametrize('name', ['omega_radps', 'a1', 'a2'])
+@pytest.mark.parametrize('bad', [0.0, -1.0, math.nan, math.inf])
+def test_gains_refuse_non_positive_or_non_finite(name: str, bad: float) -> None:
+    """Every gain must be a positive finite number; the error names the gain."""
+    values = {'omega_radps': 20.0, 'a1': 1.0, 'a2': 0.1} | {name: bad}
+    with pytest.raises(ValueError, match=rf'ESC gain {name} must be a positive finite number'):
+        EscGains(**values)
+
+
+def test_dither_pair_is_sin_then_cos() -> None:
+    """(u21, u22) = (sin wt, cos wt)."""
+    u21, u22 = dither_pair(np.array([0.0, 0.25 * PERIOD_S]), OMEGA)
+    np.testing.assert_allclose(u21, [0.0, 1.0], atol=1e-15)
+    np.testing.assert_allclose(u22, [1.0, 0.0], atol=1e-15)
+
+
+def test_law_formula() -> None:
+    """u = J sqrt(w) a1 sin(wt) + sqrt(w) a2 cos(wt) at one hand-picked point."""
+    gains = EscGains(omega_radps=4.0, a1=0.5, a2=3.0)
+    t, J = 0.3, -1.7
+    expected = J * 2.0 * 0.5 * math.sin(1.2) + 2.0 * 3.0 * math.cos(1.2)
+    assert float(lift_rate_command(t, J, gains)) == pytest.approx(expected, rel=1e-15)
+
+
+def test_documented_pair_maximises_a_static_map() -> None:
+    """dc/dt = law(t, J(c)) with J = -(c - 0.8)^2 settles at the maximiser 0.8 from both sides."""
+    c = _integrate(lambda t, c: lift_rate_command(t, _concave(c), GAINS), [0.2, 1.4], periods=160)
+    assert c.shape[1] == 2
+    np.testing.assert_allclose(_mean_over_last_periods(c, 10), C_STAR, atol=0.01)
+    start = _mean_over_last_periods(c[: 5 * STEPS_PER_PERIOD], 5)
+    assert np.all(np.abs(start - C_STAR) > 0.3), 'the run must start far from the optimum'
+
+
+def test_documented_pair_is_repelled_by_a_minimum() -> None:
+    """The same law on J = +(c - 0.8)^2 climbs the gradient away from its minimiser."""
+    c = _integrate(lambda t, c: lift_rate_command(t, _convex(c), GAINS), [0.7, 0.9], periods=30)
+    distance = np.abs(_mean_over_last_periods(c, 5) - C_STAR)
+    assert np.all(distance > 0.5)
+
+
+def test_swapped_pair_minimises() -> None:
+    """With J on cos and 1 on sin, the law drives J = +(c - 0.8)^2 to its minimiser 0.8."""
+    sqrt_w = math.sqrt(OMEGA)
+
+    def swapped(t: float, c: FloatArray) -> FloatArray:
+        phase = OMEGA * t
+        return _convex(c) * sqrt_w * GAINS.a1 * math.cos(phase) + sqrt_w * GAINS.a2 * math.sin(
+            phase
+        )
+
+    c = _integrate(swapped, [0.2, 1.4], periods=160)
+    np.testing.assert_allclose(_mean_over_last_periods(c, 10), C_STAR, atol=0.01)
+
+
+def test_batch_matches_scalar() -> None:
+    """A batch of (t, J) gives, element by element, the scalar command."""
+    gains = EscGains(omega_radps=20.0, a1=1.0, a2=0.1)
+    rng = np.random.default_rng(3)
+    t = rng.uniform(0.0, 10.0, 32)
+    J = rng.normal(0.0, 2.0, 32)
+    batch = lift_rate_command(t, J, gains)
+    assert batch.shape == (32,)
+    scalars = np.array(
+        [float(lift_rate_command(float(ti), float(Ji), gains)) for ti, Ji in zip(t, J, strict=True)]
+    )
+    np.testing.assert_array_equal(batch, scalars)
+    same_time = lift_rate_command(1.25, J, gains)
+    np.testing.assert_array_equal(same_time, [lift_rate_command(1.25, Ji, gains) for Ji in J])
