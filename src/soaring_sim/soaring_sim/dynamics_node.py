@@ -156,6 +156,8 @@ def main(argv: list[str] | None = None) -> None:
     try:
         spin_until(node, [node.command_sub], lambda: node.started or node.error is not None)
         started = time.monotonic()
+        if node.started:
+            print(f'{NODE_NAME}: graph connected; stepping', flush=True)
         spin_until(node, [node.command_sub], lambda: node.done or node.error is not None)
     except (KeyboardInterrupt, ExternalShutdownException):
         print(f'{NODE_NAME}: interrupted at step {node.k}', file=sys.stderr, flush=True)

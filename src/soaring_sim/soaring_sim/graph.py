@@ -144,7 +144,8 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
         for name in ('wind_sensor', 'esc_controller', 'dynamics'):
             sup.start(name, node_command(name, params))
-        say(f'graph: {len(sup.procs)} nodes started (logs in {log_dir})')
+        (log_dir / 'pids.json').write_text(json.dumps({n: p.pid for n, p in sup.procs.items()}))
+        say(f'graph: {len(sup.procs)} nodes started (logs and pids.json in {log_dir})')
         _supervise(sup, timeout_s)
     except KeyboardInterrupt:
         say('graph: interrupted; stopping nodes and closing the bag')

@@ -1,0 +1,68 @@
+"""The ESC node as its own process, fed by this test over DDS."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import time
+
+import pytest
+import rclpy
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from esc_controller.law import EscGains, lift_rate_command
+from soaring_common.contract import COMMAND_TOPIC, LINK_QOS, MEASUREMENT_TOPIC, time_msg
+
+pytestmark = pytest.mark.graph
+
+
+def _measurement(stamp_ns: int, value: float) -> JointState:
+    msg = JointState()
+    msg.header.stamp = time_msg(stamp_ns)
+    msg.name = ['J_edot']
+    msg.position = [value]
+    return msg
+
+
+def test_nan_measurement_never_becomes_a_nan_command(ros_domain: int) -> None:
+    esc = subprocess.Popen([sys.executable, '-m', 'esc_controller.esc_node', '--ros-args',
+                            '-p', 'omega_radps:=20.0', '-p', 'a1:=1.0', '-p', 'a2:=0.1'],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    commands: dict[int, float] = {}
+    try:
+        node = Node('esc_test_feeder', context=context)
+        pub = node.create_publisher(JointState, MEASUREMENT_TOPIC, LINK_QOS)
+
+        def on_command(msg: JointState) -> None:
+            commands[msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec] = msg.velocity[0]
+
+        node.create_subscription(JointState, COMMAND_TOPIC, on_command, LINK_QOS)
+        executor = rclpy.executors.SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        feed = [(10_000_000, 0.5), (20_000_000, math.nan), (30_000_000, math.inf),
+                (40_000_000, -0.25)]
+        for stamp_ns, value in feed:
+            pub.publish(_measurement(stamp_ns, value))
+        deadline = time.monotonic() + 15
+        while len(commands) < len(feed) and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.1)
+        assert sorted(commands) == [stamp for stamp, _ in feed]
+        gains = EscGains(omega_radps=20.0, a1=1.0, a2=0.1)
+        held = {10_000_000: 0.5, 20_000_000: 0.5, 30_000_000: 0.5, 40_000_000: -0.25}
+        for stamp_ns, J in held.items():
+            assert math.isfinite(commands[stamp_ns])
+            assert commands[stamp_ns] == float(lift_rate_command(stamp_ns / 1e9, J, gains))
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+    try:
+        output, _ = esc.communicate(timeout=10)  # leaves by itself once its sensor is gone
+    finally:
+        if esc.poll() is None:
+            esc.kill()
+    assert esc.returncode == 0, output
+    assert '2 non-finite measurements were held' in output

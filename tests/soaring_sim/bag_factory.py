@@ -1,0 +1,50 @@
+"""Real run bags for tests that need one without a graph: an in-process climb written by the
+project's recorder code. Messages are serialized with rosbags (rclpy's serialize_message pads
+the CDR payload in a way rosbags' strict reader refuses; DDS delivers it unpadded)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC, STATE_TOPIC
+from soaring_sim.bag_io import RUN_KEY, TYPESTORE, BagRecorder, reliable_qos
+from soaring_sim.climb import Trajectory, fly_climb
+from soaring_sim.config import ClimbConfig
+from soaring_sim.derived import PUBLISHED_NAMES
+from soaring_sim.recorder_node import run_metadata
+
+JOINT_STATE = 'sensor_msgs/msg/JointState'
+
+
+def write_run_bag(path: Path, config: ClimbConfig) -> Trajectory:
+    """Fly ``config`` in process and record state, measurement and command streams to ``path``."""
+    trajectory = fly_climb(config)
+    bag = BagRecorder(path, {RUN_KEY: json.dumps(run_metadata(config))})
+    qos = reliable_qos(depth=10, transient_local=True)
+    for topic in (STATE_TOPIC, MEASUREMENT_TOPIC, COMMAND_TOPIC):
+        bag.add_topic(topic, JOINT_STATE, qos)
+    for k, t_s in enumerate(trajectory.t_s):
+        stamp_ns = round(t_s * 1e9)
+        state = np.concatenate([trajectory.x[k], trajectory.derived[k]])
+        rows = ((STATE_TOPIC, list(PUBLISHED_NAMES), state, []),
+                (MEASUREMENT_TOPIC, ['J_edot'], [trajectory.J[k]], []),
+                (COMMAND_TOPIC, ['C_L'], [], [trajectory.u_CL_per_s[k]]))
+        for topic, names, position, velocity in rows:
+            bag.write(topic, stamp_ns, _joint_state_cdr(stamp_ns, names, position, velocity))
+    bag.close()
+    return trajectory
+
+
+def _joint_state_cdr(stamp_ns: int, names: list[str], position, velocity) -> bytes:
+    types = TYPESTORE.types
+    header = types['std_msgs/msg/Header'](
+        stamp=types['builtin_interfaces/msg/Time'](sec=stamp_ns // 10**9, nanosec=stamp_ns % 10**9),
+        frame_id='world')
+    msg = types[JOINT_STATE](header=header, name=names,
+                             position=np.asarray(position, dtype=np.float64),
+                             velocity=np.asarray(velocity, dtype=np.float64),
+                             effort=np.zeros(0))
+    return bytes(TYPESTORE.serialize_cdr(msg, JOINT_STATE))
