@@ -127,11 +127,14 @@ def read_run(bag: Path) -> RunRecord:
         for connection in reader.connections:
             record.counts[connection.topic] = record.counts.get(connection.topic, 0)
         joint = [c for c in reader.connections if c.msgtype == 'sensor_msgs/msg/JointState']
-        for connection, _, raw in reader.messages(connections=reader.connections):
-            record.counts[connection.topic] += 1
-            if connection in joint:
-                msg = reader.deserialize(raw, connection.msgtype)
-                rows.setdefault(connection.topic, []).append(msg)
+        try:
+            for connection, _, raw in reader.messages(connections=reader.connections):
+                record.counts[connection.topic] += 1
+                if connection in joint:
+                    msg = reader.deserialize(raw, connection.msgtype)
+                    rows.setdefault(connection.topic, []).append(msg)
+        except Exception as exc:  # a damaged chunk or message, whatever rosbags calls it
+            raise BagError(f'cannot read bag {bag}: {_one_line(exc)}') from None
         for topic, msgs in rows.items():
             record.streams[topic] = JointStream(
                 stamp_ns=np.array([m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
