@@ -17,7 +17,9 @@ if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$VENV/.stamp" 2>/dev/null)" != "$(_s
     exit 1
   }
   [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r "$ROOT/requirements.lock"
+  # (grep drops this machine's notices about absent local index folders)
+  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r "$ROOT/requirements.lock" \
+    2> >(grep -v '^WARNING: Location' >&2)
   editable=()
   for pkg in "${PACKAGES[@]}"; do editable+=(-e "$ROOT/src/$pkg"); done
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps "${editable[@]}"

@@ -226,6 +226,12 @@ def _wait_for_text(path: Path, text: str, proc: subprocess.Popen, timeout: float
     return False
 
 
+def _default_sigint() -> None:
+    """In the child before exec: SIGINT handled as in a terminal, even if this test run was
+    started with it ignored (a background job of a script), which the child would inherit."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize(('package', 'executable'), NODES)
 def test_installed_node_starts_and_stops_on_sigint(
         build: Build, monkeypatch: pytest.MonkeyPatch, tmp_path: Path, ros_domain: int,
@@ -246,7 +252,7 @@ def test_installed_node_starts_and_stops_on_sigint(
     with out_file.open('w') as out, err_file.open('w') as err:
         proc = subprocess.Popen(cmd, stdout=out, stderr=err, stdin=subprocess.DEVNULL,
                                 env=_node_env(build, ros_domain), cwd=tmp_path,
-                                start_new_session=True)
+                                start_new_session=True, preexec_fn=_default_sigint)
     try:
         if executable == 'recorder_node':
             assert _wait_for_text(out_file, 'recorder: ready', proc, READY_TIMEOUT_S), (

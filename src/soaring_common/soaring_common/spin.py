@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable, Sequence
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.subscription import Subscription
@@ -21,7 +21,11 @@ from rclpy.subscription import Subscription
 
 def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool], *,
                housekeeping_s: float = 0.05) -> None:
-    """Serve ``hot`` subscriptions with low latency until ``done()`` or ROS shutdown."""
+    """Serve ``hot`` subscriptions with low latency until ``done()``.
+
+    Raises ExternalShutdownException when ROS is shut down first (rclpy's SIGINT/SIGTERM
+    handler does that), so callers treat a signal the same way however it arrived.
+    """
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     wait_set = _rclpy.WaitSet(len(hot), 0, 0, 0, 0, 0, node.context.handle)
@@ -33,14 +37,21 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
             for sub in hot:
                 wait_set.add_subscription(sub.handle)
             wait_set.wait(timeout_ns)
+            if not rclpy.ok(context=node.context):
+                break
             for sub in hot:
                 _drain(sub)
-            if time.monotonic() >= next_housekeeping:
+            if time.monotonic() >= next_housekeeping and rclpy.ok(context=node.context):
                 executor.spin_once(timeout_sec=0.0)
                 next_housekeeping = time.monotonic() + housekeeping_s
+    except Exception:
+        if rclpy.ok(context=node.context):
+            raise
     finally:
         executor.remove_node(node)
         executor.shutdown(timeout_sec=0.0)
+    if not rclpy.ok(context=node.context):
+        raise ExternalShutdownException()
 
 
 def _drain(sub: Subscription) -> None:

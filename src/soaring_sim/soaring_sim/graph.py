@@ -107,7 +107,7 @@ class _Supervisor:
         lines = [ln for ln in self.log_text(name).splitlines() if ln.strip()]
         return lines[-1] if lines else '(no output)'
 
-    def stop(self, names: list[str], sig: int = signal.SIGINT) -> None:
+    def stop(self, names: list[str], sig: int = signal.SIGTERM) -> None:
         """Signal the named nodes, wait, then kill any that remain."""
         for name in names:
             if self.procs[name].poll() is None:
