@@ -106,8 +106,8 @@ class DynamicsNode(Node):
                 self.error = 'no sensor/ESC found on /bird/state and /esc/command'
             return
         if now - self.last_progress > self.command_timeout_s:
-            missing = 'ESC node gone' if self.count_publishers(self.command_sub.topic_name) == 0 else \
-                'sensor or ESC node silent'
+            esc_present = self.count_publishers(self.command_sub.topic_name) > 0
+            missing = 'sensor or ESC node silent' if esc_present else 'ESC node gone'
             self.error = (f'no command for state {self.k} within {self.command_timeout_s:g} s '
                           f'({missing})')
 

@@ -1,4 +1,4 @@
-"""Conversion between the vehicle's arrays and its ROS messages (/bird/state, /bird/odom, /clock)."""
+"""Conversion between the vehicle's arrays and its messages: /bird/state, /bird/odom, /clock."""
 
 from __future__ import annotations
 
@@ -53,7 +53,8 @@ def odom_msg(stamp_ns: int, x: FloatArray, ground_velocity_mps: FloatArray) -> O
     return msg
 
 
-def quaternion_from_euler(roll: float, pitch: float, yaw: float) -> tuple[float, float, float, float]:
+def quaternion_from_euler(roll: float, pitch: float,
+                          yaw: float) -> tuple[float, float, float, float]:
     """(x, y, z, w) of the ZYX (yaw, pitch, roll) rotation, angles in rad."""
     cr, sr = math.cos(roll / 2), math.sin(roll / 2)
     cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)

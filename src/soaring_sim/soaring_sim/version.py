@@ -13,11 +13,14 @@ PACKAGE_VERSION = '0.1.0'
 def code_version() -> str:
     """'0.1.0+g<commit>[.dirty]' inside a git checkout, else the package version."""
     here = Path(__file__).resolve().parent
+
+    def git(*args: str) -> str:
+        return subprocess.run(['git', '-C', str(here), *args], capture_output=True, text=True,
+                              timeout=5, check=True).stdout.strip()
+
     try:
-        commit = subprocess.run(['git', '-C', str(here), 'rev-parse', '--short=12', 'HEAD'],
-                                capture_output=True, text=True, timeout=5, check=True).stdout.strip()
-        dirty = subprocess.run(['git', '-C', str(here), 'status', '--porcelain', '--untracked-files=no'],
-                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()
+        commit = git('rev-parse', '--short=12', 'HEAD')
+        dirty = git('status', '--porcelain', '--untracked-files=no')
     except (OSError, subprocess.SubprocessError):
         return PACKAGE_VERSION
     return f'{PACKAGE_VERSION}+g{commit}{".dirty" if dirty else ""}'

@@ -6,18 +6,11 @@ Wdot), ``seed`` (int, seeds the noise). The node exits once the vehicle it measu
 
 from __future__ import annotations
 
-import sys
-
 import numpy as np
-import rclpy
-from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from soaring_common.contract import LINK_QOS, MEASUREMENT_TOPIC, STATE_TOPIC
-from soaring_common.params import declare_all, fail
-from soaring_common.spin import spin_until
+from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC
+from soaring_common.relay import RelayNode, run_relay
 
 from .measurement import MEASUREMENT_NAMES, SOURCE_QUANTITY, NoiseModel, check_objective, measure
 from .messages import measurement_msg, quantity_from_state
@@ -31,12 +24,13 @@ DOCS = {
 }
 
 
-class SensorNode(Node):
+class SensorNode(RelayNode):
     """One measurement per state, stamped with the state's time."""
 
     def __init__(self) -> None:
-        super().__init__(NODE_NAME)
-        values = declare_all(self, DEFAULTS, DOCS)
+        super().__init__(NODE_NAME, input_topic=STATE_TOPIC, output_topic=MEASUREMENT_TOPIC,
+                         defaults=DEFAULTS, docs=DOCS)
+        values = self.parameters
         self.objective = check_objective(str(values['objective']))
         self.noise = NoiseModel(sigma=float(values['noise_sigma']))
         if not isinstance(values['seed'], int) or values['seed'] < 0:
@@ -44,38 +38,17 @@ class SensorNode(Node):
         self.rng = np.random.default_rng(values['seed'])
         self.quantity = SOURCE_QUANTITY[self.objective]
         self.name = MEASUREMENT_NAMES[self.objective]
-        self.pub = self.create_publisher(JointState, MEASUREMENT_TOPIC, LINK_QOS)
-        self.sub = self.create_subscription(JointState, STATE_TOPIC, self.on_state, LINK_QOS)
-        self.seen_vehicle = False
-        self.done = False
-        self.create_timer(0.2, self.watch_vehicle)
 
-    def on_state(self, state: JointState) -> None:
-        self.seen_vehicle = True
+    def respond(self, state: JointState) -> JointState:
         J = float(measure(quantity_from_state(state, self.quantity), self.noise, self.rng))
-        self.pub.publish(measurement_msg(state, self.name, J))
+        return measurement_msg(state, self.name, J)
 
-    def watch_vehicle(self) -> None:
-        """Finish once the vehicle that was publishing /bird/state has left the graph."""
-        if self.seen_vehicle and self.count_publishers(self.sub.topic_name) == 0:
-            self.done = True
+    def farewell(self) -> str:
+        return 'vehicle gone; sensor exiting'
 
 
 def main(argv: list[str] | None = None) -> None:
-    rclpy.init(args=argv if argv is not None else sys.argv)
-    try:
-        node = SensorNode()
-    except (ValueError, TypeError) as exc:
-        fail(NODE_NAME, f'bad parameter: {exc}')
-    try:
-        spin_until(node, [node.sub], lambda: node.done)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        rclpy.try_shutdown()
-        sys.exit(130)
-    node.pub.wait_for_all_acked(Duration(seconds=5.0))
-    node.get_logger().info('vehicle gone; sensor exiting')
-    node.destroy_node()
-    rclpy.try_shutdown()
+    run_relay(SensorNode, NODE_NAME, argv)
 
 
 if __name__ == '__main__':

@@ -1,0 +1,69 @@
+"""The shape of the sensor and the ESC: one JointState in, one JointState out per message, and
+an exit once the upstream publisher has left the graph."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import rclpy
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from .contract import LINK_QOS
+from .params import declare_all, fail
+from .spin import spin_until
+
+EXIT_INTERRUPTED = 130
+
+
+class RelayNode(Node):
+    """Answers every message of ``input_topic`` with ``respond(msg)`` on ``output_topic``."""
+
+    def __init__(self, name: str, *, input_topic: str, output_topic: str,
+                 defaults: Mapping[str, Any], docs: Mapping[str, str]) -> None:
+        super().__init__(name)
+        self.parameters = declare_all(self, defaults, docs)
+        self.pub = self.create_publisher(JointState, output_topic, LINK_QOS)
+        self.sub = self.create_subscription(JointState, input_topic, self._on_input, LINK_QOS)
+        self.seen_upstream = False
+        self.done = False
+        self.create_timer(0.2, self._watch_upstream)
+
+    def respond(self, msg: JointState) -> JointState:
+        """The answer to one input message."""
+        raise NotImplementedError
+
+    def farewell(self) -> str:
+        """What the node logs when it leaves."""
+        return 'upstream gone; exiting'
+
+    def _on_input(self, msg: JointState) -> None:
+        self.seen_upstream = True
+        self.pub.publish(self.respond(msg))
+
+    def _watch_upstream(self) -> None:
+        if self.seen_upstream and self.count_publishers(self.sub.topic_name) == 0:
+            self.done = True
+
+
+def run_relay(make_node: Callable[[], RelayNode], name: str,
+              argv: list[str] | None = None) -> None:
+    """Process main of a relay: refuse bad parameters, serve until upstream leaves or a signal."""
+    rclpy.init(args=argv if argv is not None else sys.argv)
+    try:
+        node = make_node()
+    except (ValueError, TypeError) as exc:
+        fail(name, f'bad parameter: {exc}')
+    try:
+        spin_until(node, [node.sub], lambda: node.done)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        rclpy.try_shutdown()
+        sys.exit(EXIT_INTERRUPTED)
+    node.pub.wait_for_all_acked(Duration(seconds=5.0))
+    node.get_logger().info(node.farewell())
+    node.destroy_node()
+    rclpy.try_shutdown()
