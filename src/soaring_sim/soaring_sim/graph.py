@@ -144,7 +144,9 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
         for name in ('wind_sensor', 'esc_controller', 'dynamics'):
             sup.start(name, node_command(name, params))
-        (log_dir / 'pids.json').write_text(json.dumps({n: p.pid for n, p in sup.procs.items()}))
+        partial = log_dir / 'pids.json.part'  # renamed into place, so readers never see half
+        partial.write_text(json.dumps({n: p.pid for n, p in sup.procs.items()}))
+        partial.replace(log_dir / 'pids.json')
         say(f'graph: {len(sup.procs)} nodes started (logs and pids.json in {log_dir})')
         _supervise(sup, timeout_s)
     except KeyboardInterrupt:
