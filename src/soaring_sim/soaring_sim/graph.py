@@ -32,7 +32,7 @@ NODE_MODULES = {
 DONE_PREFIX = 'dynamics: done '
 STOP_GRACE_S = 5.0
 READY_TIMEOUT_S = 20.0
-RECORDER_NICENESS = 10
+RECORDER_NICENESS = 5
 
 
 class GraphError(Exception):
@@ -142,8 +142,13 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         # taken yet, so it yields the CPU to the loop on a 2-core machine.
         sup.start('recorder', node_command('recorder', params), niceness=RECORDER_NICENESS)
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
-        for name in ('wind_sensor', 'esc_controller', 'dynamics'):
+        for name in ('wind_sensor', 'esc_controller'):
             sup.start(name, node_command(name, params))
+        # The vehicle starts only once the recorder has discovered the sensor and the ESC, so
+        # that no stream of the run can be missing from the bag however short the run is.
+        for topic in ('/sensor/measurement', '/esc/command'):
+            sup.wait_for_line('recorder', f'publisher seen on {topic}', READY_TIMEOUT_S)
+        sup.start('dynamics', node_command('dynamics', params))
         partial = log_dir / 'pids.json.part'  # renamed into place, so readers never see half
         partial.write_text(json.dumps({n: p.pid for n, p in sup.procs.items()}))
         partial.replace(log_dir / 'pids.json')

@@ -73,6 +73,7 @@ class RecorderNode(Node):
             self.subs.append(self.create_subscription(
                 msg_type, topic, self._writer_for(topic), LINK_QOS, raw=True))
         self.seen_publisher = False
+        self.announced: set[str] = set()
         self.last_message = time.monotonic()
         self.done = False
         self.create_timer(0.1, self.watch_publishers)
@@ -84,8 +85,13 @@ class RecorderNode(Node):
         return write
 
     def watch_publishers(self) -> None:
-        """Close once all recorded publishers are gone and nothing has arrived for a while."""
-        publishers = sum(self.count_publishers(topic) for topic in TOPICS)
+        """Report each topic's first publisher; close once all are gone and all is quiet."""
+        counts = {topic: self.count_publishers(topic) for topic in TOPICS}
+        for topic, count in counts.items():
+            if count and topic not in self.announced:
+                self.announced.add(topic)
+                print(f'{NODE_NAME}: publisher seen on {topic}', flush=True)
+        publishers = sum(counts.values())
         if publishers:
             self.seen_publisher = True
         elif self.seen_publisher and time.monotonic() - self.last_message > IDLE_BEFORE_CLOSE_S:
