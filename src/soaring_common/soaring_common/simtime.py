@@ -16,6 +16,11 @@ def stamp_seconds(stamp_ns: int) -> float:
     return stamp_ns / NS_PER_S
 
 
+def step_time_s(k: int, dt_s: float) -> float:
+    """Time in s of step k, read back from its stamp as every driver reads it."""
+    return stamp_seconds(step_stamp_ns(k, dt_s))
+
+
 def split_stamp(stamp_ns: int) -> tuple[int, int]:
     """(sec, nanosec) of a nanosecond stamp, as builtin_interfaces/Time holds it."""
     return divmod(stamp_ns, NS_PER_S)

@@ -11,12 +11,12 @@ The final state is also measured and answered, so every stream has one message p
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from esc_controller.law import EscGains, lift_rate_command
-from soaring_common.simtime import stamp_seconds, step_stamp_ns
+from soaring_common.simtime import step_time_s
 from wind_sensor.measurement import SOURCE_QUANTITY, NoiseModel, measure
 
 from .config import ClimbConfig
@@ -106,6 +106,16 @@ def end_reason(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> s
     return None
 
 
+def step_vehicle(x: FloatArray, u_CL_per_s: float, k: int,
+                 plant: Plant) -> tuple[FloatArray, str | None]:
+    """Step k -> k+1 of a lockstep run: (x_{k+1}, why the climb ends there or None).
+
+    The dynamics node and the in-process loop both step the vehicle through this one function.
+    """
+    x_next = advance(x, u_CL_per_s, plant)
+    return x_next, end_reason(x, x_next, step_time_s(k + 1, plant.dt_s), plant)
+
+
 @dataclass(kw_only=True)
 class Trajectory:
     """A flown climb: one row per state, with the measurement and command answering it."""
@@ -118,7 +128,6 @@ class Trajectory:
     J: FloatArray
     u_CL_per_s: FloatArray
     end_reason: str
-    extra: dict[str, float] = field(default_factory=dict)
 
     def column(self, name: str) -> FloatArray:
         """A derived quantity by name."""
@@ -150,16 +159,14 @@ def fly_climb(config: ClimbConfig) -> Trajectory:
     k = 0
     reason: str | None = None
     while True:
-        t = stamp_seconds(step_stamp_ns(k, plant.dt_s))
+        t = step_time_s(k, plant.dt_s)
         d = derived_quantities(x, plant.airframe, plant.wind)
         J, u = controller.respond(t, d)
         ts.append(t), xs.append(x), ds.append(d), Js.append(J), us.append(u)
         if reason is not None:
             break
-        x_next = advance(x, u, plant)
+        x, reason = step_vehicle(x, u, k, plant)
         k += 1
-        reason = end_reason(x, x_next, stamp_seconds(step_stamp_ns(k, plant.dt_s)), plant)
-        x = x_next
     return Trajectory(
         t_s=np.array(ts), x=np.array(xs), derived=np.array(ds), J=np.array(Js),
         u_CL_per_s=np.array(us), end_reason=reason,

@@ -27,7 +27,7 @@ from soaring_common.params import EXIT_PEER_LOST, declare_all, fail
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
 from soaring_common.spin import spin_until
 
-from .climb import Plant, advance, end_reason, initial_state
+from .climb import Plant, initial_state, step_vehicle
 from .config import ClimbConfig, config_from_mapping
 from .derived import derived_quantities
 from .messages import clock_msg, command_from_msg, odom_msg, state_msg
@@ -134,11 +134,8 @@ class DynamicsNode(Node):
         if not math.isfinite(u):
             self.get_logger().warning(f'non-finite command at step {self.k}; holding C_L')
             u = 0.0
-        x_next = advance(self.x, u, self.plant)
+        self.x, self.reason = step_vehicle(self.x, u, self.k, self.plant)
         self.k += 1
-        self.reason = end_reason(self.x, x_next, stamp_seconds(step_stamp_ns(self.k,
-                                 self.plant.dt_s)), self.plant)
-        self.x = x_next
         self.publish_state()
 
     def flush(self, timeout_s: float = 5.0) -> None:
