@@ -7,7 +7,8 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from esc_controller.law import EscGains, FloatArray, dither_pair, lift_rate_command
+from esc_controller.law import (EscGains, FloatArray, LiftRateController, dither_pair,
+                                lift_rate_command)
 
 OMEGA = 50.0
 GAINS = EscGains(omega_radps=OMEGA, a1=1.0, a2=1.0)
@@ -115,3 +116,13 @@ def test_batch_matches_scalar() -> None:
     np.testing.assert_array_equal(batch, scalars)
     same_time = lift_rate_command(1.25, J, gains)
     np.testing.assert_array_equal(same_time, [lift_rate_command(1.25, Ji, gains) for Ji in J])
+
+
+def test_controller_holds_the_last_finite_measurement() -> None:
+    """NaN and inf become the last finite J (0 before any), counted; never a NaN command."""
+    gains = EscGains(omega_radps=20.0, a1=1.0, a2=0.1)
+    law = LiftRateController(gains)
+    assert law.command(0.01, math.nan) == float(lift_rate_command(0.01, 0.0, gains))
+    assert law.command(0.02, 0.5) == float(lift_rate_command(0.02, 0.5, gains))
+    assert law.command(0.03, math.inf) == float(lift_rate_command(0.03, 0.5, gains))
+    assert law.non_finite_count == 2

@@ -8,14 +8,12 @@ the sensor it listens to has left the graph.
 
 from __future__ import annotations
 
-import math
-
 from sensor_msgs.msg import JointState
 
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
 from soaring_common.relay import RelayNode, run_relay
 
-from .law import EscGains, lift_rate_command
+from .law import EscGains, LiftRateController
 from .messages import command_msg, measured_value, measurement_time_s
 
 NODE_NAME = 'esc_controller'
@@ -34,25 +32,18 @@ class EscNode(RelayNode):
         super().__init__(NODE_NAME, input_topic=MEASUREMENT_TOPIC, output_topic=COMMAND_TOPIC,
                          defaults=DEFAULTS, docs=DOCS)
         try:
-            self.gains = EscGains(**{k: float(v) for k, v in self.parameters.items()})
+            gains = EscGains(**{k: float(v) for k, v in self.parameters.items()})
         except TypeError:
             raise ValueError(f'ESC gains must be numbers, got {self.parameters}') from None
-        self.last_finite_J = 0.0
-        self.non_finite_count = 0
+        self.law = LiftRateController(gains)
 
     def respond(self, measurement: JointState) -> JointState:
-        J = measured_value(measurement)
-        if math.isfinite(J):
-            self.last_finite_J = J
-        else:
-            self.non_finite_count += 1
-            J = self.last_finite_J
-        return command_msg(measurement, float(lift_rate_command(measurement_time_s(measurement), J,
-                                                                self.gains)))
+        u = self.law.command(measurement_time_s(measurement), measured_value(measurement))
+        return command_msg(measurement, u)
 
     def farewell(self) -> str:
-        held = f'; {self.non_finite_count} non-finite measurements were held' \
-            if self.non_finite_count else ''
+        held_count = self.law.non_finite_count
+        held = f'; {held_count} non-finite measurements were held' if held_count else ''
         return f'sensor gone; ESC exiting{held}'
 
 

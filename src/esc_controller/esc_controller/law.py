@@ -46,3 +46,25 @@ def lift_rate_command(
     u21, u22 = dither_pair(t_s, gains.omega_radps)
     sqrt_w = math.sqrt(gains.omega_radps)
     return np.asarray(J) * sqrt_w * gains.a1 * u21 + sqrt_w * gains.a2 * u22
+
+
+class LiftRateController:
+    """The law applied to one measurement at a time, as a vehicle runs it.
+
+    A non-finite measurement is replaced by the last finite one (0 before any) and counted, so
+    a NaN never becomes a NaN command. The ESC node and the in-process loop both use this.
+    """
+
+    def __init__(self, gains: EscGains) -> None:
+        self.gains = gains
+        self.last_finite_J = 0.0
+        self.non_finite_count = 0
+
+    def command(self, t_s: float, J: float) -> float:
+        """dC_L/dt in 1/s answering measurement ``J`` taken at time ``t_s``."""
+        if math.isfinite(J):
+            self.last_finite_J = J
+        else:
+            self.non_finite_count += 1
+            J = self.last_finite_J
+        return float(lift_rate_command(t_s, J, self.gains))

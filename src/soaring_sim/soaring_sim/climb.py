@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from esc_controller.law import EscGains, lift_rate_command
+from esc_controller.law import EscGains, LiftRateController
 from soaring_common.simtime import step_time_s
 from wind_sensor.measurement import SOURCE_QUANTITY, NoiseModel, measure
 
@@ -142,12 +142,13 @@ class Controller:
         self.source = DERIVED_NAMES.index(SOURCE_QUANTITY[config.objective])
         self.noise = NoiseModel(sigma=config.noise_sigma)
         self.rng = np.random.default_rng(config.seed)
-        self.gains = EscGains(omega_radps=config.omega_radps, a1=config.a1, a2=config.a2)
+        self.law = LiftRateController(
+            EscGains(omega_radps=config.omega_radps, a1=config.a1, a2=config.a2))
 
     def respond(self, t_s: float, derived: FloatArray) -> tuple[float, float]:
         """(J, dC_L/dt) for one state's derived quantities."""
         J = float(measure(derived[self.source], self.noise, self.rng))
-        return J, float(lift_rate_command(t_s, J, self.gains))
+        return J, self.law.command(t_s, J)
 
 
 def fly_climb(config: ClimbConfig) -> Trajectory:
