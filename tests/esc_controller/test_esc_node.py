@@ -13,7 +13,8 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from esc_controller.law import EscGains, lift_rate_command
-from soaring_common.contract import COMMAND_TOPIC, LINK_QOS, MEASUREMENT_TOPIC, time_msg
+from soaring_common.contract import (COMMAND_TOPIC, LINK_QOS, MEASUREMENT_TOPIC, stamp_ns_of,
+                                     time_msg)
 
 pytestmark = pytest.mark.graph
 
@@ -38,7 +39,7 @@ def test_nan_measurement_never_becomes_a_nan_command(ros_domain: int) -> None:
         pub = node.create_publisher(JointState, MEASUREMENT_TOPIC, LINK_QOS)
 
         def on_command(msg: JointState) -> None:
-            commands[msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec] = msg.velocity[0]
+            commands[stamp_ns_of(msg.header.stamp)] = msg.velocity[0]
 
         node.create_subscription(JointState, COMMAND_TOPIC, on_command, LINK_QOS)
         executor = rclpy.executors.SingleThreadedExecutor(context=context)

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC, STATE_TOPIC
+from soaring_common.simtime import split_stamp
 from soaring_sim.bag_io import RUN_KEY, TYPESTORE, BagRecorder, reliable_qos
 from soaring_sim.climb import Trajectory, fly_climb
 from soaring_sim.config import ClimbConfig
@@ -40,9 +41,9 @@ def write_run_bag(path: Path, config: ClimbConfig) -> Trajectory:
 
 def _joint_state_cdr(stamp_ns: int, names: list[str], position, velocity) -> bytes:
     types = TYPESTORE.types
+    sec, nanosec = split_stamp(stamp_ns)
     header = types['std_msgs/msg/Header'](
-        stamp=types['builtin_interfaces/msg/Time'](sec=stamp_ns // 10**9, nanosec=stamp_ns % 10**9),
-        frame_id='world')
+        stamp=types['builtin_interfaces/msg/Time'](sec=sec, nanosec=nanosec), frame_id='world')
     msg = types[JOINT_STATE](header=header, name=names,
                              position=np.asarray(position, dtype=np.float64),
                              velocity=np.asarray(velocity, dtype=np.float64),

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from soaring_sim.bag_io import BagError, read_run
-from soaring_sim.summary import climb_summary
+from soaring_sim.summary import climb_summary_of
 
 COLUMNS = ('bag', 'species', 'objective', 'phi_deg', 't_f_s', 'delta_E_J', 'CL_min', 'CL_max',
            'n_max', 'steps', 'across_wind_m', 'upwind_m')
@@ -21,9 +21,7 @@ def run_row(bag: Path) -> dict[str, Any]:
     state = record.streams.get('/bird/state')
     if state is None or len(state) < 2:
         raise BagError(f'{bag} has no /bird/state stream with 2 or more states')
-    summary = climb_summary(
-        t_s=state.stamp_ns / 1e9, E_J=state.position_of('E'), C_L=state.position_of('C_L'),
-        n=state.position_of('n'), x_m=state.position_of('x'), y_m=state.position_of('y'))
+    summary = climb_summary_of(state.columns())
     return {'bag': str(bag), 'species': record.run.get('species', ''),
             'objective': record.run.get('objective', ''),
             'phi_deg': record.run.get('phi_deg', '')} | summary

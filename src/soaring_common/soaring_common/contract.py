@@ -5,7 +5,7 @@ from __future__ import annotations
 from builtin_interfaces.msg import Time
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .simtime import split_stamp
+from .simtime import split_stamp, stamp_ns_of
 
 CLOCK_TOPIC = '/clock'
 STATE_TOPIC = '/bird/state'
@@ -32,6 +32,4 @@ def time_msg(stamp_ns: int) -> Time:
     return Time(sec=sec, nanosec=nanosec)
 
 
-def stamp_ns_of(stamp: Time) -> int:
-    """Nanosecond stamp of a builtin_interfaces/Time."""
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
+__all__ = ['stamp_ns_of', 'time_msg']

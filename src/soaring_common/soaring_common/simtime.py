@@ -3,6 +3,8 @@ back from that stamp, so the graph and the in-process loop see bit-identical tim
 
 from __future__ import annotations
 
+from typing import Protocol
+
 NS_PER_S = 1_000_000_000
 
 
@@ -19,6 +21,18 @@ def stamp_seconds(stamp_ns: int) -> float:
 def step_time_s(k: int, dt_s: float) -> float:
     """Time in s of step k, read back from its stamp as every driver reads it."""
     return stamp_seconds(step_stamp_ns(k, dt_s))
+
+
+class Stamp(Protocol):
+    """builtin_interfaces/Time, as rclpy or rosbags gives it."""
+
+    sec: int
+    nanosec: int
+
+
+def stamp_ns_of(stamp: Stamp) -> int:
+    """Nanosecond stamp of a builtin_interfaces/Time."""
+    return stamp.sec * NS_PER_S + stamp.nanosec
 
 
 def split_stamp(stamp_ns: int) -> tuple[int, int]:

@@ -19,6 +19,8 @@ from rosbags.interfaces import QosTime
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
+from soaring_common.simtime import NS_PER_S, stamp_ns_of
+
 from .model import FloatArray
 
 RUN_KEY = 'soaring.run'
@@ -36,7 +38,7 @@ class BagError(Exception):
 def cdr_leading_stamp_ns(data: bytes | memoryview) -> int:
     """The Time that opens a little-endian CDR payload (after the 4-byte encapsulation), in ns."""
     sec, nanosec = struct.unpack_from('<iI', data, 4)
-    return sec * 1_000_000_000 + nanosec
+    return sec * NS_PER_S + nanosec
 
 
 def reliable_qos(*, depth: int, transient_local: bool) -> Qos:
@@ -103,6 +105,11 @@ class JointStream:
         """The position column of ``name``."""
         return self.position[:, self.names.index(name)]
 
+    def columns(self) -> dict[str, FloatArray]:
+        """Each named position column, plus ``t`` (stamps in s)."""
+        named = {name: self.position[:, i] for i, name in enumerate(self.names)}
+        return named | {'t': self.stamp_ns / NS_PER_S}
+
 
 @dataclass(kw_only=True)
 class RunRecord:
@@ -137,8 +144,7 @@ def read_run(bag: Path) -> RunRecord:
             raise BagError(f'cannot read bag {bag}: {_one_line(exc)}') from None
         for topic, msgs in rows.items():
             record.streams[topic] = JointStream(
-                stamp_ns=np.array([m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
-                                   for m in msgs], dtype=np.int64),
+                stamp_ns=np.array([stamp_ns_of(m.header.stamp) for m in msgs], dtype=np.int64),
                 names=list(msgs[0].name),
                 position=_rows(m.position for m in msgs),
                 velocity=_rows(m.velocity for m in msgs),

@@ -22,7 +22,8 @@ from wind_sensor.measurement import SOURCE_QUANTITY, NoiseModel, measure
 from .config import ClimbConfig
 from .derived import DERIVED_NAMES, derived_quantities
 from .integrator import rk4_step
-from .model import CL, GAMMA, N_STATES, PHI, PSI, VA, Z, Airframe, FloatArray, LogWind
+from .model import (CL, GAMMA, N_STATES, PHI, PSI, STATE_NAMES, VA, Z, Airframe, FloatArray,
+                    LogWind)
 from .model import state_derivative
 
 END_REASONS = ('climb_end', 'stall', 'ground_strike', 'time_limit', 'diverged')
@@ -132,6 +133,13 @@ class Trajectory:
     def column(self, name: str) -> FloatArray:
         """A derived quantity by name."""
         return self.derived[:, DERIVED_NAMES.index(name)]
+
+    def columns(self) -> dict[str, FloatArray]:
+        """State and derived columns by their /bird/state names, plus ``t`` in s (the same
+        mapping bag_io.JointStream.columns gives for a recorded run)."""
+        rows = np.hstack([self.x, self.derived])
+        return {name: rows[:, i] for i, name in enumerate(STATE_NAMES + DERIVED_NAMES)} | {
+            't': self.t_s}
 
 
 class Controller:

@@ -18,10 +18,9 @@ import yaml
 from .bag_io import BagError, read_run
 from .climb import fly_climb
 from .config import ClimbConfig, config_from_mapping
-from .derived import PUBLISHED_NAMES
 from .graph import GraphError, run_graph
 from .plots import plot_climb
-from .summary import climb_summary, format_summary
+from .summary import climb_summary_of, format_summary
 from .version import code_version
 
 EXIT_BAD_INPUT = 2
@@ -132,8 +131,7 @@ def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float):
     state = record.streams.get('/bird/state')
     if state is None or len(state) < 2:
         raise BagError(f'bag {run.bag} holds fewer than 2 states')
-    columns = {name: state.position_of(name) for name in PUBLISHED_NAMES}
-    columns['t'] = state.stamp_ns / 1e9
+    columns = state.columns()
     wall_s = float(run.done.get('wall_s', float('nan')))
     extra = {'mode': 'lockstep graph', 'end_reason': run.done.get('reason'),
              'bag': str(run.bag), 'message_counts': record.counts}
@@ -144,16 +142,13 @@ def _fly_in_process(config: ClimbConfig):
     started = time.perf_counter()
     trajectory = fly_climb(config)
     wall_s = time.perf_counter() - started
-    values = {name: trajectory.x[:, i] for i, name in enumerate(PUBLISHED_NAMES[:8])}
-    values |= {name: trajectory.column(name) for name in PUBLISHED_NAMES[8:]}
-    values['t'] = trajectory.t_s
-    return values, wall_s, {'mode': 'in-process', 'end_reason': trajectory.end_reason}
+    return trajectory.columns(), wall_s, {'mode': 'in-process', 'end_reason': trajectory.end_reason}
 
 
 def _write_outputs(config: ClimbConfig, out: Path, c: dict[str, Any], wall_s: float,
                    extra: dict[str, Any]) -> dict[str, Any]:
     out.mkdir(parents=True, exist_ok=True)
-    climb = climb_summary(t_s=c['t'], E_J=c['E'], C_L=c['C_L'], n=c['n'], x_m=c['x'], y_m=c['y'])
+    climb = climb_summary_of(c)
     summary = {'species': config.species, 'objective': config.objective,
                'phi_deg': config.phi_deg} | climb | {
         'wall_s': wall_s, 'rtf': climb['t_f_s'] / wall_s if wall_s > 0 else float('nan'),

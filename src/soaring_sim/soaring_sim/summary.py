@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -22,6 +23,12 @@ def climb_summary(*, t_s: FloatArray, E_J: FloatArray, C_L: FloatArray, n: Float
         'across_wind_m': float(x_m[-1] - x_m[0]),
         'upwind_m': float(y_m[-1] - y_m[0]),
     }
+
+
+def climb_summary_of(columns: Mapping[str, FloatArray]) -> dict[str, Any]:
+    """climb_summary of named state columns (``t`` in s, then the /bird/state names)."""
+    return climb_summary(t_s=columns['t'], E_J=columns['E'], C_L=columns['C_L'], n=columns['n'],
+                         x_m=columns['x'], y_m=columns['y'])
 
 
 def format_summary(summary: dict[str, Any]) -> str:
