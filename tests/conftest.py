@@ -9,6 +9,7 @@ from __future__ import annotations
 import fcntl
 import os
 from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -37,13 +38,21 @@ def _claim_domain() -> tuple[int, int]:
     raise RuntimeError('no free ROS domain id in 1..100')
 
 
-@pytest.fixture
-def ros_domain(monkeypatch: pytest.MonkeyPatch) -> Iterator[int]:
-    """A ROS_DOMAIN_ID held by this test alone, exported to the processes it starts."""
+@contextmanager
+def claimed_domain() -> Iterator[int]:
+    """Hold a free ROS domain and export it (with loopback discovery) while inside."""
     domain, fd = _claim_domain()
-    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain))
-    monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     try:
-        yield domain
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setenv('ROS_DOMAIN_ID', str(domain))
+            mp.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+            yield domain
     finally:
         os.close(fd)
+
+
+@pytest.fixture
+def ros_domain() -> Iterator[int]:
+    """A ROS_DOMAIN_ID held by this test alone, exported to the processes it starts."""
+    with claimed_domain() as domain:
+        yield domain

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from collections import Counter
@@ -15,7 +14,7 @@ import pytest
 import yaml
 from mcap.reader import make_reader
 
-from conftest import _claim_domain
+from conftest import claimed_domain
 from soaring_sim.bag_io import RUN_KEY, read_run
 from soaring_sim.climb import fly_climb
 from soaring_sim.config import ClimbConfig
@@ -34,13 +33,10 @@ RUN_KEYS = ('species', 'm_kg', 'S_m2', 'AR', 'VW_ref', 'z_ref', 'h0', 'dt_s', 'o
 def graph_out(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     """One noise-free default climb flown by the graph command, in a domain of its own."""
     out = tmp_path_factory.mktemp('graph') / 'run'
-    domain, fd = _claim_domain()
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv('ROS_DOMAIN_ID', str(domain))
+    with claimed_domain():
         result = subprocess.run([sys.executable, '-m', 'soaring_sim.graph_cli', '--out', str(out),
                                  '--set', 'noise_sigma=0'],
                                 capture_output=True, text=True, timeout=120)
-    os.close(fd)
     assert result.returncode == 0, result.stderr
     yield out
 
