@@ -10,12 +10,18 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
     ],
-    install_requires=['numpy', 'PyYAML', 'matplotlib', 'rosbags>=0.11', 'soaring_common', 'wind_sensor', 'esc_controller'],
+    install_requires=['numpy', 'PyYAML', 'matplotlib', 'rosbags>=0.11', 'soaring_common',
+                      'wind_sensor', 'esc_controller'],
     zip_safe=True,
     maintainer='soaring developers',
     maintainer_email='dev@soaring.local',
-    description='Point-mass soaring model, closed-loop climb, dynamics and recorder nodes, graph launcher',
+    description='Point-mass soaring model, closed-loop climb, dynamics and recorder nodes, '
+                'graph launcher',
     license='Apache-2.0',
     python_requires='>=3.11',
-    entry_points={'console_scripts': ['dynamics_node = soaring_sim.dynamics_node:main', 'recorder_node = soaring_sim.recorder_node:main', 'soaring_graph = soaring_sim.graph_cli:main']},
+    entry_points={'console_scripts': [
+        'dynamics_node = soaring_sim.dynamics_node:main',
+        'recorder_node = soaring_sim.recorder_node:main',
+        'soaring_graph = soaring_sim.graph_cli:main',
+    ]},
 )
