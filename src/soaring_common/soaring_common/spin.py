@@ -20,8 +20,11 @@ from rclpy.subscription import Subscription
 
 
 def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool], *,
-               housekeeping_s: float = 0.05) -> None:
+               housekeeping_s: float = 0.05, batch_s: float = 0.0) -> None:
     """Serve ``hot`` subscriptions with low latency until ``done()``.
+
+    ``batch_s`` > 0 trades latency for fewer wake-ups: after a message arrives the loop waits
+    that long and then takes everything queued (for a node off the critical path).
 
     Raises ExternalShutdownException when ROS is shut down first (rclpy's SIGINT/SIGTERM
     handler does that), so callers treat a signal the same way however it arrived.
@@ -39,6 +42,8 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
             wait_set.wait(timeout_ns)
             if not rclpy.ok(context=node.context):
                 break
+            if batch_s:
+                time.sleep(batch_s)
             for sub in hot:
                 _drain(sub)
             if time.monotonic() >= next_housekeeping and rclpy.ok(context=node.context):

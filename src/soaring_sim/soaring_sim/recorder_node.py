@@ -38,6 +38,9 @@ TOPICS = {
     COMMAND_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
 }
 IDLE_BEFORE_CLOSE_S = 0.5
+BATCH_S = 0.02
+"""The recorder is off the lockstep critical path: it takes what has queued every 20 ms rather
+than waking for each message, leaving the CPU to the loop."""
 
 
 def run_metadata(config: ClimbConfig) -> dict[str, object]:
@@ -107,7 +110,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f'{NODE_NAME}: ready', flush=True)
     code = 0
     try:
-        spin_until(node, node.subs, lambda: node.done)
+        spin_until(node, node.subs, lambda: node.done, batch_s=BATCH_S)
     except (KeyboardInterrupt, ExternalShutdownException):
         code = 130
     finally:
