@@ -99,7 +99,9 @@ def test_ctrl_c_on_the_graph_command_leaves_a_readable_bag(tmp_path: Path,
     record = read_run(out / 'bag')
     states = record.streams['/bird/state']
     assert len(states) > 100
-    assert record.counts['/esc/command'] >= len(states) - 1
+    # The lockstep loop has at most one step in flight; the recorder takes all the rest.
+    for topic in ('/sensor/measurement', '/esc/command', '/clock'):
+        assert record.counts[topic] >= len(states) - 1, (topic, record.counts)
 
 
 def _is_zombie(pid: int) -> bool:

@@ -13,6 +13,7 @@ from rclpy.node import Node
 
 EXIT_BAD_PARAMETER = 2
 EXIT_PEER_LOST = 3
+EXIT_INTERRUPTED = 130
 
 
 def declare_all(node: Node, defaults: Mapping[str, Any], docs: Mapping[str, str]) -> dict[str, Any]:

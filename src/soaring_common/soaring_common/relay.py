@@ -8,16 +8,14 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 import rclpy
-from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from .contract import LINK_QOS
-from .params import declare_all, fail
+from .params import EXIT_INTERRUPTED, declare_all, fail
+from .signals import flush_publishers, init_with_stop_request
 from .spin import spin_until
 
-EXIT_INTERRUPTED = 130
 
 
 class RelayNode(Node):
@@ -53,17 +51,15 @@ class RelayNode(Node):
 def run_relay(make_node: Callable[[], RelayNode], name: str,
               argv: list[str] | None = None) -> None:
     """Process main of a relay: refuse bad parameters, serve until upstream leaves or a signal."""
-    rclpy.init(args=argv if argv is not None else sys.argv)
+    stop = init_with_stop_request(argv if argv is not None else sys.argv)
     try:
         node = make_node()
     except (ValueError, TypeError) as exc:
         fail(name, f'bad parameter: {exc}')
-    try:
-        spin_until(node, [node.sub], lambda: node.done)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        rclpy.try_shutdown()
-        sys.exit(EXIT_INTERRUPTED)
-    node.pub.wait_for_all_acked(Duration(seconds=5.0))
-    node.get_logger().info(node.farewell())
+    spin_until(node, [node.sub], lambda: node.done or stop.requested)
+    flush_publishers([node.pub])
+    node.get_logger().info('interrupted; exiting' if stop.requested else node.farewell())
     node.destroy_node()
     rclpy.try_shutdown()
+    if stop.requested:
+        sys.exit(EXIT_INTERRUPTED)

@@ -14,8 +14,6 @@ import sys
 import time
 
 import rclpy
-from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
@@ -23,7 +21,8 @@ from sensor_msgs.msg import JointState
 
 from soaring_common.contract import (CLOCK_TOPIC, COMMAND_TOPIC, LINK_QOS, ODOM_TOPIC,
                                      STATE_TOPIC, stamp_ns_of)
-from soaring_common.params import EXIT_PEER_LOST, declare_all, fail
+from soaring_common.params import EXIT_INTERRUPTED, EXIT_PEER_LOST, declare_all, fail
+from soaring_common.signals import flush_publishers, init_with_stop_request
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
 from soaring_common.spin import spin_until
 
@@ -138,28 +137,30 @@ class DynamicsNode(Node):
         self.k += 1
         self.publish_state()
 
-    def flush(self, timeout_s: float = 5.0) -> None:
+    def flush(self) -> None:
         """Wait until every subscriber has acknowledged what was published."""
-        for pub in (self.clock_pub, self.state_pub, self.odom_pub):
-            pub.wait_for_all_acked(Duration(seconds=timeout_s))
+        flush_publishers([self.clock_pub, self.state_pub, self.odom_pub])
 
 
 def main(argv: list[str] | None = None) -> None:
-    rclpy.init(args=argv if argv is not None else sys.argv)
+    stop = init_with_stop_request(argv if argv is not None else sys.argv)
     try:
         node = DynamicsNode()
     except ValueError as exc:
         fail(NODE_NAME, f'bad parameter: {exc}')
-    try:
-        spin_until(node, [node.command_sub], lambda: node.started or node.error is not None)
-        started = time.monotonic()
-        if node.started:
-            print(f'{NODE_NAME}: graph connected; stepping', flush=True)
-        spin_until(node, [node.command_sub], lambda: node.done or node.error is not None)
-    except (KeyboardInterrupt, ExternalShutdownException):
+    spin_until(node, [node.command_sub],
+               lambda: node.started or node.error is not None or stop.requested)
+    started = time.monotonic()
+    if node.started and not stop.requested:
+        print(f'{NODE_NAME}: graph connected; stepping', flush=True)
+        spin_until(node, [node.command_sub],
+                   lambda: node.done or node.error is not None or stop.requested)
+    if stop.requested:
         print(f'{NODE_NAME}: interrupted at step {node.k}', file=sys.stderr, flush=True)
+        node.flush()
+        node.destroy_node()
         rclpy.try_shutdown()
-        sys.exit(130)
+        sys.exit(EXIT_INTERRUPTED)
     if node.error is not None:
         fail(NODE_NAME, node.error, EXIT_PEER_LOST)
     finished = time.monotonic()

@@ -33,6 +33,8 @@ DONE_PREFIX = 'dynamics: done '
 STOP_GRACE_S = 5.0
 READY_TIMEOUT_S = 20.0
 RECORDER_NICENESS = 5
+RECORDER_DRAIN_S = 3.0
+"""How long the recorder may take to finish by itself once its publishers have gone."""
 
 
 class GraphError(Exception):
@@ -107,8 +109,13 @@ class _Supervisor:
         lines = [ln for ln in self.log_text(name).splitlines() if ln.strip()]
         return lines[-1] if lines else '(no output)'
 
-    def stop(self, names: list[str], sig: int = signal.SIGTERM) -> None:
-        """Signal the named nodes, wait, then kill any that remain."""
+    def stop(self, names: list[str], sig: int = signal.SIGTERM, *,
+             wait_first_s: float = 0.0) -> None:
+        """Give the named nodes ``wait_first_s`` to exit by themselves, signal those left, wait,
+        then kill any that remain."""
+        deadline = time.monotonic() + wait_first_s
+        while time.monotonic() < deadline and any(self.procs[n].poll() is None for n in names):
+            time.sleep(0.02)
         for name in names:
             if self.procs[name].poll() is None:
                 self.procs[name].send_signal(sig)
@@ -155,8 +162,13 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         say(f'graph: {len(sup.procs)} nodes started (logs and pids.json in {log_dir})')
         _supervise(sup, timeout_s)
     except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the close
         say('graph: interrupted; stopping nodes and closing the bag')
-        sup.stop(list(sup.procs))
+        # A terminal's Ctrl-C reaches every node; they are signalled only if it did not. The
+        # recorder goes last, so that it takes every message the others published.
+        sup.stop([n for n in sup.procs if n != 'recorder'], wait_first_s=1.0)
+        if 'recorder' in sup.procs:
+            sup.stop(['recorder'], wait_first_s=RECORDER_DRAIN_S)
         return GraphRun(bag=bag, exit_codes=sup.codes(), interrupted=True)
     except GraphError:
         sup.stop([n for n in ('dynamics', 'wind_sensor', 'esc_controller', 'recorder')

@@ -15,6 +15,8 @@ from typing import Any
 
 import yaml
 
+from soaring_common.params import EXIT_INTERRUPTED
+
 from .bag_io import BagError, read_run
 from .climb import fly_climb
 from .config import ClimbConfig, config_from_mapping
@@ -25,7 +27,6 @@ from .version import code_version
 
 EXIT_BAD_INPUT = 2
 EXIT_GRAPH_FAILED = 3
-EXIT_INTERRUPTED = 130
 
 
 def build_parser() -> argparse.ArgumentParser:

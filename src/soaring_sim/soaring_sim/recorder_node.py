@@ -2,8 +2,10 @@
 
 What is stored is the serialized message exactly as it crossed DDS, timestamped with the
 message's own stamp (simulation time). The run's settings go into custom_data['soaring.run'].
-The bag is closed (metadata.yaml written) on Ctrl-C, SIGTERM, or once every publisher it was
-recording has left the graph.
+The bag is closed (metadata.yaml written) once every publisher it was recording has left the
+graph. Ctrl-C or SIGTERM asks it to finish: it goes on taking what is in flight until its
+publishers are gone (at most DRAIN_MAX_S), so an interrupted run loses nothing it published; a
+second signal closes the bag at once.
 """
 
 from __future__ import annotations
@@ -14,15 +16,16 @@ import time
 from pathlib import Path
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from soaring_common.contract import (CLOCK_TOPIC, COMMAND_TOPIC, LINK_DEPTH, LINK_QOS,
                                      MEASUREMENT_TOPIC, ODOM_TOPIC, STATE_TOPIC)
-from soaring_common.params import declare_all, fail
+from soaring_common.params import EXIT_INTERRUPTED, declare_all, fail
+from soaring_common.signals import StopRequest
 from soaring_common.spin import spin_until
 
 from .bag_io import RUN_KEY, BagError, BagRecorder, cdr_leading_stamp_ns, reliable_qos
@@ -38,6 +41,8 @@ TOPICS = {
     COMMAND_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
 }
 IDLE_BEFORE_CLOSE_S = 0.5
+IDLE_AFTER_SIGNAL_S = 0.2
+DRAIN_MAX_S = 2.0
 BATCH_S = 0.02
 """The recorder is off the lockstep critical path: it takes what has queued every 20 ms rather
 than waking for each message, leaving the CPU to the loop."""
@@ -57,8 +62,9 @@ def run_metadata(config: ClimbConfig) -> dict[str, object]:
 class RecorderNode(Node):
     """Writes every message of TOPICS to the bag at ``bag_path``."""
 
-    def __init__(self) -> None:
+    def __init__(self, stop: StopRequest) -> None:
         super().__init__(NODE_NAME)
+        self.stop = stop
         defaults = ClimbConfig().as_dict() | {'bag_path': ''}
         values = declare_all(self, defaults, {'bag_path': 'directory of the new bag'})
         bag_path = str(values.pop('bag_path'))
@@ -78,7 +84,8 @@ class RecorderNode(Node):
         self.seen_publisher = False
         self.announced: set[str] = set()
         self.last_message = time.monotonic()
-        self.done = False
+        self.publishers_left = 0
+        self.finished = False
         self.create_timer(0.1, self.watch_publishers)
 
     def _writer_for(self, topic: str):
@@ -94,27 +101,41 @@ class RecorderNode(Node):
             if count and topic not in self.announced:
                 self.announced.add(topic)
                 print(f'{NODE_NAME}: publisher seen on {topic}', flush=True)
-        publishers = sum(counts.values())
-        if publishers:
+        self.publishers_left = sum(counts.values())
+        if self.publishers_left:
             self.seen_publisher = True
-        elif self.seen_publisher and time.monotonic() - self.last_message > IDLE_BEFORE_CLOSE_S:
-            self.done = True
+        elif self.seen_publisher and self.quiet_s() > IDLE_BEFORE_CLOSE_S:
+            self.finished = True
+
+    def quiet_s(self) -> float:
+        """Seconds since the last message arrived."""
+        return time.monotonic() - self.last_message
+
+    def done(self) -> bool:
+        """The run is over, or a signal asked to finish and what was in flight has arrived."""
+        if self.finished or self.stop.urgent:
+            return True
+        if not self.stop.requested:
+            return False
+        drained = self.publishers_left == 0 and self.quiet_s() > IDLE_AFTER_SIGNAL_S
+        return drained or self.stop.seconds_since() > DRAIN_MAX_S
 
 
 def main(argv: list[str] | None = None) -> None:
-    rclpy.init(args=argv if argv is not None else sys.argv)
+    rclpy.init(args=argv if argv is not None else sys.argv,
+               signal_handler_options=SignalHandlerOptions.NO)
+    stop = StopRequest()
     try:
-        node = RecorderNode()
+        node = RecorderNode(stop)
     except ValueError as exc:
         fail(NODE_NAME, f'bad parameter: {exc}')
     print(f'{NODE_NAME}: ready', flush=True)
-    code = 0
     try:
-        spin_until(node, node.subs, lambda: node.done, batch_s=BATCH_S)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        code = 130
+        spin_until(node, node.subs, node.done, batch_s=BATCH_S)
     finally:
+        StopRequest.ignore_further()
         node.bag.close()
+    code = EXIT_INTERRUPTED if stop.requested else 0
     counts = ', '.join(f'{topic} {n}' for topic, n in node.bag.counts.items())
     print(f'{NODE_NAME}: bag closed ({counts})', flush=True)
     rclpy.try_shutdown()
