@@ -10,7 +10,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
     ],
-    install_requires=['numpy', 'PyYAML', 'matplotlib', 'rosbags>=0.11', 'soaring_common',
+    install_requires=['numpy', 'PyYAML', 'matplotlib', 'tqdm', 'rosbags>=0.11', 'soaring_common',
                       'wind_sensor', 'esc_controller'],
     zip_safe=True,
     maintainer='soaring developers',
@@ -23,5 +23,7 @@ setup(
         'dynamics_node = soaring_sim.dynamics_node:main',
         'recorder_node = soaring_sim.recorder_node:main',
         'soaring_graph = soaring_sim.graph_cli:main',
+        'fig2 = soaring_sim.fig2_cli:main',
+        'calibrate_esc = soaring_sim.calibration_cli:main',
     ]},
 )

@@ -13,11 +13,12 @@ from sensor_msgs.msg import JointState
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
 from soaring_common.relay import RelayNode, run_relay
 
-from .law import EscGains, LiftRateController
+from .law import DEFAULT_GAINS, EscGains, LiftRateController
 from .messages import command_msg, measured_value, measurement_time_s
 
 NODE_NAME = 'esc_controller'
-DEFAULTS = {'omega_radps': 20.0, 'a1': 1.0, 'a2': 0.1}
+DEFAULTS = {'omega_radps': DEFAULT_GAINS.omega_radps, 'a1': DEFAULT_GAINS.a1,
+            'a2': DEFAULT_GAINS.a2}
 DOCS = {
     'omega_radps': 'dither angular frequency, rad/s',
     'a1': 'gain of the J-weighted dither sin(omega t)',

@@ -33,6 +33,11 @@ class EscGains:
                 raise ValueError(f'ESC gain {name} must be a positive finite number, got {value!r}')
 
 
+DEFAULT_GAINS = EscGains(omega_radps=39.85, a1=0.406, a2=0.1181)
+"""The one universal tuning (README, "ESC tuning"): found by ``calibrate_esc`` against the paper's
+Fig. 2 and used unchanged for every species, roll angle and objective."""
+
+
 def dither_pair(t_s: FloatArray | float, omega_radps: float) -> tuple[FloatArray, FloatArray]:
     """(u21, u22) = (sin(omega t), cos(omega t)): the order that maximises J."""
     phase = omega_radps * np.asarray(t_s, dtype=np.float64)

@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from esc_controller.law import DEFAULT_GAINS
+
 from .model import Airframe, LogWind
 from .species import get_airframe
 
@@ -31,22 +33,22 @@ class ClimbConfig:
     AR: float = 0.0
     objective: str = 'edot'
     phi_deg: float = 10.0
-    VW_ref_mps: float = 10.0
+    VW_ref_mps: float = 8.266
     z_ref_m: float = 31.5
     h0_m: float = 1e-3
-    z0_m: float = 1.0
-    V0_mps: float = 16.0
-    gamma0_deg: float = 10.0
+    z0_m: float = 0.8824
+    V0_mps: float = 17.4
+    gamma0_deg: float = 10.92
     psi0_deg: float = 90.0
-    CL0: float = 0.5
+    CL0: float = 0.7578
     CL_min: float = 0.0
     CL_max: float = 1.5
-    omega_radps: float = 20.0
-    a1: float = 1.0
-    a2: float = 0.1
+    omega_radps: float = DEFAULT_GAINS.omega_radps
+    a1: float = DEFAULT_GAINS.a1
+    a2: float = DEFAULT_GAINS.a2
     noise_sigma: float = 0.0
     seed: int = 0
-    dt_s: float = 0.005
+    dt_s: float = 0.0025
     t_max_s: float = 30.0
     V_min_mps: float = 4.0
 

@@ -54,16 +54,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def parse_assignments(items: list[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` items (values parsed as YAML scalars) as a dict; later items win."""
+    values: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition('=')
+        if not sep or not key.strip():
+            raise ValueError(f'--set expects KEY=VALUE, got {item!r}')
+        values[key.strip()] = yaml.safe_load(text)
+    return values
+
+
 def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
     """Merge --params-file, then --set, then the named options (later wins)."""
     values: dict[str, Any] = {}
     if args.params_file is not None:
         values |= _read_settings_file(args.params_file)
-    for item in args.settings:
-        key, sep, text = item.partition('=')
-        if not sep:
-            raise ValueError(f'--set expects KEY=VALUE, got {item!r}')
-        values[key.strip()] = yaml.safe_load(text)
+    values |= parse_assignments(args.settings)
     for key, value in (('species', args.species), ('objective', args.objective),
                        ('phi_deg', args.phi_deg)):
         if value is not None:
