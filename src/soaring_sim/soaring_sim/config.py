@@ -17,6 +17,8 @@ from .model import Airframe, LogWind
 from .species import get_airframe
 
 OBJECTIVES = ('edot', 'wdot')
+MODES = ('lockstep', 'realtime')
+MAX_RATE_HZ = 1000.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -24,7 +26,10 @@ class ClimbConfig:
     """One windward climb: bird, wind, initial state, ESC tuning, sensor and stepping.
 
     Angles in degrees, lengths in m, speeds in m/s, times in s. ``m_kg``, ``S_m2`` and ``AR`` of
-    0 mean "the species' value" (supplement Table 1).
+    0 mean "the species' value" (supplement Table 1). Sensor faults (all seeded by ``seed``):
+    ``noise_sigma`` and ``bias`` in units of J, ``delay_steps`` steps of delay, ``dropout_prob``
+    the chance a measurement is lost, ``quant_step`` the quantisation step (0: none). ``mode``
+    'realtime' steps the dynamics node on the wall clock at ``rate_hz`` instead of in lockstep.
     """
 
     species: str = 'WAN'
@@ -47,10 +52,16 @@ class ClimbConfig:
     a1: float = DEFAULT_GAINS.a1
     a2: float = DEFAULT_GAINS.a2
     noise_sigma: float = 0.0
+    bias: float = 0.0
+    delay_steps: int = 0
+    dropout_prob: float = 0.0
+    quant_step: float = 0.0
     seed: int = 0
     dt_s: float = 0.0025
     t_max_s: float = 30.0
     V_min_mps: float = 4.0
+    mode: str = 'lockstep'
+    rate_hz: float = 200.0
 
     def airframe(self) -> Airframe:
         """The species' airframe with any positive overrides applied."""
@@ -73,7 +84,8 @@ class ClimbConfig:
 
 _KIND_NAMES = {float: 'a number', int: 'an integer', str: 'a string'}
 _POSITIVE = ('dt_s', 't_max_s', 'omega_radps', 'a1', 'a2', 'z_ref_m', 'h0_m', 'z0_m', 'V0_mps')
-_NON_NEGATIVE = ('m_kg', 'S_m2', 'AR', 'VW_ref_mps', 'noise_sigma', 'V_min_mps')
+_NON_NEGATIVE = ('m_kg', 'S_m2', 'AR', 'VW_ref_mps', 'noise_sigma', 'V_min_mps', 'delay_steps',
+                 'quant_step')
 
 
 def validate(config: ClimbConfig) -> ClimbConfig:
@@ -112,6 +124,12 @@ def validate(config: ClimbConfig) -> ClimbConfig:
         raise ValueError(f't_max_s ({config.t_max_s}) must be at least dt_s ({config.dt_s})')
     if config.seed < 0:
         raise ValueError(f'seed must be >= 0, got {config.seed}')
+    if not 0.0 <= config.dropout_prob < 1.0:
+        raise ValueError(f'dropout_prob must lie in [0, 1), got {config.dropout_prob!r}')
+    if config.mode not in MODES:
+        raise ValueError(f"mode must be 'lockstep' or 'realtime', got {config.mode!r}")
+    if not 0.0 < config.rate_hz <= MAX_RATE_HZ:
+        raise ValueError(f'rate_hz must lie in (0, {MAX_RATE_HZ:g}], got {config.rate_hz!r}')
     return config
 
 
