@@ -24,6 +24,10 @@ setup(
         'recorder_node = soaring_sim.recorder_node:main',
         'soaring_graph = soaring_sim.graph_cli:main',
         'fig2 = soaring_sim.fig2_cli:main',
+        'fig2g = soaring_sim.fig2g_cli:main',
+        'soaring_bag = soaring_sim.bagtools.cli:main',
         'calibrate_esc = soaring_sim.calibration_cli:main',
+        'robustness = soaring_sim.robustness_cli:main',
+        'sweep = soaring_sim.sweep_cli:main',
     ]},
 )

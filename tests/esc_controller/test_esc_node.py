@@ -67,3 +67,58 @@ def test_nan_measurement_never_becomes_a_nan_command(ros_domain: int) -> None:
             esc.kill()
     assert esc.returncode == 0, output
     assert '2 non-finite measurements were held' in output
+
+
+def test_documented_defaults_are_the_ones_in_force() -> None:
+    import re
+
+    from esc_controller import esc_node
+    from soaring_common.contract import LINK_DEPTH
+    doc = esc_node.__doc__
+    documented = dict(re.findall(r'``(\w+)`` [^\[]*\[([^\]]+)\]', doc))
+    assert float(documented['omega_radps']) == esc_node.DEFAULTS['omega_radps']
+    assert float(documented['a1']) == esc_node.DEFAULTS['a1']
+    assert float(documented['a2']) == esc_node.DEFAULTS['a2']
+    assert int(documented['qos_depth']) == LINK_DEPTH
+
+
+def test_remapped_best_effort_esc_answers_a_vehicle_of_its_own(ros_domain: int) -> None:
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    esc = subprocess.Popen([sys.executable, '-m', 'esc_controller.esc_node', '--ros-args',
+                            '-r', '/sensor/measurement:=/uav/edot',
+                            '-r', '/esc/command:=/uav/cl_rate',
+                            '-p', 'qos_reliability:=best_effort',
+                            '-p', 'qos_durability:=volatile', '-p', 'qos_depth:=5'],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    commands: list[float] = []
+    try:
+        node = Node('uav_stand_in', context=context)
+        qos = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT,
+                         durability=DurabilityPolicy.VOLATILE)
+        pub = node.create_publisher(JointState, '/uav/edot', qos)
+        node.create_subscription(JointState, '/uav/cl_rate',
+                                 lambda m: commands.append(m.velocity[0]), qos)
+        executor = rclpy.executors.SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        deadline = time.monotonic() + 20
+        while not commands and time.monotonic() < deadline:
+            if pub.get_subscription_count():
+                pub.publish(_measurement(5_000_000, 0.3))
+            executor.spin_once(timeout_sec=0.05)
+        assert commands, 'no command on the remapped topic'
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+        esc.terminate()
+        esc.communicate(timeout=10)
+
+
+def test_bad_qos_parameter_is_refused_in_one_line() -> None:
+    result = subprocess.run([sys.executable, '-m', 'esc_controller.esc_node', '--ros-args',
+                             '-p', 'qos_reliability:=sometimes'],
+                            capture_output=True, text=True, timeout=30)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and 'qos_reliability' in lines[0], result.stderr

@@ -121,3 +121,23 @@ def test_time_is_measured_against_a_deadline() -> None:
         finish(proc, timeout_s=0.5)
     assert time.monotonic() - started < 5
     assert proc.poll() is not None
+
+
+def test_sigterm_to_the_graph_command_alone_stops_every_node(tmp_path: Path,
+                                                             ros_domain: int) -> None:
+    out = tmp_path / 'run'
+    proc = start_graph(out, *LONG_CLIMB)
+    try:
+        pids = wait_for_steps(out)
+        os.kill(proc.pid, signal.SIGTERM)  # the launcher only, as a service manager would
+        code, _, stderr, waited_s = finish(proc, timeout_s=15)
+    finally:
+        kill_session(proc)
+    assert code == 130, stderr
+    for name, pid in pids.items():
+        assert not Path(f'/proc/{pid}').exists() or _is_zombie(pid), f'{name} still running'
+    record = read_run(out / 'bag')
+    states = record.streams['/bird/state']
+    assert len(states) > 100
+    for topic in ('/sensor/measurement', '/esc/command', '/clock'):
+        assert record.counts[topic] >= len(states) - 1, (topic, record.counts)

@@ -1,9 +1,26 @@
 """The extremum-seeking controller: /sensor/measurement in, /esc/command (dC_L/dt) out.
 
-Parameters (all doubles, > 0): ``omega_radps`` dither angular frequency in rad/s, ``a1`` gain on
-the J-weighted dither, ``a2`` amplitude of the plain dither. A non-finite measurement is replaced
-by the last finite one (0 before any), so a NaN never becomes a NaN command. The node exits once
-the sensor it listens to has left the graph.
+Every measurement (sensor_msgs/JointState, first ``position`` value = J, stamped with the time
+of the state measured) is answered at once by one command (JointState, name ``C_L``,
+``velocity[0]`` = dC_L/dt in 1/s, the measurement's stamp). The dither phase is taken from the
+stamp, so the same measurements always give the same commands.
+
+Parameters (defaults in brackets):
+- ``omega_radps`` dither angular frequency, rad/s [39.85]
+- ``a1`` gain of the J-weighted dither sin(omega t), 1/(units of J) [0.406]
+- ``a2`` amplitude of the plain dither cos(omega t), dimensionless [0.1181]
+- ``qos_reliability`` 'reliable' | 'best_effort' ['reliable']
+- ``qos_durability`` 'transient_local' | 'volatile' ['transient_local']
+- ``qos_depth`` keep-last depth, >= 1 [10000]
+
+Topics are remapped the usual way, e.g. against a vehicle that publishes its energy rate on
+``/uav/edot``::
+
+    esc_node --ros-args -r /sensor/measurement:=/uav/edot -r /esc/command:=/uav/cl_rate \
+        -p qos_reliability:=best_effort -p qos_durability:=volatile -p qos_depth:=1
+
+A non-finite measurement is replaced by the last finite one (0 before any) and counted, so a NaN
+never becomes a NaN command. The node exits once the sensor it listens to has left the graph.
 """
 
 from __future__ import annotations
@@ -33,7 +50,7 @@ class EscNode(RelayNode):
         super().__init__(NODE_NAME, input_topic=MEASUREMENT_TOPIC, output_topic=COMMAND_TOPIC,
                          defaults=DEFAULTS, docs=DOCS)
         try:
-            gains = EscGains(**{k: float(v) for k, v in self.parameters.items()})
+            gains = EscGains(**{k: float(self.parameters[k]) for k in DEFAULTS})
         except TypeError:
             raise ValueError(f'ESC gains must be numbers, got {self.parameters}') from None
         self.law = LiftRateController(gains)

@@ -33,3 +33,29 @@ def time_msg(stamp_ns: int) -> Time:
 
 
 __all__ = ['stamp_ns_of', 'time_msg']
+
+
+LINK_QOS_DEFAULTS = {'qos_reliability': 'reliable', 'qos_durability': 'transient_local',
+                     'qos_depth': LINK_DEPTH}
+LINK_QOS_DOCS = {
+    'qos_reliability': "'reliable' or 'best_effort' (both the subscription and the publisher)",
+    'qos_durability': "'transient_local' or 'volatile'",
+    'qos_depth': 'history depth (keep last), an integer >= 1',
+}
+
+
+def link_qos(reliability: str, durability: str, depth: int) -> QoSProfile:
+    """A keep-last profile from parameter values; ValueError with one line when wrong."""
+    reliabilities = {'reliable': ReliabilityPolicy.RELIABLE,
+                     'best_effort': ReliabilityPolicy.BEST_EFFORT}
+    durabilities = {'transient_local': DurabilityPolicy.TRANSIENT_LOCAL,
+                    'volatile': DurabilityPolicy.VOLATILE}
+    if reliability not in reliabilities:
+        raise ValueError(f"qos_reliability must be 'reliable' or 'best_effort', got {reliability!r}")
+    if durability not in durabilities:
+        raise ValueError(f"qos_durability must be 'transient_local' or 'volatile', "
+                         f'got {durability!r}')
+    if isinstance(depth, bool) or not isinstance(depth, int) or depth < 1:
+        raise ValueError(f'qos_depth must be an integer >= 1, got {depth!r}')
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=reliabilities[reliability], durability=durabilities[durability])

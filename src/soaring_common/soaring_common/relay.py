@@ -1,5 +1,9 @@
 """The shape of the sensor and the ESC: one JointState in, one JointState out per message, and
-an exit once the upstream publisher has left the graph."""
+an exit once the upstream publisher has left the graph.
+
+Both topics are remappable as usual (``--ros-args -r /sensor/measurement:=/uav/J``) and the QoS
+of both is set by the parameters ``qos_reliability``, ``qos_durability`` and ``qos_depth``
+(defaults: the project's reliable, transient-local links of depth 10,000)."""
 
 from __future__ import annotations
 
@@ -11,7 +15,7 @@ import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from .contract import LINK_QOS
+from .contract import LINK_QOS_DEFAULTS, LINK_QOS_DOCS, link_qos
 from .params import EXIT_INTERRUPTED, declare_all, fail
 from .signals import flush_publishers, init_with_stop_request
 from .spin import spin_until
@@ -24,9 +28,12 @@ class RelayNode(Node):
     def __init__(self, name: str, *, input_topic: str, output_topic: str,
                  defaults: Mapping[str, Any], docs: Mapping[str, str]) -> None:
         super().__init__(name)
-        self.parameters = declare_all(self, defaults, docs)
-        self.pub = self.create_publisher(JointState, output_topic, LINK_QOS)
-        self.sub = self.create_subscription(JointState, input_topic, self._on_input, LINK_QOS)
+        self.parameters = declare_all(self, {**defaults, **LINK_QOS_DEFAULTS},
+                                      {**docs, **LINK_QOS_DOCS})
+        qos = link_qos(str(self.parameters['qos_reliability']),
+                       str(self.parameters['qos_durability']), self.parameters['qos_depth'])
+        self.pub = self.create_publisher(JointState, output_topic, qos)
+        self.sub = self.create_subscription(JointState, input_topic, self._on_input, qos)
         self.seen_upstream = False
         self.done = False
         self.create_timer(0.2, self._watch_upstream)

@@ -45,7 +45,7 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
             if batch_s:
                 time.sleep(batch_s)
             for sub in hot:
-                _drain(sub)
+                drain(sub)
             if time.monotonic() >= next_housekeeping and rclpy.ok(context=node.context):
                 executor.spin_once(timeout_sec=0.0)
                 next_housekeeping = time.monotonic() + housekeeping_s
@@ -59,7 +59,7 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
         raise ExternalShutdownException()
 
 
-def _drain(sub: Subscription) -> None:
+def drain(sub: Subscription) -> None:
     """Take and handle every message waiting on ``sub``."""
     while True:
         with sub.handle:

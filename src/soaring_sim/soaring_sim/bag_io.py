@@ -24,6 +24,9 @@ from soaring_common.simtime import NS_PER_S, stamp_ns_of
 from .model import FloatArray
 
 RUN_KEY = 'soaring.run'
+RUN_SIDECAR = 'soaring_run.json'
+"""The run settings are also written beside the MCAP file when the bag opens: metadata.yaml only
+appears at close, and ``soaring_bag recover`` restores them from here after a crash."""
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 STAMPED_TYPES = frozenset(
     {'sensor_msgs/msg/JointState', 'nav_msgs/msg/Odometry', 'rosgraph_msgs/msg/Clock'}
@@ -67,6 +70,8 @@ class BagRecorder:
         for key, value in custom_data.items():
             self._writer.set_custom_data(key, value)
         self._writer.open()
+        if RUN_KEY in custom_data:
+            (path / RUN_SIDECAR).write_text(custom_data[RUN_KEY])
         self._connections: dict[str, Any] = {}
         self.counts: dict[str, int] = {}
 
@@ -81,6 +86,16 @@ class BagRecorder:
         """Store one serialized message as received."""
         self._writer.write(self._connections[topic], timestamp_ns, data)
         self.counts[topic] += 1
+
+    def flush_chunk(self) -> None:
+        """Close the pending MCAP chunk and push it to the OS, so that a killed process loses
+        only what came after (rosbags closes a chunk only at 1 MiB on its own)."""
+        storage = getattr(self._writer, 'storage', None) if self._writer is not None else None
+        chunk = getattr(storage, 'chunk', None)
+        if chunk is None or not chunk.msgs:
+            return
+        storage.close_chunk()
+        storage.bio.flush()
 
     def close(self) -> None:
         """Finish the MCAP file and write metadata.yaml (safe to call twice)."""

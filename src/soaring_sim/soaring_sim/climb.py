@@ -17,7 +17,8 @@ import numpy as np
 
 from esc_controller.law import EscGains, LiftRateController
 from soaring_common.simtime import step_time_s
-from wind_sensor.measurement import SOURCE_QUANTITY, NoiseModel, measure
+from wind_sensor.faults import FaultySensor, SensorFaults
+from wind_sensor.measurement import SOURCE_QUANTITY
 
 from .config import ClimbConfig
 from .derived import DERIVED_NAMES, derived_quantities
@@ -92,19 +93,27 @@ def advance(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> Floa
     return x_next
 
 
+def end_codes(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> np.ndarray:
+    """Why each climb ends at ``x`` (reached from ``x_prev``): 1 + index in END_REASONS, or 0
+    to go on. One state ``(8,)`` or a batch ``(8, N)``; the checks apply in END_REASONS' order
+    of precedence: diverged, ground strike, stall, climb end, time limit."""
+    codes = np.zeros(np.shape(x)[1:], dtype=np.int8)
+    checks = (
+        ('time_limit', np.full(codes.shape, t_s >= plant.t_max_s - 1e-9 * plant.dt_s)),
+        ('climb_end', (x_prev[GAMMA] > 0.0) & (x[GAMMA] <= 0.0)),
+        ('stall', x[VA] <= plant.V_min_mps),
+        ('ground_strike', x[Z] <= plant.wind.h0_m),
+        ('diverged', ~np.all(np.isfinite(x), axis=0)),
+    )
+    for name, hit in checks:  # later checks take precedence
+        codes = np.where(hit, END_REASONS.index(name) + 1, codes).astype(np.int8)
+    return codes
+
+
 def end_reason(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> str | None:
     """Why the climb ends at state ``x`` (reached from ``x_prev``), or None to go on."""
-    if not np.all(np.isfinite(x)):
-        return 'diverged'
-    if x[Z] <= plant.wind.h0_m:
-        return 'ground_strike'
-    if x[VA] <= plant.V_min_mps:
-        return 'stall'
-    if x_prev[GAMMA] > 0.0 >= x[GAMMA]:
-        return 'climb_end'
-    if t_s >= plant.t_max_s - 1e-9 * plant.dt_s:
-        return 'time_limit'
-    return None
+    code = int(end_codes(x_prev, x, t_s, plant))
+    return END_REASONS[code - 1] if code else None
 
 
 def step_vehicle(x: FloatArray, u_CL_per_s: float, k: int,
@@ -148,14 +157,14 @@ class Controller:
 
     def __init__(self, config: ClimbConfig) -> None:
         self.source = DERIVED_NAMES.index(SOURCE_QUANTITY[config.objective])
-        self.noise = NoiseModel(sigma=config.noise_sigma)
-        self.rng = np.random.default_rng(config.seed)
+        self.sensor = FaultySensor(SensorFaults.from_mapping(config.as_dict()),
+                                   np.random.default_rng(config.seed))
         self.law = LiftRateController(
             EscGains(omega_radps=config.omega_radps, a1=config.a1, a2=config.a2))
 
     def respond(self, t_s: float, derived: FloatArray) -> tuple[float, float]:
-        """(J, dC_L/dt) for one state's derived quantities."""
-        J = float(measure(derived[self.source], self.noise, self.rng))
+        """(J, dC_L/dt) for one state's derived quantities (J is NaN when dropped)."""
+        J = self.sensor.measure(derived[self.source])
         return J, self.law.command(t_s, J)
 
 

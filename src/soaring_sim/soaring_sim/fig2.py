@@ -88,6 +88,8 @@ def graph_flyer(out_dir: Path, timeout_s: float = 300.0) -> Callable[[ClimbConfi
     def fly(config: ClimbConfig) -> Fig2Run:
         run_dir = out_dir / f'{config.species}-{config.objective}-phi{config.phi_deg:g}'
         run = run_graph(config, run_dir, timeout_s=timeout_s, progress=False)
+        if run.interrupted:
+            raise KeyboardInterrupt
         states = read_run(run.bag).streams.get('/bird/state')
         if states is None or len(states) < 2:
             raise BagError(f'bag {run.bag} holds fewer than 2 states')

@@ -48,7 +48,8 @@ class GraphRun:
     bag: Path
     exit_codes: dict[str, int | None]
     done: dict[str, Any] = field(default_factory=dict)
-    """What the dynamics node reported at the end (reason, steps, wall_s)."""
+    """What the dynamics node reported at the end (reason, steps, wall_s, and in real time its
+    missed deadlines, stale steps and command latencies)."""
     interrupted: bool = False
 
 
@@ -132,8 +133,12 @@ class _Supervisor:
 
 
 def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
-              progress: bool = True) -> GraphRun:
-    """Fly ``config`` through the ROS 2 graph, recording to ``out_dir/bag``."""
+              progress: bool = True, node_params: dict[str, Any] | None = None) -> GraphRun:
+    """Fly ``config`` through the ROS 2 graph, recording to ``out_dir/bag``.
+
+    ``node_params`` are further ROS parameters for the nodes (e.g. the dynamics node's
+    ``run_for_s``); a node ignores those it does not declare.
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
     log_dir = out_dir / 'logs'
     log_dir.mkdir(exist_ok=True)
@@ -141,7 +146,8 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
     if bag.exists():
         raise GraphError(f'{bag} already exists; choose another --out')
     params = write_params_file(config, out_dir / 'params.yaml',
-                               {'bag_path': str(bag), 'required_state_subscribers': 2})
+                               {'bag_path': str(bag), 'required_state_subscribers': 2}
+                               | (node_params or {}))
     sup = _Supervisor(log_dir, ros_environment())
     say = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else (lambda _: None)
     try:
@@ -162,7 +168,8 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         say(f'graph: {len(sup.procs)} nodes started (logs and pids.json in {log_dir})')
         _supervise(sup, timeout_s)
     except KeyboardInterrupt:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the close
+        for sig in (signal.SIGINT, signal.SIGTERM):  # a second signal must not cut the close
+            signal.signal(sig, signal.SIG_IGN)
         say('graph: interrupted; stopping nodes and closing the bag')
         # A terminal's Ctrl-C reaches every node; they are signalled only if it did not. The
         # recorder goes last, so that it takes every message the others published.

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 import time
 from datetime import datetime
@@ -27,14 +28,19 @@ from .version import code_version
 
 EXIT_BAD_INPUT = 2
 EXIT_GRAPH_FAILED = 3
+REALTIME_FIELDS = ('dt_s', 'rate_hz', 'missed_deadlines', 'stale_steps', 'commands_received',
+                   'lateness_ms_max', 'latency_ms_p50', 'latency_ms_p99', 'latency_ms_max')
+"""What a real-time run's dynamics node reports that summary.json passes on (see
+soaring_sim.realtime); dt_s replaces the configured one, which real time ignores."""
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog='soaring_graph',
         description='Fly one ESC windward climb through the ROS 2 graph (dynamics, sensor, ESC '
-                    'and recorder as separate processes, lockstep), record it to an MCAP '
-                    'rosbag2 bag and summarise it.',
+                    'and recorder as separate processes, lockstep or, with --set mode=realtime, '
+                    'on the wall clock at rate_hz), record it to an MCAP rosbag2 bag and '
+                    'summarise it.',
         epilog='Any setting of soaring_sim.config.ClimbConfig can be given with --set, e.g. '
                '--set VW_ref_mps=8 --set dt_s=0.001. DDS discovery stays on loopback unless '
                'ROS_AUTOMATIC_DISCOVERY_RANGE is set.')
@@ -96,6 +102,7 @@ def _read_settings_file(path: Path) -> dict[str, Any]:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    interrupt_on_signals()
     try:
         config = config_from_mapping(settings_from_args(args))
     except ValueError as exc:
@@ -127,6 +134,16 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+def interrupt_on_signals() -> None:
+    """SIGINT and SIGTERM both stop the run cleanly (nodes stopped, bag closed), even when this
+    process was started with SIGINT ignored, as a background job of a script is."""
+    def handler(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, handler)
+
+
 class _Interrupted(Exception):
     pass
 
@@ -141,8 +158,11 @@ def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float):
         raise BagError(f'bag {run.bag} holds fewer than 2 states')
     columns = state.columns()
     wall_s = float(run.done.get('wall_s', float('nan')))
-    extra = {'mode': 'lockstep graph', 'end_reason': run.done.get('reason'),
-             'bag': str(run.bag), 'message_counts': record.counts}
+    extra = {'mode': f"{run.done.get('mode', config.mode)} graph",
+             'end_reason': run.done.get('reason'), 'bag': str(run.bag),
+             'message_counts': record.counts}
+    if config.mode == 'realtime':
+        extra |= {key: run.done.get(key) for key in REALTIME_FIELDS}
     return columns, wall_s, extra
 
 

@@ -43,6 +43,8 @@ TOPICS = {
 IDLE_BEFORE_CLOSE_S = 0.5
 IDLE_AFTER_SIGNAL_S = 0.2
 DRAIN_MAX_S = 2.0
+CHUNK_PERIOD_S = 0.5
+"""A chunk is closed and flushed this often, so a SIGKILL loses at most this much of the run."""
 BATCH_S = 0.02
 """The recorder is off the lockstep critical path: it takes what has queued every 20 ms rather
 than waking for each message, leaving the CPU to the loop."""
@@ -87,6 +89,7 @@ class RecorderNode(Node):
         self.publishers_left = 0
         self.finished = False
         self.create_timer(0.1, self.watch_publishers)
+        self.create_timer(CHUNK_PERIOD_S, self.bag.flush_chunk)
 
     def _writer_for(self, topic: str):
         def write(data: bytes) -> None:

@@ -1,7 +1,10 @@
 """The sensor: measures J_edot or J_Wdot from each /bird/state and publishes /sensor/measurement.
 
-Parameters: ``objective`` (edot | wdot), ``noise_sigma`` (units of J: m/s for edot, m/s^2 for
-Wdot), ``seed`` (int, seeds the noise). The node exits once the vehicle it measures is gone.
+Parameters: ``objective`` (edot | wdot), the faults of ``wind_sensor.faults`` (``noise_sigma``,
+``bias`` and ``quant_step`` in units of J: m/s for edot, m/s^2 for Wdot; ``delay_steps`` in
+steps; ``dropout_prob`` in [0, 1)) and ``seed`` (int, seeds the noise and the dropouts). A dropped
+measurement is published as NaN, so the ESC still gets one message per state. The node exits
+once the vehicle it measures is gone.
 """
 
 from __future__ import annotations
@@ -12,15 +15,17 @@ from sensor_msgs.msg import JointState
 from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC
 from soaring_common.relay import RelayNode, run_relay
 
-from .measurement import MEASUREMENT_NAMES, SOURCE_QUANTITY, NoiseModel, check_objective, measure
+from .faults import FAULT_DOCS, FaultySensor, SensorFaults
+from .measurement import MEASUREMENT_NAMES, SOURCE_QUANTITY, check_objective
 from .messages import measurement_msg, quantity_from_state
 
 NODE_NAME = 'wind_sensor'
-DEFAULTS = {'objective': 'edot', 'noise_sigma': 0.0, 'seed': 0}
+DEFAULTS = {'objective': 'edot', 'noise_sigma': 0.0, 'bias': 0.0, 'delay_steps': 0,
+            'dropout_prob': 0.0, 'quant_step': 0.0, 'seed': 0}
 DOCS = {
     'objective': "'edot' (energy rate, m/s) or 'wdot' (wind shear rate, m/s^2)",
-    'noise_sigma': 'standard deviation of additive Gaussian noise, units of J',
-    'seed': 'seed of the noise generator (int >= 0)',
+    **FAULT_DOCS,
+    'seed': 'seed of the noise and dropout generator (int >= 0)',
 }
 
 
@@ -32,19 +37,22 @@ class SensorNode(RelayNode):
                          defaults=DEFAULTS, docs=DOCS)
         values = self.parameters
         self.objective = check_objective(str(values['objective']))
-        self.noise = NoiseModel(sigma=float(values['noise_sigma']))
-        if not isinstance(values['seed'], int) or values['seed'] < 0:
-            raise ValueError(f"seed must be an integer >= 0, got {values['seed']!r}")
-        self.rng = np.random.default_rng(values['seed'])
+        faults = SensorFaults.from_mapping(values)
+        seed = values['seed']
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise ValueError(f'seed must be an integer >= 0, got {seed!r}')
+        self.sensor = FaultySensor(faults, np.random.default_rng(seed))
         self.quantity = SOURCE_QUANTITY[self.objective]
         self.name = MEASUREMENT_NAMES[self.objective]
 
     def respond(self, state: JointState) -> JointState:
-        J = float(measure(quantity_from_state(state, self.quantity), self.noise, self.rng))
+        J = self.sensor.measure(quantity_from_state(state, self.quantity))
         return measurement_msg(state, self.name, J)
 
     def farewell(self) -> str:
-        return 'vehicle gone; sensor exiting'
+        dropped = self.sensor.dropped_count
+        return 'vehicle gone; sensor exiting' + (f'; {dropped} measurements dropped'
+                                                 if dropped else '')
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -1,0 +1,107 @@
+"""Bag in the loop: replay a run's recorded measurements into a fresh ESC node (and nothing
+else), record what it commands, and compare with the commands of the original run."""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..bag_io import BagError, read_custom_run, read_run
+from ..config import ClimbConfig, config_from_mapping
+from ..graph import (READY_TIMEOUT_S, RECORDER_NICENESS, GraphError, _Supervisor, node_command,
+                     ros_environment, write_params_file)
+
+MEASUREMENT_TOPIC = '/sensor/measurement'
+COMMAND_TOPIC = '/esc/command'
+
+
+@dataclass(frozen=True, kw_only=True)
+class LoopComparison:
+    """Commands of the replayed ESC against the original run's."""
+
+    bag: Path
+    original_count: int
+    replayed_count: int
+    matched: int
+    max_abs_difference: float
+
+    @property
+    def identical(self) -> bool:
+        return (self.matched == self.original_count == self.replayed_count
+                and self.max_abs_difference <= 1e-12)
+
+    def line(self) -> str:
+        verdict = 'identical' if self.identical else 'DIFFERENT'
+        return (f'commands {verdict}: {self.replayed_count} replayed against '
+                f'{self.original_count} recorded, {self.matched} matched by stamp, largest '
+                f'|d(dC_L/dt)| = {self.max_abs_difference:.3g} 1/s')
+
+
+def run_config(bag: Path) -> ClimbConfig:
+    """The ClimbConfig a run bag was recorded with (its custom_data)."""
+    run = read_custom_run(bag)
+    if not run:
+        raise BagError(f'{bag} carries no run settings (custom_data {"soaring.run"!r})')
+    fields = {f.name for f in dataclasses.fields(ClimbConfig)}
+    return config_from_mapping({k: v for k, v in run.items() if k in fields})
+
+
+def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
+                    timeout_s: float = 300.0) -> Path:
+    """Replay ``bag``'s measurements into a new ESC node; return the new bag's path."""
+    config = run_config(bag)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    new_bag = out_dir / 'bag'
+    if new_bag.exists():
+        raise GraphError(f'{new_bag} already exists; choose another --out')
+    (out_dir / 'logs').mkdir(exist_ok=True)
+    params = write_params_file(config, out_dir / 'params.yaml', {'bag_path': str(new_bag)})
+    sup = _Supervisor(out_dir / 'logs', ros_environment())
+    try:
+        sup.start('recorder', node_command('recorder', params), niceness=RECORDER_NICENESS)
+        sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
+        sup.start('esc_controller', node_command('esc_controller', params))
+        sup.wait_for_line('recorder', f'publisher seen on {COMMAND_TOPIC}', READY_TIMEOUT_S)
+        sup.start('player', [sys.executable, '-m', 'soaring_sim.bagtools.play', str(bag),
+                             '--topics', MEASUREMENT_TOPIC, '--rate', str(rate),
+                             '--wait-for-subscribers', '2'])
+        _wait_all(sup, timeout_s)
+    except BaseException:
+        sup.stop(list(sup.procs))
+        raise
+    return new_bag
+
+
+def _wait_all(sup: _Supervisor, timeout_s: float) -> None:
+    """Until every process has exited; a non-zero exit is a GraphError naming the process."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        codes = sup.codes()
+        for name, code in codes.items():
+            if code not in (None, 0):
+                raise GraphError(f'{name} exited with code {code}: {sup.last_line(name)}')
+        if all(code == 0 for code in codes.values()):
+            return
+        if time.monotonic() > deadline:
+            raise GraphError(f'replay did not finish within {timeout_s:g} s')
+        time.sleep(0.05)
+
+
+def compare_commands(original_bag: Path, replayed_bag: Path) -> LoopComparison:
+    """Match the two command streams by stamp and take the largest difference."""
+    original = read_run(original_bag).streams.get(COMMAND_TOPIC)
+    replayed = read_run(replayed_bag).streams.get(COMMAND_TOPIC)
+    if original is None:
+        raise BagError(f'{original_bag} has no {COMMAND_TOPIC} messages')
+    if replayed is None:
+        raise BagError(f'{replayed_bag} has no {COMMAND_TOPIC} messages')
+    common, i, j = np.intersect1d(original.stamp_ns, replayed.stamp_ns, return_indices=True)
+    diff = np.abs(original.velocity[i, 0] - replayed.velocity[j, 0]) if len(common) else []
+    return LoopComparison(bag=replayed_bag, original_count=len(original),
+                          replayed_count=len(replayed), matched=len(common),
+                          max_abs_difference=float(np.max(diff)) if len(common) else float('inf'))

@@ -1,0 +1,94 @@
+"""Recover a bag whose writer was killed: every message of every complete chunk, re-written as a
+new, closed rosbag2 MCAP bag (the run settings come back from the recorder's sidecar file)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from mcap.exceptions import McapError
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.metadata import parse_qos
+
+from ..bag_io import RUN_KEY, RUN_SIDECAR, TYPESTORE, BagError
+from .inspect import mcap_files
+
+UNKNOWN_HASH = 'RIHS01_' + '0' * 64
+
+
+@dataclass(kw_only=True)
+class Recovery:
+    """What a recovery got back."""
+
+    source: Path
+    out: Path
+    counts: dict[str, int] = field(default_factory=dict)
+    stopped_by: str = ''
+    """Why reading stopped early ('' when the file ended cleanly)."""
+
+    @property
+    def total(self) -> int:
+        return sum(self.counts.values())
+
+
+def recover(bag: Path, out: Path | None = None) -> Recovery:
+    """Read ``bag``'s MCAP records in file order up to the first damaged one; write ``out``."""
+    files = mcap_files(bag)
+    out = Path(out) if out is not None else Path(f'{Path(bag).as_posix().rstrip("/")}.recovered')
+    if out.exists():
+        raise BagError(f'{out} already exists; choose another --out')
+    writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
+    sidecar = Path(bag) / RUN_SIDECAR if Path(bag).is_dir() else None
+    if sidecar is not None and sidecar.exists():
+        writer.set_custom_data(RUN_KEY, sidecar.read_text())
+    writer.open()
+    result = Recovery(source=Path(bag), out=out)
+    try:
+        for path in files:
+            result.stopped_by = _copy_records(path, writer, result.counts) or result.stopped_by
+    finally:
+        writer.close()
+    return result
+
+
+def _copy_records(path: Path, writer: Writer, counts: dict[str, int]) -> str:
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    connections: dict[int, object] = {}
+    with path.open('rb') as handle:
+        try:
+            for record in StreamReader(handle, validate_crcs=True).records:
+                if isinstance(record, Schema):
+                    schemas[record.id] = record
+                elif isinstance(record, Channel):
+                    channels[record.id] = record
+                elif isinstance(record, Message):
+                    channel = channels.get(record.channel_id)
+                    if channel is None:
+                        continue
+                    if record.channel_id not in connections:
+                        connections[record.channel_id] = _connection(writer, channel, schemas)
+                    writer.write(connections[record.channel_id], record.log_time, record.data)
+                    counts[channel.topic] = counts.get(channel.topic, 0) + 1
+        except (McapError, EOFError, ValueError, OSError, KeyError) as exc:
+            return f'{type(exc).__name__}: {exc}'.splitlines()[0]
+    return ''
+
+
+def _connection(writer: Writer, channel: Channel, schemas: dict[int, Schema]):
+    schema = schemas.get(channel.schema_id)
+    if schema is None:
+        raise BagError(f'channel {channel.topic} has no schema; cannot recover it')
+    try:
+        qos = parse_qos(channel.metadata.get('offered_qos_profiles', '') or [])
+    except Exception:  # a profile rosbags cannot parse is dropped, not fatal
+        qos = []
+    try:
+        digest = TYPESTORE.hash_rihs01(schema.name)
+    except Exception:  # a type this environment does not know: no hash to give
+        digest = UNKNOWN_HASH
+    return writer.add_connection(channel.topic, schema.name, msgdef=schema.data.decode(),
+                                 rihs01=digest, serialization_format=channel.message_encoding,
+                                 offered_qos_profiles=qos)
