@@ -33,6 +33,9 @@ DONE_PREFIX = 'dynamics: done '
 STOP_GRACE_S = 5.0
 READY_TIMEOUT_S = 20.0
 RECORDER_NICENESS = 5
+RECORDER_NICENESS_REALTIME = 19
+"""In real time the recorder only has to keep up on average (its queue is deep), so it takes
+the CPU only when the loop does not need it."""
 RECORDER_DRAIN_S = 3.0
 """How long the recorder may take to finish by itself once its publishers have gone."""
 
@@ -153,7 +156,8 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
     try:
         # The recorder is off the lockstep critical path and its QoS buffers what it has not
         # taken yet, so it yields the CPU to the loop on a 2-core machine.
-        sup.start('recorder', node_command('recorder', params), niceness=RECORDER_NICENESS)
+        niceness = RECORDER_NICENESS_REALTIME if config.mode == 'realtime' else RECORDER_NICENESS
+        sup.start('recorder', node_command('recorder', params), niceness=niceness)
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
         for name in ('wind_sensor', 'esc_controller'):
             sup.start(name, node_command(name, params))

@@ -2,11 +2,18 @@
 
 Every function works on one state (shape ``(8,)``) or a batch (shape ``(8, N)``): the state
 index is the first axis, so ``x[Z]`` is a scalar or a length-N array with the same code.
+
+``state_derivative``, ``wind_rate_mps2`` and ``LogWind.speed_mps``/``rate_mps2`` take a math
+namespace ``xp`` (default ``NUMPY_MATH``), so the same equations also build symbolic expressions,
+e.g. for the optimal-control baseline (``soaring_sim.optimal.casadi_math.CASADI_MATH``);
+``lift_drag_N``, ``load_factor`` and ``total_energy_J`` are plain arithmetic and need none.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +29,33 @@ STATE_NAMES: tuple[str, ...] = ('x', 'y', 'z', 'V_a', 'gamma', 'psi', 'phi', 'C_
 """State order; angles in rad, positions in m, airspeed in m/s."""
 X, Y, Z, VA, GAMMA, PSI, PHI, CL = range(8)
 N_STATES = len(STATE_NAMES)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MathNamespace:
+    """The few elementwise functions the model needs, and how it assembles a state derivative.
+
+    ``stack_state(rows, like)`` builds the derivative from its 8 rows (scalars broadcast) in the
+    type and shape of the state ``like``.
+    """
+
+    sin: Callable[[Any], Any]
+    cos: Callable[[Any], Any]
+    log: Callable[[Any], Any]
+    maximum: Callable[[Any, Any], Any]
+    asarray: Callable[[Any], Any]
+    stack_state: Callable[[Sequence[Any], Any], Any]
+
+
+def _numpy_stack_state(rows: Sequence[Any], like: FloatArray) -> FloatArray:
+    dx = np.empty_like(like)
+    dx[X], dx[Y], dx[Z], dx[VA], dx[GAMMA], dx[PSI], dx[PHI], dx[CL] = rows  # unrolled: fast
+    return dx
+
+
+NUMPY_MATH = MathNamespace(sin=np.sin, cos=np.cos, log=np.log, maximum=np.maximum,
+                           asarray=np.asarray, stack_state=_numpy_stack_state)
+"""The default namespace: numpy on one state or a batch."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -54,29 +88,30 @@ class LogWind:
         """VW_ref / ln(z_ref/h0), the wind gained per e-fold of height."""
         return self.VW_ref_mps / np.log(self.z_ref_m / self.h0_m)
 
-    def speed_mps(self, z_m: FloatArray | float) -> FloatArray:
+    def speed_mps(self, z_m: FloatArray | float, xp: MathNamespace = NUMPY_MATH) -> FloatArray:
         """Wind speed W at height z (z is clipped to h0, below which the log law is void)."""
-        return self.shear_scale_mps * np.log(np.maximum(z_m, self.h0_m) / self.h0_m)
+        return self.shear_scale_mps * xp.log(xp.maximum(z_m, self.h0_m) / self.h0_m)
 
-    def rate_mps2(self, z_m: FloatArray | float, zdot_mps: FloatArray | float) -> FloatArray:
+    def rate_mps2(self, z_m: FloatArray | float, zdot_mps: FloatArray | float,
+                  xp: MathNamespace = NUMPY_MATH) -> FloatArray:
         """Wind rate Wdot = VW_ref zdot / (z ln(z_ref/h0)) seen by a body moving at zdot."""
-        return self.shear_scale_mps * np.asarray(zdot_mps) / np.maximum(z_m, self.h0_m)
+        return self.shear_scale_mps * xp.asarray(zdot_mps) / xp.maximum(z_m, self.h0_m)
 
 
 def lift_drag_N(
     x: FloatArray, airframe: Airframe, rho_kgpm3: float = RHO_KGPM3
 ) -> tuple[FloatArray, FloatArray]:
-    """Lift and drag in N, eq. (3)."""
+    """Lift and drag in N, eq. (3) (arithmetic only: any backend)."""
     q_S = 0.5 * rho_kgpm3 * x[VA] ** 2 * airframe.S_m2
     lift = q_S * x[CL]
     drag = q_S * (airframe.CD0 + airframe.k_induced * x[CL] ** 2)
     return lift, drag
 
 
-def wind_rate_mps2(x: FloatArray, wind: LogWind) -> FloatArray:
+def wind_rate_mps2(x: FloatArray, wind: LogWind, xp: MathNamespace = NUMPY_MATH) -> FloatArray:
     """Wdot along the trajectory, from the state alone."""
-    zdot = x[VA] * np.sin(x[GAMMA])
-    return wind.rate_mps2(x[Z], zdot)
+    zdot = x[VA] * xp.sin(x[GAMMA])
+    return wind.rate_mps2(x[Z], zdot, xp)
 
 
 def state_derivative(
@@ -88,24 +123,25 @@ def state_derivative(
     *,
     g_mps2: float = G_MPS2,
     rho_kgpm3: float = RHO_KGPM3,
+    xp: MathNamespace = NUMPY_MATH,
 ) -> FloatArray:
-    """Right-hand side xdot = f(x) + b1 u1 + b2 u2 of eq. (1)-(2)."""
+    """Right-hand side xdot = f(x) + b1 u1 + b2 u2 of eq. (1)-(2), in the math namespace ``xp``."""
     va, gamma, psi, phi = x[VA], x[GAMMA], x[PSI], x[PHI]
     m = airframe.m_kg
     lift, drag = lift_drag_N(x, airframe, rho_kgpm3)
-    wdot = wind_rate_mps2(x, wind)
-    cos_g, sin_g = np.cos(gamma), np.sin(gamma)
-    cos_p, sin_p = np.cos(psi), np.sin(psi)
-    dx = np.empty_like(x)
-    dx[X] = va * cos_g * cos_p
-    dx[Y] = va * cos_g * sin_p - wind.speed_mps(x[Z])
-    dx[Z] = va * sin_g
-    dx[VA] = (-drag - m * g_mps2 * sin_g + m * wdot * cos_g * sin_p) / m
-    dx[GAMMA] = (lift * np.cos(phi) - m * g_mps2 * cos_g - m * wdot * sin_g * sin_p) / (m * va)
-    dx[PSI] = (lift * np.sin(phi) + m * wdot * cos_p) / (m * va * cos_g)
-    dx[PHI] = u_phi_radps
-    dx[CL] = u_CL_per_s
-    return dx
+    wdot = wind_rate_mps2(x, wind, xp)
+    cos_g, sin_g = xp.cos(gamma), xp.sin(gamma)
+    cos_p, sin_p = xp.cos(psi), xp.sin(psi)
+    rows = [None] * N_STATES
+    rows[X] = va * cos_g * cos_p
+    rows[Y] = va * cos_g * sin_p - wind.speed_mps(x[Z], xp)
+    rows[Z] = va * sin_g
+    rows[VA] = (-drag - m * g_mps2 * sin_g + m * wdot * cos_g * sin_p) / m
+    rows[GAMMA] = (lift * xp.cos(phi) - m * g_mps2 * cos_g - m * wdot * sin_g * sin_p) / (m * va)
+    rows[PSI] = (lift * xp.sin(phi) + m * wdot * cos_p) / (m * va * cos_g)
+    rows[PHI] = u_phi_radps
+    rows[CL] = u_CL_per_s
+    return xp.stack_state(rows, x)
 
 
 def specific_energy_m(x: FloatArray, g_mps2: float = G_MPS2) -> FloatArray:

@@ -1,0 +1,71 @@
+"""The Richardson-style comparison (paper Fig. 3, Table 3): V_g against V_wf, and the
+distributions of V_a, V_g and VW_ref."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .datasets import Dataset
+from .metrics import (Line, common_edges, fit_line, l2_distance, mean_line, percent_error,
+                      wasserstein)
+
+HISTOGRAM_BIN_MPS = {'V_a': 1.0, 'V_g': 1.0, 'VW_ref': 2.0}
+"""Bin widths of the histograms (VW_ref: the sweep's 2 m/s discretisation)."""
+
+
+def regression(dataset: Dataset) -> Line:
+    """V_g on V_wf, averaged over the resamplings."""
+    lines = [fit_line(s['V_wf'], s['V_g']) for s in map(dataset.resample, dataset.resamples)]
+    return mean_line(lines, source=dataset.name)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RichardsonRow:
+    """One row of Table 3: a dataset against the reference."""
+
+    dataset: str
+    line: Line
+    e_a_pct: float
+    e_b_pct: float
+    means: dict[str, float]
+    l2: dict[str, float]
+    wasserstein: dict[str, float]
+
+
+def compare(dataset: Dataset, reference: Dataset) -> RichardsonRow:
+    """Line errors, and per quantity: mean (over resamplings), L2 and Wasserstein distance
+    (each the mean over the dataset's resamplings against the whole reference)."""
+    line, ref_line = regression(dataset), regression(reference)
+    means, l2, dw = {}, {}, {}
+    ref_all = reference.columns
+    for name, width in HISTOGRAM_BIN_MPS.items():
+        per = [dataset.resample(r)[name] for r in dataset.resamples]
+        means[name] = float(np.mean([np.mean(v) for v in per]))
+        l2[name] = float(np.mean([l2_distance(v, ref_all[name],
+                                              common_edges(v, ref_all[name], width))
+                                  for v in per]))
+        dw[name] = float(np.mean([wasserstein(v, ref_all[name]) for v in per]))
+    return RichardsonRow(dataset=dataset.name, line=line,
+                         e_a_pct=percent_error(line.slope, ref_line.slope),
+                         e_b_pct=percent_error(line.intercept, ref_line.intercept),
+                         means=means, l2=l2, wasserstein=dw)
+
+
+def table_rows(rows: list[RichardsonRow], reference: Dataset) -> list[dict[str, object]]:
+    """Table 3 as flat rows (reference first, with its own line and means)."""
+    ref_line = regression(reference)
+    out = [{'dataset': reference.name, 'slope': ref_line.slope,
+            'intercept': ref_line.intercept, 'e_a_pct': 0.0, 'e_b_pct': 0.0}
+           | {f'mean_{n}': float(np.mean(reference.columns[n])) for n in HISTOGRAM_BIN_MPS}
+           | {f'L2_{n}': 0.0 for n in HISTOGRAM_BIN_MPS}
+           | {f'DW_{n}': 0.0 for n in HISTOGRAM_BIN_MPS}]
+    for row in rows:
+        out.append({'dataset': row.dataset, 'slope': row.line.slope,
+                    'intercept': row.line.intercept, 'e_a_pct': row.e_a_pct,
+                    'e_b_pct': row.e_b_pct}
+                   | {f'mean_{n}': v for n, v in row.means.items()}
+                   | {f'L2_{n}': v for n, v in row.l2.items()}
+                   | {f'DW_{n}': v for n, v in row.wasserstein.items()})
+    return out

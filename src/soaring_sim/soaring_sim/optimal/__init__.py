@@ -1,0 +1,7 @@
+"""Open optimal-control baseline: direct collocation with CasADi and IPOPT.
+
+``collocation`` is a generic Hermite-Simpson transcription of a one-phase problem; ``climb_ocp``
+poses the windward climb on the simulator's own model (``soaring_sim.model``); ``zhao_benchmark``
+is the published minimum-wind-gradient loop (Zhao 2004, Darby et al. 2011) that checks the
+machinery; ``fig2g`` and ``fig2g_plot`` make the paper's Fig. 2g study.
+"""

@@ -1,0 +1,20 @@
+"""The CasADi math namespace of ``soaring_sim.model``: the same equations on symbols."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import casadi as ca
+
+from ..model import MathNamespace
+
+
+def _stack_state(rows: Sequence[Any], like: Any) -> ca.SX | ca.MX:
+    return ca.vertcat(*rows)
+
+
+CASADI_MATH = MathNamespace(sin=ca.sin, cos=ca.cos, log=ca.log, maximum=ca.fmax,
+                            asarray=lambda value: value, stack_state=_stack_state)
+"""sin, cos, log, fmax and a vertcat stack: ``state_derivative(x_sym, ..., xp=CASADI_MATH)``
+returns an 8 x 1 CasADi expression of a symbolic state ``x_sym`` (8 x 1)."""

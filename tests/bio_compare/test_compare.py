@@ -1,0 +1,98 @@
+"""compare end to end on a small sweep bag made here."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bio_compare.datasets import sweep_datasets
+from soaring_sim.sweep import run_sweep
+from soaring_sim.sweep_config import sweep_config_from_mapping
+
+COMPARE = [sys.executable, '-m', 'bio_compare.compare_cli']
+SMALL = {
+    'name': 'small', 'species': ['WAN_b'], 'objectives': ['edot', 'wdot'],
+    'axes': {'VW_ref_mps': {'min': 7, 'max': 13, 'step': 2},
+             'z0_m': {'min': 0.5, 'max': 1.0, 'step': 0.5},
+             'V0_mps': {'min': 16, 'max': 18, 'step': 2},
+             'phi_deg': {'min': -22.5, 'max': 22.5, 'step': 22.5},
+             'psi0_deg': {'min': 67.5, 'max': 112.5, 'step': 22.5},
+             'CL0': {'min': 0.75, 'max': 0.75, 'step': 0.25}},
+    'fixed': {'z_ref_m': 10.0, 'h0_m': 0.03, 'dt_s': 0.01},
+    'selection': {'n_max_below': 3.0, 'VW_ref_below_mps': 15.0, 'sample_filter': 'upwind'},
+    'samples': {'resamples': 10, 'seed': 0, 'every_steps': 1},
+    'chunk_size': 50,
+}
+
+
+@pytest.fixture(scope='module')
+def sweep_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp('sweep')
+    outcome = run_sweep(sweep_config_from_mapping(SMALL), out, progress=False)
+    assert outcome.bag is not None
+    return outcome.bag
+
+
+def _field_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
+    with path.open('w', newline='') as handle:
+        writer = csv.writer(handle)
+        writer.writerow(['V_a [m/s]', 'V_g [m/s]', 'V_wf [m/s]', 'VW_ref [m/s]'])
+        writer.writerows(zip(columns['V_a'], columns['V_g'], columns['V_wf'],
+                             columns['VW_ref']))
+    return path
+
+
+def test_richardson_compare_against_field_data(sweep_bag: Path, tmp_path: Path) -> None:
+    edot = next(d for d in sweep_datasets(sweep_bag) if d.name == 'J_edot')
+    field = _field_csv(tmp_path / 'field.csv', edot.columns)  # all ten resamplings
+    out = tmp_path / 'cmp'
+    result = subprocess.run([*COMPARE, str(sweep_bag), '--field', str(field), '--out', str(out)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert (out / 'fig3.png').stat().st_size > 0
+    with (out / 'table3.csv').open() as handle:
+        rows = {r['dataset']: r for r in csv.DictReader(handle)}
+    assert set(rows) == {'field', 'J_edot', 'J_Wdot'}
+    # the field data are J_edot's own samples: lines and distributions nearly agree
+    assert float(rows['J_edot']['DW_V_a']) < 0.5
+    assert float(rows['J_edot']['e_a_pct']) < 10 and float(rows['J_edot']['e_b_pct']) < 10
+    assert (out / 'table3.md').read_text().startswith('| dataset |')
+
+
+def test_dataset_against_dataset(sweep_bag: Path, tmp_path: Path) -> None:
+    result = subprocess.run([*COMPARE, str(sweep_bag), '--reference-dataset', 'J_Wdot',
+                             '--out', str(tmp_path / 'obj')],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert 'J_edot' in result.stdout and 'J_Wdot' in result.stdout
+
+
+def test_pennycuick_style_with_published_lines(sweep_bag: Path, tmp_path: Path) -> None:
+    lines = tmp_path / 'lines.yaml'
+    lines.write_text('- {dataset: WAN_b, slope: -0.3, intercept: 15.0, mean_V_a: 15.5, '
+                     'source: test line}\n')
+    result = subprocess.run([*COMPARE, str(sweep_bag), '--style', 'pennycuick', '--lines',
+                             str(lines), '--out', str(tmp_path / 'p')],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / 'p' / 'fig4.png').exists()
+    with (tmp_path / 'p' / 'table4.csv').open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert {r['dataset'] for r in rows} == {'J_edot', 'J_Wdot'}
+    assert all(np.isfinite(float(r['mean_V_a_error_mps'])) for r in rows)
+
+
+def test_a_bad_field_file_gets_one_line_naming_the_column(sweep_bag: Path,
+                                                          tmp_path: Path) -> None:
+    bad = tmp_path / 'bad.csv'
+    bad.write_text('V_a,V_g,VW_ref\n1,2,3\n')
+    result = subprocess.run([*COMPARE, str(sweep_bag), '--field', str(bad), '--out',
+                             str(tmp_path / 'x')], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "'V_wf'" in lines[0], result.stderr
