@@ -68,3 +68,14 @@ def flush_publishers(publishers: Sequence[Publisher], timeout_s: float = FLUSH_T
     what was published: samples still unacknowledged when a process exits are lost."""
     for pub in publishers:
         pub.wait_for_all_acked(Duration(seconds=timeout_s))
+
+
+def interrupt_on_signals() -> None:
+    """SIGINT and SIGTERM raise KeyboardInterrupt in a command, so it stops cleanly (nodes
+    stopped, bags closed, finished work kept), even when started with SIGINT ignored, as a
+    background job of a script is."""
+    def handler(signum: int, frame: FrameType | None) -> None:
+        raise KeyboardInterrupt
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, handler)

@@ -14,6 +14,8 @@ from typing import Any
 
 from tqdm import tqdm
 
+from soaring_common.signals import interrupt_on_signals
+
 from .bag_io import BagError
 from .config import ClimbConfig, config_from_mapping
 from .fig2 import (OBJECTIVES, PHI_DEG, SPECIES, check_targets, fly_all, fly_in_process,
@@ -52,6 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    interrupt_on_signals()
     try:
         base = config_from_mapping(ClimbConfig().as_dict() | parse_assignments(args.set))
         configs = plan(base, species=args.species, objectives=args.objectives,

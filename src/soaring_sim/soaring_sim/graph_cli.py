@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import signal
 import sys
 import time
 from datetime import datetime
@@ -17,6 +16,7 @@ from typing import Any
 import yaml
 
 from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError, read_run
 from .climb import fly_climb
@@ -132,16 +132,6 @@ def main(argv: list[str] | None = None) -> int:
     print(f'{config.species} {config.objective} phi={config.phi_deg:g} deg -> {out}')
     print(format_summary(summary))
     return 0
-
-
-def interrupt_on_signals() -> None:
-    """SIGINT and SIGTERM both stop the run cleanly (nodes stopped, bag closed), even when this
-    process was started with SIGINT ignored, as a background job of a script is."""
-    def handler(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
-
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, handler)
 
 
 class _Interrupted(Exception):

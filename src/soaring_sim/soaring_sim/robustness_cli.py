@@ -23,6 +23,8 @@ from typing import Any, NoReturn
 
 from tqdm import tqdm
 
+from soaring_common.signals import interrupt_on_signals
+
 from .bag_io import BagError
 from .config import ClimbConfig, config_from_mapping
 from .graph import GraphError
@@ -146,6 +148,7 @@ def _cases(args: argparse.Namespace) -> tuple[ClimbConfig, list[Case]]:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    interrupt_on_signals()
     try:
         base, cases = _cases(args)
     except ValueError as exc:

@@ -22,6 +22,8 @@ from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import Any, NoReturn
 
+from soaring_common.signals import interrupt_on_signals
+
 from .bag_io import BagError
 from .sweep import (SweepError, SweepOutcome, dask_client, missing_chunks, plan_chunks,
                     prepare_dir, run_sweep)
@@ -93,6 +95,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    interrupt_on_signals()
     if args.workers is not None and (args.scheduler or args.no_dask):
         print(f'{PROG}: --workers applies to the local cluster only', file=sys.stderr)
         return EXIT_BAD_INPUT

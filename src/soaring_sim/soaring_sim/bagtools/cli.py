@@ -12,6 +12,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from soaring_common.signals import interrupt_on_signals
+
 from ..bag_io import BagError
 from ..graph import GraphError
 from . import play as play_module
@@ -49,6 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    interrupt_on_signals()
     try:
         if args.verb == 'info':
             print(format_info(summarize(args.bag)))

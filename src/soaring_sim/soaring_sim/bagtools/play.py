@@ -27,6 +27,9 @@ from .qos import playback_qos
 NODE_NAME = 'bag_player'
 SPIN_SLICE_S = 0.002
 """Sleep granularity while waiting for a message's due time."""
+SETTLE_S = 0.3
+"""Pause after the subscribers are matched: DDS matching is two-sided, and a reliable sample
+sent before the reader side has matched too waits for a heartbeat (hundreds of ms) to arrive."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -126,7 +129,8 @@ def add_play_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--start-offset', type=float, default=0.0, metavar='S',
                         help='skip the first S seconds of the bag')
     parser.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
-                        help='before playing, wait until every topic has N subscribers')
+                        help='before playing, wait until every topic has N subscribers (then 0.3 s for '
+                        'DDS matching to settle)')
     parser.add_argument('--wait-timeout', type=float, default=10.0, metavar='S',
                         help='give up waiting for subscribers after S seconds')
 
@@ -154,10 +158,12 @@ def run(args: argparse.Namespace) -> int:
     stop = init_with_stop_request([])
     node = PlayerNode(plan)
     try:
-        if args.wait_for_subscribers > 0 and not node.wait_for_subscribers(
-                args.wait_for_subscribers, args.wait_timeout, stop):
-            print(f'soaring_bag play: fewer than {args.wait_for_subscribers} subscriber(s) '
-                  f'after {args.wait_timeout:g} s; playing anyway', file=sys.stderr)
+        if args.wait_for_subscribers > 0:
+            if node.wait_for_subscribers(args.wait_for_subscribers, args.wait_timeout, stop):
+                time.sleep(SETTLE_S)
+            else:
+                print(f'soaring_bag play: fewer than {args.wait_for_subscribers} subscriber(s) '
+                      f'after {args.wait_timeout:g} s; playing anyway', file=sys.stderr)
         print(f'soaring_bag play: playing {len(plan.types)} topic(s) at rate {plan.rate:g}',
               file=sys.stderr, flush=True)
         sent = play(plan, node, stop)
