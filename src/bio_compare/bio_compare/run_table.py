@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from soaring_common.contract import STATE_TOPIC
 from soaring_sim.bag_io import BagError, read_run
 from soaring_sim.summary import climb_summary_of
 
@@ -18,7 +19,7 @@ COLUMNS = ('bag', 'species', 'objective', 'phi_deg', 't_f_s', 'delta_E_J', 'CL_m
 def run_row(bag: Path) -> dict[str, Any]:
     """Settings and summary of one graph run bag, read back from its /bird/state stream."""
     record = read_run(bag)
-    state = record.streams.get('/bird/state')
+    state = record.streams.get(STATE_TOPIC)
     if state is None or len(state) < 2:
         raise BagError(f'{bag} has no /bird/state stream with 2 or more states')
     summary = climb_summary_of(state.columns())

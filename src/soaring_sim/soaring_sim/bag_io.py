@@ -156,7 +156,7 @@ def read_run(bag: Path) -> RunRecord:
                     msg = reader.deserialize(raw, connection.msgtype)
                     rows.setdefault(connection.topic, []).append(msg)
         except Exception as exc:  # a damaged chunk or message, whatever rosbags calls it
-            raise BagError(f'cannot read bag {bag}: {_one_line(exc)}') from None
+            raise BagError(f'cannot read bag {bag}: {one_line(exc)}') from None
         for topic, msgs in rows.items():
             record.streams[topic] = JointStream(
                 stamp_ns=np.array([stamp_ns_of(m.header.stamp) for m in msgs], dtype=np.int64),
@@ -203,7 +203,7 @@ class _open_reader:
             self.reader = AnyReader([self.bag], default_typestore=TYPESTORE)
             self.reader.open()
         except Exception as exc:  # rosbags raises several unrelated types for bad files
-            raise BagError(f'cannot read bag {self.bag}: {_one_line(exc)}') from None
+            raise BagError(f'cannot read bag {self.bag}: {one_line(exc)}') from None
         return self.reader
 
     def __exit__(self, *exc: object) -> None:
@@ -211,6 +211,13 @@ class _open_reader:
             self.reader.close()
 
 
-def _one_line(exc: BaseException) -> str:
+def one_line(exc: BaseException) -> str:
+    """The first line of an exception's text (its type name when it has none)."""
     text = str(exc).strip().splitlines()
     return text[0] if text else type(exc).__name__
+
+
+def error_line(exc: BaseException) -> str:
+    """``Type: first line`` of an exception, for one-line error messages."""
+    text = str(exc).strip().splitlines()
+    return f'{type(exc).__name__}: {text[0]}' if text else type(exc).__name__

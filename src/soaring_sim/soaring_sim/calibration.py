@@ -19,7 +19,8 @@ from scipy.optimize import minimize
 
 from .config import ClimbConfig
 from .fig2 import (N_LIMIT, OBJECTIVE_TOLERANCE, PAPER_DELTA_E_J, PAPER_WAN_TF_S, PHI_DEG,
-                   RANGE_TOLERANCE, SPECIES, TF_TOLERANCE, fly_in_process, plan)
+                   RANGE_TOLERANCE, SPECIES, TF_TOLERANCE, by_bank, featured_wan_row,
+                   fly_in_process, objective_pairs, plan, range_offsets)
 
 SEARCH_BOUNDS: dict[str, tuple[float, float]] = {
     'omega_radps': (10.0, 60.0), 'a1': (0.3, 3.0), 'a2': (0.03, 1.0),
@@ -30,7 +31,8 @@ SEARCH_BOUNDS: dict[str, tuple[float, float]] = {
 around the hand-tuned start, where one-at-a-time scans showed every climb gaining energy."""
 LOG_SCALED = frozenset({'omega_radps', 'a1', 'a2'})
 SCREEN_DT_S = 0.01
-"""The search screens at twice the default step; the chosen tuning is then checked at dt_s."""
+"""The search screens at a 10 ms step (4x the default); the chosen tuning is then checked at
+dt_s."""
 
 
 def fig2_rows(base: ClimbConfig, *, phi_deg: Sequence[float] = PHI_DEG) -> list[dict[str, Any]]:
@@ -41,27 +43,22 @@ def fig2_rows(base: ClimbConfig, *, phi_deg: Sequence[float] = PHI_DEG) -> list[
 def fig2_errors(rows: Sequence[dict[str, Any]]) -> list[float]:
     """Each Fig. 2 target's error divided by its tolerance (<= 1 means met)."""
     errors: list[float] = []
-    for species, (p_lo, p_hi) in PAPER_DELTA_E_J.items():
+    for species in PAPER_DELTA_E_J:
         mine = [r for r in rows if r['species'] == species]
         if not mine:
             continue
-        gains = [r['delta_E_J'] for r in mine]
-        errors += [abs(min(gains) / p_lo - 1) / RANGE_TOLERANCE,
-                   abs(max(gains) / p_hi - 1) / RANGE_TOLERANCE]
-        by_key = {(r['objective'], r['phi_deg']): r['delta_E_J'] for r in mine}
-        for (objective, phi), gain in by_key.items():
-            if objective == 'edot' and ('wdot', phi) in by_key:
-                other = by_key[('wdot', phi)]
-                errors.append(abs(other / gain - 1) / OBJECTIVE_TOLERANCE if gain > 0 else 10.0)
+        _, _, off_lo, off_hi = range_offsets(species, mine)
+        errors += [abs(off_lo) / RANGE_TOLERANCE, abs(off_hi) / RANGE_TOLERANCE]
+        for edot_gain, wdot_gain in objective_pairs(mine).values():
+            errors.append(abs(wdot_gain / edot_gain - 1) / OBJECTIVE_TOLERANCE
+                          if edot_gain > 0 else 10.0)
         for objective in ('edot', 'wdot'):
-            ordered = [by_key[k] for k in sorted(by_key, key=lambda k: abs(k[1]))
-                       if k[0] == objective]
+            ordered = [r['delta_E_J'] for r in by_bank(mine, objective)]
             rises = sum(max(0.0, b - a) for a, b in zip(ordered, ordered[1:]))
             errors.append(rises / max(1.0, abs(ordered[0])) * 10.0 if ordered else 0.0)
-    wan = [r for r in rows if (r['species'], r['objective']) == ('WAN', 'edot')
-           and math.isclose(r['phi_deg'], 10.0)]
-    if wan:
-        errors.append(abs(wan[0]['t_f_s'] / PAPER_WAN_TF_S - 1) / TF_TOLERANCE)
+    wan = featured_wan_row(rows)
+    if wan is not None:
+        errors.append(abs(wan['t_f_s'] / PAPER_WAN_TF_S - 1) / TF_TOLERANCE)
     errors.append(max(r['n_max'] for r in rows) / N_LIMIT)
     if any(r['end_reason'] != 'climb_end' for r in rows):
         errors.append(5.0)

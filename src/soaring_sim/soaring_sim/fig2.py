@@ -15,6 +15,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from soaring_common.contract import STATE_TOPIC
+
 from .bag_io import BagError, read_run
 from .climb import fly_climb
 from .config import ClimbConfig, validate
@@ -90,7 +92,7 @@ def graph_flyer(out_dir: Path, timeout_s: float = 300.0) -> Callable[[ClimbConfi
         run = run_graph(config, run_dir, timeout_s=timeout_s, progress=False)
         if run.interrupted:
             raise KeyboardInterrupt
-        states = read_run(run.bag).streams.get('/bird/state')
+        states = read_run(run.bag).streams.get(STATE_TOPIC)
         if states is None or len(states) < 2:
             raise BagError(f'bag {run.bag} holds fewer than 2 states')
         return Fig2Run(config=config, columns=states.columns(),
@@ -144,10 +146,9 @@ def check_targets(rows: Sequence[dict[str, Any]]) -> list[TargetCheck]:
         by_species.setdefault(row['species'], []).append(row)
     for species, species_rows in by_species.items():
         checks += _species_checks(species, species_rows)
-    wan = [r for r in rows if r['species'] == 'WAN' and r['objective'] == 'edot'
-           and math.isclose(r['phi_deg'], 10.0)]
-    if wan:
-        t_f = wan[0]['t_f_s']
+    wan = featured_wan_row(rows)
+    if wan is not None:
+        t_f = wan['t_f_s']
         off = t_f / PAPER_WAN_TF_S - 1.0
         checks.append(TargetCheck(
             target=f'WAN J_edot phi=10 deg t_f within {TF_TOLERANCE:.0%} of {PAPER_WAN_TF_S} s',
@@ -169,16 +170,14 @@ def check_targets(rows: Sequence[dict[str, Any]]) -> list[TargetCheck]:
 
 def _species_checks(species: str, rows: list[dict[str, Any]]) -> list[TargetCheck]:
     checks = []
-    gains = [r['delta_E_J'] for r in rows]
-    lo, hi = min(gains), max(gains)
     if species in PAPER_DELTA_E_J:
         p_lo, p_hi = PAPER_DELTA_E_J[species]
-        off_lo, off_hi = lo / p_lo - 1.0, hi / p_hi - 1.0
+        lo, hi, off_lo, off_hi = range_offsets(species, rows)
         checks.append(TargetCheck(
             target=f'{species} delta_E range within {RANGE_TOLERANCE:.0%} of {p_lo:g}-{p_hi:g} J',
             measured=f'{lo:.1f}-{hi:.1f} J (ends {off_lo:+.1%}, {off_hi:+.1%})',
             met=abs(off_lo) <= RANGE_TOLERANCE and abs(off_hi) <= RANGE_TOLERANCE))
-    pairs = _objective_pairs(rows)
+    pairs = objective_pairs(rows)
     if pairs:
         worst = max(abs(w / e - 1.0) for e, w in pairs.values())
         checks.append(TargetCheck(
@@ -186,8 +185,7 @@ def _species_checks(species: str, rows: list[dict[str, Any]]) -> list[TargetChec
                    'at each roll angle',
             measured=f'largest difference {worst:.1%}', met=worst <= OBJECTIVE_TOLERANCE))
     for objective in sorted({r['objective'] for r in rows}):
-        ordered = sorted((r for r in rows if r['objective'] == objective),
-                         key=lambda r: abs(r['phi_deg']))
+        ordered = by_bank(rows, objective)
         if len(ordered) < 2:
             continue
         gain = [r['delta_E_J'] for r in ordered]
@@ -203,7 +201,30 @@ def _species_checks(species: str, rows: list[dict[str, Any]]) -> list[TargetChec
     return checks
 
 
-def _objective_pairs(rows: list[dict[str, Any]]) -> dict[float, tuple[float, float]]:
+def featured_wan_row(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
+    """The row of the paper's featured climb (WAN, J_edot, phi = 10 deg), if flown."""
+    wan = [r for r in rows if r['species'] == 'WAN' and r['objective'] == 'edot'
+           and math.isclose(r['phi_deg'], 10.0)]
+    return wan[0] if wan else None
+
+
+def range_offsets(species: str, rows: Sequence[dict[str, Any]]
+                  ) -> tuple[float, float, float, float]:
+    """(lowest gain, highest gain, their relative offsets from the paper's range) of the rows
+    of ``species`` (J)."""
+    gains = [r['delta_E_J'] for r in rows if r['species'] == species]
+    p_lo, p_hi = PAPER_DELTA_E_J[species]
+    lo, hi = min(gains), max(gains)
+    return lo, hi, lo / p_lo - 1.0, hi / p_hi - 1.0
+
+
+def by_bank(rows: Sequence[dict[str, Any]], objective: str) -> list[dict[str, Any]]:
+    """The rows of ``objective`` in order of growing |phi|."""
+    return sorted((r for r in rows if r['objective'] == objective),
+                  key=lambda r: abs(r['phi_deg']))
+
+
+def objective_pairs(rows: Sequence[dict[str, Any]]) -> dict[float, tuple[float, float]]:
     """phi -> (delta_E with J_edot, delta_E with J_Wdot), where both were flown."""
     gains = {(r['objective'], r['phi_deg']): r['delta_E_J'] for r in rows}
     return {phi: (gains[('edot', phi)], gains[('wdot', phi)])

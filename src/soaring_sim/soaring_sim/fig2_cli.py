@@ -14,6 +14,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from soaring_common.params import EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError
@@ -73,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_RUN_FAILED
     except KeyboardInterrupt:
         print('fig2: interrupted', file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     rows = [run.row() for run in runs]
     write_table(rows, args.out / 'fig2_table.csv', args.out / 'fig2_table.md')
     plot_fig2(runs, args.out / 'fig2.png')

@@ -10,6 +10,9 @@ import json
 import sys
 from pathlib import Path
 
+from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.signals import interrupt_on_signals
+
 from .config import ClimbConfig, config_from_mapping
 from .graph_cli import parse_assignments
 from .version import code_version
@@ -39,6 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    interrupt_on_signals()
     try:
         settings = ClimbConfig().as_dict() | parse_assignments(args.set)
         config = config_from_mapping(settings | {'species': args.species,
@@ -79,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
                         args.out / 'fig2g_species.md')
     except KeyboardInterrupt:
         print('fig2g: interrupted', file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     except (RuntimeError, ValueError) as exc:
         print(f'fig2g: solve failed: {exc}', file=sys.stderr)
         return EXIT_SOLVE_FAILED

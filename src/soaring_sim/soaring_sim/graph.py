@@ -20,6 +20,8 @@ from typing import Any
 
 import yaml
 
+from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
+
 from .config import ClimbConfig
 
 NODE_MODULES = {
@@ -81,7 +83,7 @@ def node_command(name: str, params_file: Path, remaps: list[str] | None = None) 
     return [sys.executable, '-m', NODE_MODULES[name], *ros_args]
 
 
-class _Supervisor:
+class Supervisor:
     """The running node processes, their logs, and how to stop them."""
 
     def __init__(self, log_dir: Path, env: dict[str, str]) -> None:
@@ -151,7 +153,7 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
     params = write_params_file(config, out_dir / 'params.yaml',
                                {'bag_path': str(bag), 'required_state_subscribers': 2}
                                | (node_params or {}))
-    sup = _Supervisor(log_dir, ros_environment())
+    sup = Supervisor(log_dir, ros_environment())
     say = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else (lambda _: None)
     try:
         # The recorder is off the lockstep critical path and its QoS buffers what it has not
@@ -163,7 +165,7 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
             sup.start(name, node_command(name, params))
         # The vehicle starts only once the recorder has discovered the sensor and the ESC, so
         # that no stream of the run can be missing from the bag however short the run is.
-        for topic in ('/sensor/measurement', '/esc/command'):
+        for topic in (MEASUREMENT_TOPIC, COMMAND_TOPIC):
             sup.wait_for_line('recorder', f'publisher seen on {topic}', READY_TIMEOUT_S)
         sup.start('dynamics', node_command('dynamics', params))
         partial = log_dir / 'pids.json.part'  # renamed into place, so readers never see half
@@ -190,7 +192,7 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
     return GraphRun(bag=bag, exit_codes=sup.codes(), done=done)
 
 
-def _supervise(sup: _Supervisor, timeout_s: float) -> None:
+def _supervise(sup: Supervisor, timeout_s: float) -> None:
     """Return when every node has exited cleanly; raise GraphError naming a node that failed."""
     deadline = time.monotonic() + timeout_s
     drain_deadline: float | None = None

@@ -15,6 +15,7 @@ from typing import Any
 
 import yaml
 
+from soaring_common.contract import STATE_TOPIC
 from soaring_common.params import EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
@@ -143,7 +144,7 @@ def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float):
     if run.interrupted:
         raise _Interrupted(run.bag)
     record = read_run(run.bag)
-    state = record.streams.get('/bird/state')
+    state = record.streams.get(STATE_TOPIC)
     if state is None or len(state) < 2:
         raise BagError(f'bag {run.bag} holds fewer than 2 states')
     columns = state.columns()

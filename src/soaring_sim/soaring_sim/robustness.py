@@ -18,6 +18,7 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC  # noqa: E402
 from wind_sensor.faults import FAULT_NAMES  # noqa: E402
 
 from .bag_io import BagError, read_run  # noqa: E402
@@ -125,8 +126,8 @@ def graph_flyer(out_dir: Path, timeout_s: float = 300.0) -> Callable[[Case], Fli
         if run.interrupted:
             raise KeyboardInterrupt
         record = read_run(run.bag)
-        states = record.streams.get('/bird/state')
-        measured = record.streams.get('/sensor/measurement')
+        states = record.streams.get(STATE_TOPIC)
+        measured = record.streams.get(MEASUREMENT_TOPIC)
         if states is None or len(states) < 2 or measured is None:
             raise BagError(f'bag {run.bag} holds fewer than 2 states or no measurements')
         return Flight(columns=states.columns(), J=measured.position[:, 0],

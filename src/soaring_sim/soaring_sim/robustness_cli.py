@@ -19,10 +19,12 @@ import textwrap
 from collections.abc import Callable, Iterable
 from datetime import datetime
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
 from tqdm import tqdm
 
+from soaring_common.cli import OneLineParser
+from soaring_common.params import EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError
@@ -37,16 +39,7 @@ from .version import code_version
 PROG = 'robustness'
 EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
-EXIT_INTERRUPTED = 130
 DEFAULT_SEEDS = (0, 1, 2)
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse that refuses bad input in one line (no usage block)."""
-
-    def error(self, message: str) -> NoReturn:
-        print(f'{self.prog}: {message} (see --help)', file=sys.stderr)
-        sys.exit(EXIT_BAD_INPUT)
 
 
 def _finite(text: str) -> float:
@@ -100,7 +93,7 @@ with --set noise_sigma=... to see them together
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog=PROG, description=textwrap.fill(DESCRIPTION),
+    parser = OneLineParser(prog=PROG, description=textwrap.fill(DESCRIPTION),
                      epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--fault', required=True, choices=FAULTS, metavar='FAULT',
                         help=f'the fault to vary: {", ".join(FAULTS)}')

@@ -25,7 +25,7 @@ from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
-from .bag_io import TYPESTORE, BagError, reliable_qos
+from .bag_io import TYPESTORE, BagError, one_line, reliable_qos
 
 SWEEP_KEY = 'soaring.sweep'
 CLIMB_TOPIC = '/sweep/climb'
@@ -168,8 +168,7 @@ def read_sweep(bag: Path) -> SweepRecord:
     except BagError:
         raise
     except Exception as exc:  # rosbags raises several unrelated types for bad files
-        text = str(exc).strip().splitlines()
-        raise BagError(f'cannot read sweep bag {bag}: {text[0] if text else exc!r}') from None
+        raise BagError(f'cannot read sweep bag {bag}: {one_line(exc)}') from None
     return SweepRecord(climbs=columns[CLIMB_TOPIC], samples=columns[SAMPLE_TOPIC], meta=meta)
 
 

@@ -20,11 +20,13 @@ import time
 from collections.abc import Iterator
 from contextlib import ExitStack, contextmanager
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
+from soaring_common.cli import OneLineParser
+from soaring_common.params import EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
-from .bag_io import BagError
+from .bag_io import BagError, error_line, one_line
 from .sweep import (SweepError, SweepOutcome, dask_client, missing_chunks, plan_chunks,
                     prepare_dir, run_sweep)
 from .sweep_config import SweepConfig, count_lines, load_sweep_config
@@ -34,7 +36,6 @@ from .version import code_version
 PROG = 'sweep'
 EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
-EXIT_INTERRUPTED = 130
 DESCRIPTION = ('Fly every combination of a sweep config (supplement Table 2) with the batch '
                'engine, in chunks on a Dask cluster (default: one worker per core here), keep '
                'each finished chunk under DIR/chunks, and write the simulated climbs and the '
@@ -51,14 +52,6 @@ crash): finished chunks are kept and not flown again; the bag is rebuilt from th
 """
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse that refuses bad input in one line (no usage block)."""
-
-    def error(self, message: str) -> NoReturn:
-        print(f'{self.prog}: {message} (see --help)', file=sys.stderr)
-        sys.exit(EXIT_BAD_INPUT)
-
-
 def _count(text: str) -> int:
     try:
         value = int(text)
@@ -70,7 +63,7 @@ def _count(text: str) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog=PROG, description=textwrap.fill(DESCRIPTION), epilog=EPILOG,
+    parser = OneLineParser(prog=PROG, description=textwrap.fill(DESCRIPTION), epilog=EPILOG,
                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('config', type=Path, metavar='CONFIG.yaml', help='the sweep config')
     parser.add_argument('--out', type=Path, default=None, metavar='DIR',
@@ -135,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f'{PROG}: {exc}', file=sys.stderr)
         return EXIT_RUN_FAILED
     except Exception as exc:  # a worker's failure or a lost scheduler, whatever Dask calls it
-        print(f'{PROG}: sweep failed: {type(exc).__name__}: {_one_line(exc)}', file=sys.stderr)
+        print(f'{PROG}: sweep failed: {error_line(exc)}', file=sys.stderr)
         return EXIT_RUN_FAILED
     return _report(config, out, args, outcome, time.perf_counter() - started)
 
@@ -152,7 +145,7 @@ def _client(args: argparse.Namespace, needed: bool) -> Iterator[Any]:
                 client = stack.enter_context(dask_client(scheduler=args.scheduler,
                                                          workers=args.workers))
         except OSError as exc:  # includes dask's connection timeouts
-            raise SweepError(f'cannot start or reach the Dask cluster: {_one_line(exc)}') \
+            raise SweepError(f'cannot start or reach the Dask cluster: {one_line(exc)}') \
                 from None
         yield client
 
@@ -190,11 +183,6 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
                'code_version': code_version()}
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     return 0
-
-
-def _one_line(exc: BaseException) -> str:
-    text = str(exc).strip().splitlines()
-    return text[0] if text else type(exc).__name__
 
 
 if __name__ == '__main__':

@@ -12,6 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from soaring_common.params import EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from ..bag_io import BagError
@@ -80,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILED
     except KeyboardInterrupt:
         print(f'soaring_bag {args.verb}: interrupted', file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     return EXIT_BAD_INPUT
 
 

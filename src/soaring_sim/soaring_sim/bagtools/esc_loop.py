@@ -11,13 +11,13 @@ from pathlib import Path
 
 import numpy as np
 
+from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
+
 from ..bag_io import BagError, read_custom_run, read_run
 from ..config import ClimbConfig, config_from_mapping
-from ..graph import (READY_TIMEOUT_S, RECORDER_NICENESS, GraphError, _Supervisor, node_command,
+from ..graph import (READY_TIMEOUT_S, RECORDER_NICENESS, GraphError, Supervisor, node_command,
                      ros_environment, write_params_file)
 
-MEASUREMENT_TOPIC = '/sensor/measurement'
-COMMAND_TOPIC = '/esc/command'
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -61,7 +61,7 @@ def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
         raise GraphError(f'{new_bag} already exists; choose another --out')
     (out_dir / 'logs').mkdir(exist_ok=True)
     params = write_params_file(config, out_dir / 'params.yaml', {'bag_path': str(new_bag)})
-    sup = _Supervisor(out_dir / 'logs', ros_environment())
+    sup = Supervisor(out_dir / 'logs', ros_environment())
     try:
         sup.start('recorder', node_command('recorder', params), niceness=RECORDER_NICENESS)
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
@@ -77,7 +77,7 @@ def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
     return new_bag
 
 
-def _wait_all(sup: _Supervisor, timeout_s: float) -> None:
+def _wait_all(sup: Supervisor, timeout_s: float) -> None:
     """Until every process has exited; a non-zero exit is a GraphError naming the process."""
     deadline = time.monotonic() + timeout_s
     while True:

@@ -12,7 +12,7 @@ import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
-from ..bag_io import BagError
+from ..bag_io import BagError, error_line
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -89,7 +89,7 @@ def _from_metadata(bag: Path, path: Path) -> BagSummary:
             version=int(info.get('version', 0)),
             custom_data=dict(info.get('custom_data') or {}))
     except (yaml.YAMLError, KeyError, TypeError, ValueError, AttributeError) as exc:
-        raise BagError(f'{path} is not rosbag2 metadata: {type(exc).__name__}: {exc}') from None
+        raise BagError(f'{path} is not rosbag2 metadata: {error_line(exc)}') from None
     if summary.storage != 'mcap':
         raise BagError(f'{bag} uses storage {summary.storage!r}; only mcap is supported')
     missing = [f.name for f in files if not f.exists()]
@@ -107,7 +107,7 @@ def _from_mcap(bag: Path, files: list[Path]) -> BagSummary:
             with path.open('rb') as handle:
                 summary = make_reader(handle).get_summary()
         except (McapError, ValueError, EOFError, OSError, KeyError) as exc:
-            raise BagError(f'cannot read {path}: {_reason(exc)} (truncated? try '
+            raise BagError(f'cannot read {path}: {error_line(exc)} (truncated? try '
                            f'`soaring_bag recover {bag}`)') from None
         if summary is None or summary.statistics is None:
             raise BagError(f'{path} has no MCAP summary (truncated? try '
@@ -132,11 +132,6 @@ def _from_mcap(bag: Path, files: list[Path]) -> BagSummary:
     return BagSummary(path=bag, files=files, storage='mcap', start_ns=start or 0,
                       duration_ns=(end - start) if start is not None else 0,
                       message_count=total, topics=topics)
-
-
-def _reason(exc: BaseException) -> str:
-    text = str(exc).strip().splitlines()
-    return f'{type(exc).__name__}: {text[0]}' if text else type(exc).__name__
 
 
 def format_info(summary: BagSummary) -> str:

@@ -12,7 +12,7 @@ from typing import Any
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
-from ..bag_io import BagError
+from ..bag_io import BagError, error_line
 
 
 @dataclass(frozen=True)
@@ -43,7 +43,7 @@ def _iter_file(path: Path, topics: set[str] | None,
                 yield RawMessage(channel.topic, schema.name if schema else '', message.log_time,
                                  message.data)
     except (McapError, ValueError, EOFError, KeyError) as exc:
-        raise BagError(f'cannot read {path}: {type(exc).__name__}: {exc} '
+        raise BagError(f'cannot read {path}: {error_line(exc)} '
                        '(truncated? try `soaring_bag recover`)') from None
 
 

@@ -7,6 +7,7 @@ recorded QoS. Types not installed here are named and skipped; the rest play.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from dataclasses import dataclass, field
@@ -49,9 +50,9 @@ def make_plan(bag: Path, *, topics: list[str] | None = None,
               remaps: list[str] | None = None, rate: float = 1.0,
               start_offset_s: float = 0.0) -> PlayPlan:
     """Check the options against the bag; BagError or ValueError with one line when wrong."""
-    if not rate > 0.0 or rate != rate or rate == float('inf'):
+    if not (math.isfinite(rate) and rate > 0.0):
         raise ValueError(f'--rate must be a positive finite number, got {rate!r}')
-    if not start_offset_s >= 0.0 or start_offset_s == float('inf'):
+    if not (math.isfinite(start_offset_s) and start_offset_s >= 0.0):
         raise ValueError(f'--start-offset must be a finite number >= 0, got {start_offset_s!r}')
     summary = summarize(bag)
     recorded = {t.name: t.type for t in summary.topics}

@@ -12,7 +12,7 @@ from mcap.stream_reader import StreamReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.metadata import parse_qos
 
-from ..bag_io import RUN_KEY, RUN_SIDECAR, TYPESTORE, BagError
+from ..bag_io import RUN_KEY, RUN_SIDECAR, TYPESTORE, BagError, error_line
 from .inspect import mcap_files
 
 UNKNOWN_HASH = 'RIHS01_' + '0' * 64
@@ -73,7 +73,7 @@ def _copy_records(path: Path, writer: Writer, counts: dict[str, int]) -> str:
                     writer.write(connections[record.channel_id], record.log_time, record.data)
                     counts[channel.topic] = counts.get(channel.topic, 0) + 1
         except (McapError, EOFError, ValueError, OSError, KeyError) as exc:
-            return f'{type(exc).__name__}: {exc}'.splitlines()[0]
+            return error_line(exc)
     return ''
 
 
