@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from esc_controller.law import EscGains, lift_rate_command
@@ -168,3 +170,14 @@ def test_wdot_objective_measures_the_wind_rate() -> None:
     traj = fly_climb(ClimbConfig(objective='wdot', t_max_s=0.25))
     np.testing.assert_array_equal(traj.J, traj.column('Wdot'))
     assert not np.array_equal(traj.J, traj.column('edot'))
+
+
+def test_a_state_outside_the_math_domain_diverges_instead_of_raising() -> None:
+    plant = Plant.from_config(ClimbConfig())
+    x = initial_state(ClimbConfig())
+    x[VA] = 0.0  # the psi and gamma equations divide by V_a
+    x_next = advance(x, 0.0, plant)
+    assert not np.all(np.isfinite(x_next))
+    assert end_reason(x, x_next, plant.dt_s, plant) == 'diverged'
+    x[VA] = math.inf
+    assert end_reason(x, advance(x, 0.0, plant), plant.dt_s, plant) == 'diverged'

@@ -161,3 +161,23 @@ def test_state_derivative_hand_computed_level_flight_in_calm_air() -> None:
     assert dx[GAMMA] == pytest.approx((37.882 - m * 9.81) / (m * 10.0), rel=1e-12)
     assert dx[PSI] == pytest.approx(0.0, abs=1e-15)
     assert (dx[PHI], dx[CL]) == (0.3, -0.4)
+
+
+def test_scalar_math_gives_the_numpy_results() -> None:
+    """Same IEEE arithmetic; only sin/cos/log may differ in the last bit (math's libm against
+    numpy's own vector loops on some CPUs), hence a tolerance of a few ulp."""
+    from soaring_sim.derived import derived_quantities, derived_rows
+    from soaring_sim.model import SCALAR_MATH
+    airframe, wind = WAN_A, LogWind(VW_ref_mps=8.0, z_ref_m=10.0, h0_m=0.03)
+    rng = np.random.default_rng(11)
+    lows = np.array([-50, -50, 0.5, 6, -1.2, -3, -0.8, 0.0])
+    highs = np.array([50, 50, 30, 30, 1.2, 3, 0.8, 1.5])
+    batch = rng.uniform(lows[:, None], highs[:, None], (N_STATES, 200))
+    dx_batch = state_derivative(batch, 0.0, 0.7, airframe, wind)
+    derived_batch = np.stack(derived_rows(batch, airframe, wind))
+    for i in range(batch.shape[1]):
+        x = batch[:, i]
+        dx = np.array(state_derivative(x.tolist(), 0.0, 0.7, airframe, wind, xp=SCALAR_MATH))
+        np.testing.assert_allclose(dx, dx_batch[:, i], rtol=1e-14, atol=1e-300)
+        np.testing.assert_allclose(derived_quantities(x, airframe, wind), derived_batch[:, i],
+                                   rtol=1e-14, atol=1e-300)

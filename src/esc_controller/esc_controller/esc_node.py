@@ -31,7 +31,7 @@ from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
 from soaring_common.relay import RelayNode, run_relay
 
 from .law import DEFAULT_GAINS, EscGains, LiftRateController
-from .messages import command_msg, measured_value, measurement_time_s
+from .messages import CommandWire, measured_value, measurement_time_s
 
 NODE_NAME = 'esc_controller'
 DEFAULTS = {'omega_radps': DEFAULT_GAINS.omega_radps, 'a1': DEFAULT_GAINS.a1,
@@ -54,10 +54,11 @@ class EscNode(RelayNode):
         except TypeError:
             raise ValueError(f'ESC gains must be numbers, got {self.parameters}') from None
         self.law = LiftRateController(gains)
+        self.wire = CommandWire()
 
-    def respond(self, measurement: JointState) -> JointState:
+    def respond(self, measurement: JointState) -> bytes:
         u = self.law.command(measurement_time_s(measurement), measured_value(measurement))
-        return command_msg(measurement, u)
+        return self.wire.command_bytes(measurement, u)
 
     def farewell(self) -> str:
         held_count = self.law.non_finite_count

@@ -6,8 +6,9 @@ import math
 
 from sensor_msgs.msg import JointState
 
-from soaring_common.contract import COMMAND_NAME, stamp_ns_of
+from soaring_common.contract import COMMAND_NAME, WORLD_FRAME, stamp_ns_of, time_msg
 from soaring_common.simtime import stamp_seconds
+from soaring_common.wire import FramedTemplates
 
 
 def measured_value(msg: JointState) -> float:
@@ -20,10 +21,25 @@ def measurement_time_s(msg: JointState) -> float:
     return stamp_seconds(stamp_ns_of(msg.header.stamp))
 
 
-def command_msg(measurement: JointState, u_CL_per_s: float) -> JointState:
+def command_msg(stamp_ns: int, frame_id: str, u_CL_per_s: float) -> JointState:
     """dC_L/dt in ``velocity`` under the name C_L, stamped with the measured state's time."""
     msg = JointState()
-    msg.header = measurement.header
+    msg.header.stamp = time_msg(stamp_ns)
+    msg.header.frame_id = frame_id
     msg.name = [COMMAND_NAME]
     msg.velocity = [u_CL_per_s]
     return msg
+
+
+class CommandWire:
+    """/esc/command serialized for publishing (soaring_common.wire), with the header of the
+    measurement answered."""
+
+    def __init__(self) -> None:
+        self.templates = FramedTemplates(lambda stamp_ns, frame_id, values: command_msg(
+            stamp_ns, frame_id, values[0]), 1)
+        self.templates.prepare(WORLD_FRAME)
+
+    def command_bytes(self, measurement: JointState, u_CL_per_s: float) -> bytes:
+        return self.templates.serialize(stamp_ns_of(measurement.header.stamp),
+                                        measurement.header.frame_id, (u_CL_per_s,))

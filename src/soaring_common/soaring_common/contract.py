@@ -13,6 +13,8 @@ ODOM_TOPIC = '/bird/odom'
 MEASUREMENT_TOPIC = '/sensor/measurement'
 COMMAND_TOPIC = '/esc/command'
 COMMAND_NAME = 'C_L'
+WORLD_FRAME = 'world'
+"""frame_id of /bird/state and /bird/odom, which the sensor and the ESC copy into theirs."""
 """/esc/command is a JointState with name [C_L] and velocity [dC_L/dt in 1/s]."""
 
 LINK_DEPTH = 10000
@@ -51,7 +53,8 @@ def link_qos(reliability: str, durability: str, depth: int) -> QoSProfile:
     durabilities = {'transient_local': DurabilityPolicy.TRANSIENT_LOCAL,
                     'volatile': DurabilityPolicy.VOLATILE}
     if reliability not in reliabilities:
-        raise ValueError(f"qos_reliability must be 'reliable' or 'best_effort', got {reliability!r}")
+        raise ValueError(f"qos_reliability must be 'reliable' or 'best_effort', "
+                         f'got {reliability!r}')
     if durability not in durabilities:
         raise ValueError(f"qos_durability must be 'transient_local' or 'volatile', "
                          f'got {durability!r}')

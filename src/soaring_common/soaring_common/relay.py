@@ -38,8 +38,8 @@ class RelayNode(Node):
         self.done = False
         self.create_timer(0.2, self._watch_upstream)
 
-    def respond(self, msg: JointState) -> JointState:
-        """The answer to one input message."""
+    def respond(self, msg: JointState) -> JointState | bytes:
+        """The answer to one input message (a message, or one serialized by soaring_common.wire)."""
         raise NotImplementedError
 
     def farewell(self) -> str:

@@ -31,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f'bench_graph: {exc}', file=sys.stderr)
         return 2
-    rates, rtfs = [], []
+    rates, rtfs, steady_rates = [], [], []
     for i in range(args.repeats):
         with tempfile.TemporaryDirectory() as tmp:
             try:
@@ -42,8 +42,11 @@ def main(argv: list[str] | None = None) -> int:
         steps, wall_s, t_f = run.done['steps'], run.done['wall_s'], run.done['t_f_s']
         rates.append(steps / wall_s)
         rtfs.append(t_f / wall_s)
+        steady_rates.append(run.done['steady_steps_per_s'])
         print(f'graph run {i + 1}/{args.repeats}: {steps} steps in {wall_s:.3f} s wall '
-              f'-> {steps / wall_s:.0f} steps/s, rtf {t_f / wall_s:.2f}', flush=True)
+              f'-> {steps / wall_s:.0f} steps/s, rtf {t_f / wall_s:.2f} '
+              f'(first command after {run.done["first_step_s"] * 1e3:.1f} ms; '
+              f'{steady_rates[-1]:.0f} steps/s after it)', flush=True)
     started = time.perf_counter()
     loops = 0
     while time.perf_counter() - started < 2.0 or loops < 3:
@@ -59,10 +62,13 @@ def main(argv: list[str] | None = None) -> int:
           f't_f {t_f:.3f} s')
     print(f'{"driver":<22}{"steps/s":>12}{"rtf":>10}')
     print(f'{"lockstep graph (med.)":<22}{graph_rate:>12.0f}{graph_rtf:>10.2f}')
+    steady = statistics.median(steady_rates)
+    print(f'{"  after 1st command":<22}{steady:>12.0f}{steady * config.dt_s:>10.2f}')
     print(f'{"in-process loop":<22}{loop_steps / loop_wall_s:>12.0f}{t_f / loop_wall_s:>10.2f}')
     print(f'in-process / graph speed ratio: {(loop_steps / loop_wall_s) / graph_rate:.1f}')
     verdict = 'met' if graph_rtf >= args.target_rtf else 'MISSED'
-    print(f'target: graph rtf >= {args.target_rtf:g} at {1 / config.dt_s:g} Hz: {verdict}')
+    print(f'target: graph rtf >= {args.target_rtf:g} at {1 / config.dt_s:g} Hz over the whole '
+          f'climb (median of {args.repeats}): {verdict}')
     return 0
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -23,9 +24,8 @@ from wind_sensor.measurement import SOURCE_QUANTITY
 from .config import ClimbConfig
 from .derived import DERIVED_NAMES, derived_quantities
 from .integrator import rk4_step
-from .model import (CL, GAMMA, N_STATES, PHI, PSI, STATE_NAMES, VA, Z, Airframe, FloatArray,
-                    LogWind)
-from .model import state_derivative
+from .model import (CL, GAMMA, N_STATES, PHI, PSI, SCALAR_MATH, SCALAR_MATH_ERRORS, STATE_NAMES,
+                    VA, Z, Airframe, FloatArray, LogWind, state_derivative)
 
 END_REASONS = ('climb_end', 'stall', 'ground_strike', 'time_limit', 'diverged')
 """climb_end: the flight path angle has come back down to 0 after climbing (the top of the
@@ -81,39 +81,58 @@ def advance(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> Floa
     """x_{k+1} from x_k under a held lift-rate command (roll rate 0, as in the paper).
 
     The command is limited once, at x_k, and held over the step; C_L is then clipped to its
-    limits, so a command that would carry C_L past a limit stops it there.
+    limits, so a command that would carry C_L past a limit stops it there. One state (8,) is
+    stepped on Python floats (SCALAR_MATH, the same arithmetic), a batch (8, N) with numpy.
     """
     u_CL = limited_lift_rate(x, u_CL_per_s, plant)
+    if np.ndim(x) == 1:
+        u_one = float(u_CL)
 
-    def rhs(xs: FloatArray) -> FloatArray:
-        return state_derivative(xs, 0.0, u_CL, plant.airframe, plant.wind)
+        def rhs(xs: FloatArray) -> FloatArray:
+            try:
+                return np.array(state_derivative(xs.tolist(), 0.0, u_one, plant.airframe,
+                                                 plant.wind, xp=SCALAR_MATH))
+            except SCALAR_MATH_ERRORS:  # numpy would give inf/NaN: the climb diverges
+                return np.full(N_STATES, np.nan)
+    else:
+        def rhs(xs: FloatArray) -> FloatArray:
+            return state_derivative(xs, 0.0, u_CL, plant.airframe, plant.wind)
 
     x_next = rk4_step(rhs, x, plant.dt_s)
-    x_next[CL] = np.clip(x_next[CL], plant.CL_min, plant.CL_max)
+    x_next[CL] = np.minimum(np.maximum(x_next[CL], plant.CL_min), plant.CL_max)  # np.clip, faster
     return x_next
+
+
+def end_checks(x_prev: FloatArray, x: FloatArray, t_s: float,
+               plant: Plant) -> tuple[tuple[str, Any], ...]:
+    """(reason, hit) for each end of a climb at ``x`` (reached from ``x_prev``), lowest
+    precedence first: time limit, climb end, stall, ground strike, diverged. A hit is a bool for
+    one state ``(8,)`` and a boolean array for a batch ``(8, N)``."""
+    return (
+        ('time_limit', t_s >= plant.t_max_s - 1e-9 * plant.dt_s),
+        ('climb_end', (x_prev[GAMMA] > 0.0) & (x[GAMMA] <= 0.0)),
+        ('stall', x[VA] <= plant.V_min_mps),
+        ('ground_strike', x[Z] <= plant.wind.h0_m),
+        ('diverged', ~np.isfinite(x).all(axis=0)),
+    )
 
 
 def end_codes(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> np.ndarray:
     """Why each climb ends at ``x`` (reached from ``x_prev``): 1 + index in END_REASONS, or 0
-    to go on. One state ``(8,)`` or a batch ``(8, N)``; the checks apply in END_REASONS' order
-    of precedence: diverged, ground strike, stall, climb end, time limit."""
+    to go on; the checks of ``end_checks``, later ones taking precedence."""
     codes = np.zeros(np.shape(x)[1:], dtype=np.int8)
-    checks = (
-        ('time_limit', np.full(codes.shape, t_s >= plant.t_max_s - 1e-9 * plant.dt_s)),
-        ('climb_end', (x_prev[GAMMA] > 0.0) & (x[GAMMA] <= 0.0)),
-        ('stall', x[VA] <= plant.V_min_mps),
-        ('ground_strike', x[Z] <= plant.wind.h0_m),
-        ('diverged', ~np.all(np.isfinite(x), axis=0)),
-    )
-    for name, hit in checks:  # later checks take precedence
+    for name, hit in end_checks(x_prev, x, t_s, plant):
         codes = np.where(hit, END_REASONS.index(name) + 1, codes).astype(np.int8)
     return codes
 
 
 def end_reason(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> str | None:
-    """Why the climb ends at state ``x`` (reached from ``x_prev``), or None to go on."""
-    code = int(end_codes(x_prev, x, t_s, plant))
-    return END_REASONS[code - 1] if code else None
+    """Why the climb ends at state ``x`` (reached from ``x_prev``), or None to go on: the
+    ``end_checks`` hit of highest precedence."""
+    for name, hit in reversed(end_checks(x_prev, x, t_s, plant)):
+        if hit:
+            return name
+    return None
 
 
 def step_vehicle(x: FloatArray, u_CL_per_s: float, k: int,

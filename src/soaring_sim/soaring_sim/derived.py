@@ -5,11 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 from .model import (
+    NUMPY_MATH,
+    SCALAR_MATH,
+    SCALAR_MATH_ERRORS,
+    STATE_NAMES,
+    Z,
     Airframe,
     FloatArray,
     LogWind,
-    STATE_NAMES,
-    Z,
+    MathNamespace,
     energy_rate_mps,
     ground_speed_mps,
     load_factor,
@@ -23,15 +27,27 @@ PUBLISHED_NAMES: tuple[str, ...] = STATE_NAMES + DERIVED_NAMES
 """The ``name`` list of /bird/state, in order."""
 
 
+def derived_rows(x: FloatArray, airframe: Airframe, wind: LogWind,
+                 xp: MathNamespace = NUMPY_MATH) -> list[FloatArray]:
+    """The quantities in DERIVED_NAMES order, in the math namespace ``xp``."""
+    return [
+        total_energy_J(x, airframe),
+        energy_rate_mps(x, airframe, wind, xp=xp),
+        wind_rate_mps2(x, wind, xp),
+        load_factor(x, airframe),
+        ground_speed_mps(x, wind, xp),
+        wind.speed_mps(x[Z], xp),
+    ]
+
+
 def derived_quantities(x: FloatArray, airframe: Airframe, wind: LogWind) -> FloatArray:
-    """Rows in DERIVED_NAMES order, for one state (shape (6,)) or a batch (6, N)."""
-    return np.stack(
-        [
-            total_energy_J(x, airframe),
-            energy_rate_mps(x, airframe, wind),
-            wind_rate_mps2(x, wind),
-            load_factor(x, airframe),
-            ground_speed_mps(x, wind),
-            wind.speed_mps(x[Z]),
-        ]
-    )
+    """Rows in DERIVED_NAMES order, for one state (shape (6,)) or a batch (6, N).
+
+    One state is worked out on Python floats (same arithmetic, several times faster); a state
+    outside math's domain gives NaN rows, as numpy would give NaN or inf."""
+    if np.ndim(x) == 1:
+        try:
+            return np.array(derived_rows(x.tolist(), airframe, wind, SCALAR_MATH))
+        except SCALAR_MATH_ERRORS:
+            return np.full(len(DERIVED_NAMES), np.nan)
+    return np.stack(derived_rows(x, airframe, wind))

@@ -68,7 +68,7 @@ from soaring_common.spin import drain, spin_until
 from .climb import Plant, initial_state, step_vehicle
 from .config import ClimbConfig, config_from_mapping
 from .derived import derived_quantities
-from .messages import clock_msg, command_from_msg, odom_msg, state_msg
+from .messages import VehicleWire, command_from_msg
 from .model import FloatArray, ground_velocity_mps
 from .realtime import (CommandLatency, HeldCommand, TickSchedule, realtime_report,
                        stepping_config)
@@ -168,6 +168,7 @@ class DynamicsNode(Node):
         self.trailing: list[tuple[Publisher, Any]] = []
         """Real time: clock and odometry of state k, published once its command is in (or
         after the next state), so that they do not compete with the loop's messages."""
+        self.wire = VehicleWire()
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, LINK_QOS)
         self.state_pub = self.create_publisher(JointState, STATE_TOPIC, LINK_QOS)
         self.odom_pub = self.create_publisher(Odometry, ODOM_TOPIC, LINK_QOS)
@@ -207,10 +208,11 @@ class DynamicsNode(Node):
         """The messages of state k, /bird/state first: it is on the critical path of the loop;
         clock and odometry are not (built lazily, so lockstep publishes the state at once)."""
         stamp_ns = step_stamp_ns(k, self.plant.dt_s)
-        yield self.state_pub, state_msg(stamp_ns, x,
-                                        derived_quantities(x, self.plant.airframe, self.plant.wind))
-        yield self.clock_pub, clock_msg(stamp_ns)
-        yield self.odom_pub, odom_msg(stamp_ns, x, ground_velocity_mps(x, self.plant.wind))
+        derived = derived_quantities(x, self.plant.airframe, self.plant.wind)
+        yield self.state_pub, self.wire.state_bytes(stamp_ns, x, derived)
+        yield self.clock_pub, self.wire.clock_bytes(stamp_ns)
+        yield self.odom_pub, self.wire.odom_bytes(stamp_ns, x,
+                                                  ground_velocity_mps(x, self.plant.wind))
 
     def publish_state(self, outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
         """Publish state k (``outgoing``: its messages when already built)."""

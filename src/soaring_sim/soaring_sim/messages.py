@@ -3,18 +3,19 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from soaring_common.contract import COMMAND_NAME, time_msg
+from soaring_common.contract import COMMAND_NAME, WORLD_FRAME, time_msg
+from soaring_common.wire import CdrTemplate
 
 from .derived import PUBLISHED_NAMES
-from .model import FloatArray, GAMMA, PHI, PSI, X, Y, Z
+from .model import GAMMA, N_STATES, PHI, PSI, X, Y, Z, FloatArray
 
-WORLD_FRAME = 'world'
 BODY_FRAME = 'bird'
 
 
@@ -33,24 +34,34 @@ def state_msg(stamp_ns: int, x: FloatArray, derived: FloatArray) -> JointState:
     return msg
 
 
-def odom_msg(stamp_ns: int, x: FloatArray, ground_velocity_mps: FloatArray) -> Odometry:
-    """/bird/odom: position, attitude (yaw psi, pitch -gamma, roll phi) and inertial velocity.
+ODOM_VALUE_COUNT = 10
+"""Numbers of /bird/odom: position (3), orientation quaternion x, y, z, w (4), velocity (3)."""
 
-    The twist is the inertial velocity expressed in the world frame (not the body frame) so that
+
+def odom_values(x: FloatArray, ground_velocity_mps: Sequence[float]) -> list[float]:
+    """Position, attitude (yaw psi, pitch -gamma, roll phi) as a quaternion, inertial velocity.
+
+    The velocity is the inertial one expressed in the world frame (not the body frame) so that
     a 3D view can draw it without the attitude.
     """
+    q = quaternion_from_euler(float(x[PHI]), -float(x[GAMMA]), float(x[PSI]))
+    return [float(x[X]), float(x[Y]), float(x[Z]), *q, *(float(c) for c in ground_velocity_mps)]
+
+
+def odom_from_values(stamp_ns: int, values: Sequence[float]) -> Odometry:
+    """/bird/odom from the ODOM_VALUE_COUNT numbers of ``odom_values``."""
     msg = Odometry()
     msg.header.stamp = time_msg(stamp_ns)
     msg.header.frame_id = WORLD_FRAME
     msg.child_frame_id = BODY_FRAME
-    msg.pose.pose.position.x, msg.pose.pose.position.y, msg.pose.pose.position.z = (
-        float(x[X]), float(x[Y]), float(x[Z]))
-    qx, qy, qz, qw = quaternion_from_euler(float(x[PHI]), -float(x[GAMMA]), float(x[PSI]))
-    q = msg.pose.pose.orientation
-    q.x, q.y, q.z, q.w = qx, qy, qz, qw
-    v = msg.twist.twist.linear
-    v.x, v.y, v.z = (float(c) for c in ground_velocity_mps)
+    p, q, v = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist.linear
+    p.x, p.y, p.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z = (float(c) for c in values)
     return msg
+
+
+def odom_msg(stamp_ns: int, x: FloatArray, ground_velocity_mps: FloatArray) -> Odometry:
+    """/bird/odom of a state."""
+    return odom_from_values(stamp_ns, odom_values(x, ground_velocity_mps))
 
 
 def quaternion_from_euler(roll: float, pitch: float,
@@ -65,6 +76,27 @@ def quaternion_from_euler(roll: float, pitch: float,
         cr * cp * sy - sr * sp * cy,
         cr * cp * cy + sr * sp * sy,
     )
+
+
+class VehicleWire:
+    """/bird/state, /clock and /bird/odom serialized for publishing (soaring_common.wire): the
+    messages above, with the numbers written into a template."""
+
+    def __init__(self) -> None:
+        self.state = CdrTemplate(
+            lambda stamp_ns, v: state_msg(stamp_ns, np.asarray(v[:N_STATES]),
+                                          np.asarray(v[N_STATES:])), len(PUBLISHED_NAMES))
+        self.clock = CdrTemplate(lambda stamp_ns, _: clock_msg(stamp_ns), 0)
+        self.odom = CdrTemplate(odom_from_values, ODOM_VALUE_COUNT)
+
+    def state_bytes(self, stamp_ns: int, x: FloatArray, derived: FloatArray) -> bytes:
+        return self.state.serialize(stamp_ns, [*x.tolist(), *derived.tolist()])
+
+    def clock_bytes(self, stamp_ns: int) -> bytes:
+        return self.clock.serialize(stamp_ns, ())
+
+    def odom_bytes(self, stamp_ns: int, x: FloatArray, ground_velocity_mps: FloatArray) -> bytes:
+        return self.odom.serialize(stamp_ns, odom_values(x, ground_velocity_mps))
 
 
 def command_from_msg(msg: JointState) -> float:

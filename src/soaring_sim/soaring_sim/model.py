@@ -3,14 +3,17 @@
 Every function works on one state (shape ``(8,)``) or a batch (shape ``(8, N)``): the state
 index is the first axis, so ``x[Z]`` is a scalar or a length-N array with the same code.
 
-``state_derivative``, ``wind_rate_mps2`` and ``LogWind.speed_mps``/``rate_mps2`` take a math
-namespace ``xp`` (default ``NUMPY_MATH``), so the same equations also build symbolic expressions,
-e.g. for the optimal-control baseline (``soaring_sim.optimal.casadi_math.CASADI_MATH``);
-``lift_drag_N``, ``load_factor`` and ``total_energy_J`` are plain arithmetic and need none.
+``state_derivative``, ``wind_rate_mps2``, ``energy_rate_mps``, ``ground_velocity_rows`` and
+``LogWind.speed_mps``/``rate_mps2`` take a math namespace ``xp`` (default ``NUMPY_MATH``), so the
+same equations also run on Python floats (``SCALAR_MATH``, for one state: the step of the
+dynamics node) and build symbolic expressions for the optimal-control baseline
+(``soaring_sim.optimal.casadi_math.CASADI_MATH``); ``lift_drag_N``, ``load_factor`` and
+``total_energy_J`` are plain arithmetic and need none.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -42,6 +45,7 @@ class MathNamespace:
     sin: Callable[[Any], Any]
     cos: Callable[[Any], Any]
     log: Callable[[Any], Any]
+    sqrt: Callable[[Any], Any]
     maximum: Callable[[Any, Any], Any]
     asarray: Callable[[Any], Any]
     stack_state: Callable[[Sequence[Any], Any], Any]
@@ -53,9 +57,25 @@ def _numpy_stack_state(rows: Sequence[Any], like: FloatArray) -> FloatArray:
     return dx
 
 
-NUMPY_MATH = MathNamespace(sin=np.sin, cos=np.cos, log=np.log, maximum=np.maximum,
+NUMPY_MATH = MathNamespace(sin=np.sin, cos=np.cos, log=np.log, sqrt=np.sqrt, maximum=np.maximum,
                            asarray=np.asarray, stack_state=_numpy_stack_state)
 """The default namespace: numpy on one state or a batch."""
+
+
+def _scalar_maximum(a: float, b: float) -> float:
+    return b if b > a else a  # a NaN ``a`` comes through, as with np.maximum
+
+
+def _scalar_stack_state(rows: Sequence[float], like: Any) -> list[float]:
+    return list(rows)
+
+
+SCALAR_MATH = MathNamespace(sin=math.sin, cos=math.cos, log=math.log, sqrt=math.sqrt,
+                            maximum=_scalar_maximum, asarray=float, stack_state=_scalar_stack_state)
+"""Python floats, for one state given as a list (``x.tolist()``): the same IEEE double arithmetic
+as numpy, several times faster than numpy on a single state of shape (8,). Where numpy returns
+inf or NaN, ``math`` raises one of SCALAR_MATH_ERRORS instead."""
+SCALAR_MATH_ERRORS = (ArithmeticError, ValueError)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -101,10 +121,11 @@ class LogWind:
 def lift_drag_N(
     x: FloatArray, airframe: Airframe, rho_kgpm3: float = RHO_KGPM3
 ) -> tuple[FloatArray, FloatArray]:
-    """Lift and drag in N, eq. (3) (arithmetic only: any backend)."""
-    q_S = 0.5 * rho_kgpm3 * x[VA] ** 2 * airframe.S_m2
+    """Lift and drag in N, eq. (3) (arithmetic only: any backend; squares as products, which
+    are exact in every backend, where ``** 2`` on a Python float may round differently)."""
+    q_S = 0.5 * rho_kgpm3 * (x[VA] * x[VA]) * airframe.S_m2
     lift = q_S * x[CL]
-    drag = q_S * (airframe.CD0 + airframe.k_induced * x[CL] ** 2)
+    drag = q_S * (airframe.CD0 + airframe.k_induced * (x[CL] * x[CL]))
     return lift, drag
 
 
@@ -146,18 +167,19 @@ def state_derivative(
 
 def specific_energy_m(x: FloatArray, g_mps2: float = G_MPS2) -> FloatArray:
     """Specific energy e = z + V_a^2/(2g), eq. (6), in m."""
-    return x[Z] + x[VA] ** 2 / (2.0 * g_mps2)
+    return x[Z] + (x[VA] * x[VA]) / (2.0 * g_mps2)
 
 
 def energy_rate_mps(
-    x: FloatArray, airframe: Airframe, wind: LogWind, g_mps2: float = G_MPS2
+    x: FloatArray, airframe: Airframe, wind: LogWind, g_mps2: float = G_MPS2,
+    xp: MathNamespace = NUMPY_MATH,
 ) -> FloatArray:
     """edot = -D V_a/(m g) + V_a Wdot cos(gamma) sin(psi)/g, eq. (7), in m/s."""
     _, drag = lift_drag_N(x, airframe)
-    wdot = wind_rate_mps2(x, wind)
+    wdot = wind_rate_mps2(x, wind, xp)
     return (
         -drag * x[VA] / (airframe.m_kg * g_mps2)
-        + x[VA] * wdot * np.cos(x[GAMMA]) * np.sin(x[PSI]) / g_mps2
+        + x[VA] * wdot * xp.cos(x[GAMMA]) * xp.sin(x[PSI]) / g_mps2
     )
 
 
@@ -167,21 +189,26 @@ def load_factor(x: FloatArray, airframe: Airframe, g_mps2: float = G_MPS2) -> Fl
     return lift / (airframe.m_kg * g_mps2)
 
 
-def ground_velocity_mps(x: FloatArray, wind: LogWind) -> FloatArray:
-    """Inertial velocity (xdot, ydot, zdot), shape (3,) or (3, N)."""
-    cos_g = np.cos(x[GAMMA])
-    return np.stack(
-        [
-            x[VA] * cos_g * np.cos(x[PSI]),
-            x[VA] * cos_g * np.sin(x[PSI]) - wind.speed_mps(x[Z]),
-            x[VA] * np.sin(x[GAMMA]),
-        ]
+def ground_velocity_rows(x: FloatArray, wind: LogWind,
+                         xp: MathNamespace = NUMPY_MATH) -> tuple[Any, Any, Any]:
+    """The inertial velocity components (xdot, ydot, zdot) in m/s."""
+    cos_g = xp.cos(x[GAMMA])
+    return (
+        x[VA] * cos_g * xp.cos(x[PSI]),
+        x[VA] * cos_g * xp.sin(x[PSI]) - wind.speed_mps(x[Z], xp),
+        x[VA] * xp.sin(x[GAMMA]),
     )
 
 
-def ground_speed_mps(x: FloatArray, wind: LogWind) -> FloatArray:
-    """Magnitude of the inertial velocity."""
-    return np.linalg.norm(ground_velocity_mps(x, wind), axis=0)
+def ground_velocity_mps(x: FloatArray, wind: LogWind) -> FloatArray:
+    """Inertial velocity (xdot, ydot, zdot), shape (3,) or (3, N)."""
+    return np.stack(ground_velocity_rows(x, wind))
+
+
+def ground_speed_mps(x: FloatArray, wind: LogWind, xp: MathNamespace = NUMPY_MATH) -> FloatArray:
+    """Magnitude of the inertial velocity, in m/s."""
+    vx, vy, vz = ground_velocity_rows(x, wind, xp)
+    return xp.sqrt(vx * vx + vy * vy + vz * vz)
 
 
 def total_energy_J(x: FloatArray, airframe: Airframe, g_mps2: float = G_MPS2) -> FloatArray:

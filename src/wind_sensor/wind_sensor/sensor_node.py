@@ -17,7 +17,7 @@ from soaring_common.relay import RelayNode, run_relay
 
 from .faults import FAULT_DOCS, FaultySensor, SensorFaults
 from .measurement import MEASUREMENT_NAMES, SOURCE_QUANTITY, check_objective
-from .messages import measurement_msg, quantity_from_state
+from .messages import MeasurementWire, quantity_from_state
 
 NODE_NAME = 'wind_sensor'
 DEFAULTS = {'objective': 'edot', 'noise_sigma': 0.0, 'bias': 0.0, 'delay_steps': 0,
@@ -43,11 +43,11 @@ class SensorNode(RelayNode):
             raise ValueError(f'seed must be an integer >= 0, got {seed!r}')
         self.sensor = FaultySensor(faults, np.random.default_rng(seed))
         self.quantity = SOURCE_QUANTITY[self.objective]
-        self.name = MEASUREMENT_NAMES[self.objective]
+        self.wire = MeasurementWire(MEASUREMENT_NAMES[self.objective])
 
-    def respond(self, state: JointState) -> JointState:
+    def respond(self, state: JointState) -> bytes:
         J = self.sensor.measure(quantity_from_state(state, self.quantity))
-        return measurement_msg(state, self.name, J)
+        return self.wire.measurement_bytes(state, J)
 
     def farewell(self) -> str:
         dropped = self.sensor.dropped_count

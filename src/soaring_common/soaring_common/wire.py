@@ -1,0 +1,148 @@
+"""Messages serialized once and re-sent with new numbers: the publishers on the lockstep loop.
+
+rclpy converts a Python message to C on every ``publish`` (for /bird/state, a JointState of 14
+names, that is most of the publish cost). The graph's own messages keep their layout from one
+message to the next (same names, frames and lengths), so each is serialized once, with rosbags'
+CDR serializer, and later messages are that template with the stamp and the float64 values
+written in place; ``Publisher.publish`` sends the bytes as they are.
+
+A template is found by building the message twice with distinct sentinel numbers (through the
+node's own rclpy message builder, so there is one definition of each message) and checked at
+once: a patched copy must equal the bytes rosbags serializes for the same numbers.
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from rosbags.typesys import Stores, get_typestore
+
+from .simtime import split_stamp
+
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+MessageBuilder = Callable[[int, Sequence[float]], Any]
+"""(stamp_ns, values) -> an rclpy message."""
+
+_SENTINEL_STAMP_NS = (0x1234_5678 * 1_000_000_000, 0x3A2B_3C4D)
+_STAMP = struct.Struct('<iI')
+
+
+def type_name(msg: Any) -> str:
+    """'pkg/msg/Name' of an rclpy message."""
+    return f'{type(msg).__module__.split(".")[0]}/msg/{type(msg).__name__}'
+
+
+def to_rosbags(msg: Any) -> Any:
+    """The rosbags message equal to an rclpy message (nested messages and arrays included)."""
+    cls = TYPESTORE.types[type_name(msg)]
+    fields = {}
+    for name, field_type in msg.get_fields_and_field_types().items():
+        value = getattr(msg, name)
+        if hasattr(value, 'get_fields_and_field_types'):
+            fields[name] = to_rosbags(value)
+        elif isinstance(value, (list, tuple)) and value and hasattr(value[0],
+                                                                    'get_fields_and_field_types'):
+            fields[name] = [to_rosbags(v) for v in value]
+        elif field_type.startswith('sequence<') or field_type.endswith(']'):
+            if field_type in ('sequence<string>',) or field_type.startswith('string['):
+                fields[name] = list(value)
+            else:
+                fields[name] = np.asarray(value, dtype=_numpy_dtype(field_type))
+        else:
+            fields[name] = value
+    return cls(**fields)
+
+
+def _numpy_dtype(field_type: str) -> str:
+    element = field_type.removeprefix('sequence<').split('>')[0].split('[')[0]
+    return {'double': 'float64', 'float': 'float32', 'int8': 'int8', 'uint8': 'uint8',
+            'octet': 'uint8', 'int16': 'int16', 'uint16': 'uint16', 'int32': 'int32',
+            'uint32': 'uint32', 'int64': 'int64', 'uint64': 'uint64', 'boolean': 'bool'}[element]
+
+
+def cdr_bytes(msg: Any) -> bytes:
+    """The CDR serialization of an rclpy message, as it crosses DDS (rclpy's own
+    serialize_message may leave trailing bytes that strict readers such as rosbags refuse)."""
+    return bytes(TYPESTORE.serialize_cdr(to_rosbags(msg), type_name(msg)))
+
+
+class CdrTemplate:
+    """Serialized messages of one fixed layout: ``serialize(stamp_ns, values)`` -> bytes."""
+
+    def __init__(self, build: MessageBuilder, n_values: int) -> None:
+        rng = np.random.default_rng(20260214)
+        sentinels = rng.uniform(1e3, 1e6, n_values)
+        template = cdr_bytes(build(_SENTINEL_STAMP_NS[0] + _SENTINEL_STAMP_NS[1], sentinels))
+        self.template = bytearray(template)
+        self.stamp_offset = _unique_offset(template, _STAMP.pack(*split_stamp(
+            _SENTINEL_STAMP_NS[0] + _SENTINEL_STAMP_NS[1])), 'stamp')
+        offsets = [_unique_offset(template, struct.pack('<d', v), f'value {i}')
+                   for i, v in enumerate(sentinels)]
+        self.runs = _contiguous_runs(offsets)
+        check_values = rng.uniform(-1e3, 1e3, n_values)
+        expected = cdr_bytes(build(123_456_789_012, check_values))
+        if self.serialize(123_456_789_012, check_values) != expected:
+            raise ValueError('message layout depends on its values; it cannot be templated')
+
+    def serialize(self, stamp_ns: int, values: Sequence[float]) -> bytes:
+        """The message with this stamp and these values, serialized."""
+        buf = self.template.copy()
+        _STAMP.pack_into(buf, self.stamp_offset, *split_stamp(stamp_ns))
+        for offset, first, packer in self.runs:
+            packer.pack_into(buf, offset, *values[first:first + packer.size // 8])
+        return bytes(buf)
+
+
+def _unique_offset(data: bytes, pattern: bytes, what: str) -> int:
+    offset = data.find(pattern)
+    if offset < 0 or data.find(pattern, offset + 1) >= 0:
+        raise ValueError(f'{what} not found once in the serialized template')
+    return offset
+
+
+def _contiguous_runs(offsets: list[int]) -> list[tuple[int, int, struct.Struct]]:
+    """(byte offset, first value index, packer) for each run of adjacent float64 values."""
+    runs: list[tuple[int, int, struct.Struct]] = []
+    start = 0
+    for i in range(1, len(offsets) + 1):
+        if i == len(offsets) or offsets[i] != offsets[i - 1] + 8:
+            runs.append((offsets[start], start, struct.Struct(f'<{i - start}d')))
+            start = i
+    return runs
+
+
+FramedBuilder = Callable[[int, str, Sequence[float]], Any]
+"""(stamp_ns, frame_id, values) -> an rclpy message."""
+
+
+class FramedTemplates:
+    """Templates of one message per header frame_id, for a node that copies its input's header
+    (the sensor, the ESC): a frame_id is one more part of the layout."""
+
+    MAX_FRAMES = 16
+    """Beyond this many frame ids (a strange upstream), messages are serialized one by one."""
+
+    def __init__(self, build: FramedBuilder, n_values: int) -> None:
+        self.build = build
+        self.n_values = n_values
+        self.templates: dict[str, CdrTemplate | None] = {}
+
+    def prepare(self, frame_id: str) -> None:
+        """Build the template of ``frame_id`` now rather than at its first message."""
+        if frame_id not in self.templates and len(self.templates) < self.MAX_FRAMES:
+            try:
+                self.templates[frame_id] = CdrTemplate(
+                    lambda s, v: self.build(s, frame_id, v), self.n_values)
+            except ValueError:  # e.g. a frame_id that happens to hold a sentinel's bytes
+                self.templates[frame_id] = None
+
+    def serialize(self, stamp_ns: int, frame_id: str, values: Sequence[float]) -> bytes:
+        """The message with this stamp, frame and values, serialized."""
+        self.prepare(frame_id)
+        template = self.templates.get(frame_id)
+        if template is None:
+            return cdr_bytes(self.build(stamp_ns, frame_id, values))
+        return template.serialize(stamp_ns, values)
