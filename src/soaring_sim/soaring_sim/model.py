@@ -105,8 +105,9 @@ class LogWind:
 
     @property
     def shear_scale_mps(self) -> float:
-        """VW_ref / ln(z_ref/h0), the wind gained per e-fold of height."""
-        return self.VW_ref_mps / np.log(self.z_ref_m / self.h0_m)
+        """VW_ref / ln(z_ref/h0), the wind gained per e-fold of height (a Python float, so that
+        SCALAR_MATH arithmetic stays on floats)."""
+        return float(self.VW_ref_mps / np.log(self.z_ref_m / self.h0_m))
 
     def speed_mps(self, z_m: FloatArray | float, xp: MathNamespace = NUMPY_MATH) -> FloatArray:
         """Wind speed W at height z (z is clipped to h0, below which the log law is void)."""
