@@ -105,9 +105,11 @@ class LogWind:
 
     @property
     def shear_scale_mps(self) -> float:
-        """VW_ref / ln(z_ref/h0), the wind gained per e-fold of height (a Python float, so that
-        SCALAR_MATH arithmetic stays on floats)."""
-        return float(self.VW_ref_mps / np.log(self.z_ref_m / self.h0_m))
+        """VW_ref / ln(z_ref/h0), the wind gained per e-fold of height (per climb when the
+        settings are arrays of a batch; else a Python float, so that SCALAR_MATH stays on
+        floats)."""
+        scale = self.VW_ref_mps / np.log(self.z_ref_m / self.h0_m)
+        return float(scale) if np.ndim(scale) == 0 else scale
 
     def speed_mps(self, z_m: FloatArray | float, xp: MathNamespace = NUMPY_MATH) -> FloatArray:
         """Wind speed W at height z (z is clipped to h0, below which the log law is void)."""
