@@ -9,6 +9,7 @@ everything else (timers, parameter services, events) to a normal executor every
 
 from __future__ import annotations
 
+import gc
 import time
 from collections.abc import Callable, Sequence
 
@@ -28,7 +29,11 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
 
     Raises ExternalShutdownException when ROS is shut down first (rclpy's SIGINT/SIGTERM
     handler does that), so callers treat a signal the same way however it arrived.
+
+    What the node set up before (imports, type stores, templates) is frozen out of the garbage
+    collector first, so that a full collection does not hold a message up for tens of ms.
     """
+    gc.freeze()
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     wait_set = _rclpy.WaitSet(len(hot), 0, 0, 0, 0, 0, node.context.handle)
