@@ -18,6 +18,7 @@ from conftest import claimed_domain
 from soaring_sim.bag_io import RUN_KEY, read_run
 from soaring_sim.climb import fly_climb
 from soaring_sim.config import ClimbConfig
+from soaring_sim.cpus import split_cpus
 from soaring_sim.derived import DERIVED_NAMES
 from soaring_sim.model import STATE_NAMES
 
@@ -106,3 +107,10 @@ def test_outputs_hold_summary_and_figure(graph_out: Path) -> None:
     assert summary['rtf'] == pytest.approx(summary['t_f_s'] / summary['wall_s'])
     png = (graph_out / 'climb.png').read_bytes()
     assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 20_000
+
+
+def test_lockstep_loop_nodes_share_one_cpu_and_the_recorder_has_the_rest(
+        graph_out: Path) -> None:
+    summary = json.loads((graph_out / 'summary.json').read_text())
+    placement = split_cpus()
+    assert summary['cpus'] == (placement.describe() if placement else 'not pinned')

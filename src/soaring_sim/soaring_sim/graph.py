@@ -23,6 +23,7 @@ import yaml
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
 
 from .config import ClimbConfig
+from .cpus import CpuPlacement, split_cpus
 
 NODE_MODULES = {
     'recorder': 'soaring_sim.recorder_node',
@@ -56,6 +57,8 @@ class GraphRun:
     """What the dynamics node reported at the end (reason, steps, wall_s, and in real time its
     missed deadlines, stale steps and command latencies)."""
     interrupted: bool = False
+    placement: CpuPlacement | None = None
+    """CPUs the nodes were pinned to, or None."""
 
 
 def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
@@ -91,11 +94,18 @@ class Supervisor:
         self.env = env
         self.procs: dict[str, subprocess.Popen[bytes]] = {}
 
-    def start(self, name: str, argv: list[str], *, niceness: int = 0) -> None:
+    def start(self, name: str, argv: list[str], *, niceness: int = 0,
+              cpus: frozenset[int] | None = None) -> None:
+        """Start node ``name`` at ``niceness``, pinned to ``cpus`` when given."""
+        def set_up_child() -> None:
+            if niceness:
+                os.nice(niceness)
+            if cpus:
+                os.sched_setaffinity(0, cpus)
         log = open(self.log_dir / f'{name}.log', 'wb')
         self.procs[name] = subprocess.Popen(
             argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=self.env,
-            preexec_fn=(lambda: os.nice(niceness)) if niceness else None)
+            preexec_fn=set_up_child if niceness or cpus else None)
         log.close()
 
     def log_text(self, name: str) -> str:
@@ -138,12 +148,21 @@ class Supervisor:
 
 
 def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
-              progress: bool = True, node_params: dict[str, Any] | None = None) -> GraphRun:
+              progress: bool = True, node_params: dict[str, Any] | None = None,
+              pin_cpus: bool = True) -> GraphRun:
     """Fly ``config`` through the ROS 2 graph, recording to ``out_dir/bag``.
 
     ``node_params`` are further ROS parameters for the nodes (e.g. the dynamics node's
-    ``run_for_s``); a node ignores those it does not declare.
+    ``run_for_s``); a node ignores those it does not declare. ``pin_cpus``: in lockstep, the
+    loop's nodes on one CPU and the recorder on the others (``soaring_sim.cpus``), where there are
+    two or more. Real time is left to the OS: pinned, its 500 Hz benchmark missed more deadlines
+    (0.76% against 0.02%), the vehicle's off-loop work then competing with the sensor and ESC.
     """
+    placement = split_cpus() if pin_cpus and config.mode == 'lockstep' else None
+
+    def cpus_of(name: str) -> frozenset[int] | None:
+        return placement.of(name) if placement else None
+
     out_dir.mkdir(parents=True, exist_ok=True)
     log_dir = out_dir / 'logs'
     log_dir.mkdir(exist_ok=True)
@@ -159,19 +178,21 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         # The recorder is off the lockstep critical path and its QoS buffers what it has not
         # taken yet, so it yields the CPU to the loop on a 2-core machine.
         niceness = RECORDER_NICENESS_REALTIME if config.mode == 'realtime' else RECORDER_NICENESS
-        sup.start('recorder', node_command('recorder', params), niceness=niceness)
+        sup.start('recorder', node_command('recorder', params), niceness=niceness,
+                  cpus=cpus_of('recorder'))
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
         for name in ('wind_sensor', 'esc_controller'):
-            sup.start(name, node_command(name, params))
+            sup.start(name, node_command(name, params), cpus=cpus_of(name))
         # The vehicle starts only once the recorder has discovered the sensor and the ESC, so
         # that no stream of the run can be missing from the bag however short the run is.
         for topic in (MEASUREMENT_TOPIC, COMMAND_TOPIC):
             sup.wait_for_line('recorder', f'publisher seen on {topic}', READY_TIMEOUT_S)
-        sup.start('dynamics', node_command('dynamics', params))
+        sup.start('dynamics', node_command('dynamics', params), cpus=cpus_of('dynamics'))
         partial = log_dir / 'pids.json.part'  # renamed into place, so readers never see half
         partial.write_text(json.dumps({n: p.pid for n, p in sup.procs.items()}))
         partial.replace(log_dir / 'pids.json')
-        say(f'graph: {len(sup.procs)} nodes started (logs and pids.json in {log_dir})')
+        say(f'graph: {len(sup.procs)} nodes started (logs and pids.json in {log_dir}'
+            + (f'; {placement.describe()})' if placement else ')'))
         _supervise(sup, timeout_s)
     except KeyboardInterrupt:
         for sig in (signal.SIGINT, signal.SIGTERM):  # a second signal must not cut the close
@@ -182,14 +203,14 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         sup.stop([n for n in sup.procs if n != 'recorder'], wait_first_s=1.0)
         if 'recorder' in sup.procs:
             sup.stop(['recorder'], wait_first_s=RECORDER_DRAIN_S)
-        return GraphRun(bag=bag, exit_codes=sup.codes(), interrupted=True)
+        return GraphRun(bag=bag, exit_codes=sup.codes(), interrupted=True, placement=placement)
     except GraphError:
         sup.stop([n for n in ('dynamics', 'wind_sensor', 'esc_controller', 'recorder')
                   if n in sup.procs])
         raise
     done_lines = [ln for ln in sup.log_text('dynamics').splitlines() if ln.startswith(DONE_PREFIX)]
     done = json.loads(done_lines[-1][len(DONE_PREFIX):]) if done_lines else {}
-    return GraphRun(bag=bag, exit_codes=sup.codes(), done=done)
+    return GraphRun(bag=bag, exit_codes=sup.codes(), done=done, placement=placement)
 
 
 def _supervise(sup: Supervisor, timeout_s: float) -> None:

@@ -56,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help='YAML of settings: a flat mapping or a ROS parameters file')
     parser.add_argument('--in-process', action='store_true',
                         help='fly the same cores in this process instead of the graph (no bag)')
+    parser.add_argument('--no-pin', action='store_true',
+                        help='let the OS place the nodes (default in lockstep: dynamics, sensor '
+                             'and ESC on one CPU, the recorder on the others)')
     parser.add_argument('--timeout-s', type=float, default=600.0,
                         help='give up on a graph run after this wall time (default 600)')
     return parser
@@ -119,7 +122,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.in_process:
             columns, wall_s, extra = _fly_in_process(config)
         else:
-            columns, wall_s, extra = _fly_graph(config, out, args.timeout_s)
+            columns, wall_s, extra = _fly_graph(config, out, args.timeout_s,
+                                                pin_cpus=not args.no_pin)
     except GraphError as exc:
         print(f'soaring_graph: graph failed: {exc}', file=sys.stderr)
         return EXIT_GRAPH_FAILED
@@ -139,8 +143,8 @@ class _Interrupted(Exception):
     pass
 
 
-def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float):
-    run = run_graph(config, out, timeout_s=timeout_s)
+def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bool = True):
+    run = run_graph(config, out, timeout_s=timeout_s, pin_cpus=pin_cpus)
     if run.interrupted:
         raise _Interrupted(run.bag)
     record = read_run(run.bag)
@@ -151,7 +155,8 @@ def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float):
     wall_s = float(run.done.get('wall_s', float('nan')))
     extra = {'mode': f"{run.done.get('mode', config.mode)} graph",
              'end_reason': run.done.get('reason'), 'bag': str(run.bag),
-             'message_counts': record.counts}
+             'message_counts': record.counts,
+             'cpus': run.placement.describe() if run.placement else 'not pinned'}
     if config.mode == 'realtime':
         extra |= {key: run.done.get(key) for key in REALTIME_FIELDS}
     return columns, wall_s, extra
