@@ -53,7 +53,8 @@ def finish(proc: subprocess.Popen[str], timeout_s: float) -> tuple[int, str, str
     except subprocess.TimeoutExpired:
         os.killpg(proc.pid, signal.SIGKILL)
         stdout, stderr = proc.communicate()
-        raise AssertionError(f'graph command still running after {timeout_s} s:\n{stderr}')
+        raise AssertionError(
+            f'graph command still running after {timeout_s} s:\n{stderr}') from None
     return proc.returncode, stdout, stderr, time.monotonic() - started
 
 

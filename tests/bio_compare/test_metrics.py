@@ -5,8 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bio_compare.metrics import (common_edges, fit_line, l2_distance, mean_line, percent_error,
-                                 wasserstein)
+from bio_compare.metrics import (
+    common_edges,
+    fit_line,
+    l2_distance,
+    mean_line,
+    percent_error,
+    wasserstein,
+)
 
 
 def test_points_on_a_known_line_plus_noise_recover_slope_and_intercept() -> None:

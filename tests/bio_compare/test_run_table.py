@@ -9,7 +9,6 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'soaring_sim'))
 from bag_factory import write_run_bag  # noqa: E402
-
 from bio_compare.run_table import main, run_row  # noqa: E402
 from soaring_sim.config import ClimbConfig  # noqa: E402
 

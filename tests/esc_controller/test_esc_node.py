@@ -13,8 +13,13 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from esc_controller.law import EscGains, lift_rate_command
-from soaring_common.contract import (COMMAND_TOPIC, LINK_QOS, MEASUREMENT_TOPIC, stamp_ns_of,
-                                     time_msg)
+from soaring_common.contract import (
+    COMMAND_TOPIC,
+    LINK_QOS,
+    MEASUREMENT_TOPIC,
+    stamp_ns_of,
+    time_msg,
+)
 
 pytestmark = pytest.mark.graph
 

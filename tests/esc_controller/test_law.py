@@ -7,8 +7,14 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from esc_controller.law import (EscGains, FloatArray, LiftRateController, dither_pair,
-                                lift_rate_command)
+
+from esc_controller.law import (
+    EscGains,
+    FloatArray,
+    LiftRateController,
+    dither_pair,
+    lift_rate_command,
+)
 
 OMEGA = 50.0
 GAINS = EscGains(omega_radps=OMEGA, a1=1.0, a2=1.0)

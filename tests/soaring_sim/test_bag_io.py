@@ -8,8 +8,13 @@ import numpy as np
 import pytest
 
 from bag_factory import write_run_bag
-from soaring_sim.bag_io import BagError, BagRecorder, cdr_leading_stamp_ns, read_custom_run
-from soaring_sim.bag_io import read_run
+from soaring_sim.bag_io import (
+    BagError,
+    BagRecorder,
+    cdr_leading_stamp_ns,
+    read_custom_run,
+    read_run,
+)
 from soaring_sim.config import ClimbConfig
 
 FIXTURE_BAGS = Path(__file__).resolve().parents[3] / 'shared' / 'fixtures' / 'rosbag2'

@@ -7,9 +7,17 @@ import dataclasses
 
 import numpy as np
 import pytest
-from soaring_sim.batch import (SAMPLE_FIELDS, SampleSpec, airspeed_floor_instants,
-                               all_instants, fly_batch, instant_keys, upwind_instants,
-                               wind_along_flight_mps)
+
+from soaring_sim.batch import (
+    SAMPLE_FIELDS,
+    SampleSpec,
+    airspeed_floor_instants,
+    all_instants,
+    fly_batch,
+    instant_keys,
+    upwind_instants,
+    wind_along_flight_mps,
+)
 from soaring_sim.climb import Plant, fly_climb
 from soaring_sim.config import ClimbConfig
 from soaring_sim.model import GAMMA, PSI, VA, Z

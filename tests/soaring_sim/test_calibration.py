@@ -7,8 +7,16 @@ import dataclasses
 import numpy as np
 import pytest
 
-from soaring_sim.calibration import (SEARCH_BOUNDS, _from_unit, _unit, fig2_errors,
-                                     fig2_misfit, random_search, sample_settings, sensitivity)
+from soaring_sim.calibration import (
+    SEARCH_BOUNDS,
+    _from_unit,
+    _unit,
+    fig2_errors,
+    fig2_misfit,
+    random_search,
+    sample_settings,
+    sensitivity,
+)
 from soaring_sim.config import ClimbConfig
 
 

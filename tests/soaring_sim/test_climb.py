@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from esc_controller.law import EscGains, lift_rate_command
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
 from soaring_sim.climb import (

@@ -7,6 +7,7 @@ from collections.abc import Callable
 from typing import Any
 
 import pytest
+
 from soaring_sim.config import ClimbConfig, config_from_mapping, validate
 
 

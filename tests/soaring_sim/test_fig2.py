@@ -12,8 +12,15 @@ from pathlib import Path
 import pytest
 
 from soaring_sim.config import ClimbConfig
-from soaring_sim.fig2 import (PHI_DEG, TABLE_COLUMNS, check_targets, fly_in_process, plan,
-                              step_study, write_table)
+from soaring_sim.fig2 import (
+    PHI_DEG,
+    TABLE_COLUMNS,
+    check_targets,
+    fly_in_process,
+    plan,
+    step_study,
+    write_table,
+)
 
 
 def _row(species: str, objective: str, phi: float, gain: float, across: float,

@@ -7,6 +7,7 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
+
 from soaring_sim.integrator import rk4_step
 from soaring_sim.model import (
     CL,

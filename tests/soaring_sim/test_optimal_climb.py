@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from soaring_sim.climb import fly_climb, initial_state
 from soaring_sim.config import ClimbConfig
 from soaring_sim.model import GAMMA, PHI, total_energy_J

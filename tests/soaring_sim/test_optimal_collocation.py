@@ -7,6 +7,7 @@ import dataclasses
 import casadi as ca
 import numpy as np
 import pytest
+
 from soaring_sim.optimal.collocation import Guess, Ocp, solve
 from soaring_sim.optimal.zhao_benchmark import BETA_PUBLISHED_PER_S, solve_benchmark
 

@@ -7,6 +7,7 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
+
 from soaring_sim.model import (
     CL,
     GAMMA,

@@ -8,8 +8,14 @@ import pytest
 
 from soaring_sim.bench_realtime import report_lines
 from soaring_sim.config import ClimbConfig
-from soaring_sim.realtime import (MAX_PENDING, CommandLatency, HeldCommand, TickSchedule,
-                                  realtime_report, stepping_config)
+from soaring_sim.realtime import (
+    MAX_PENDING,
+    CommandLatency,
+    HeldCommand,
+    TickSchedule,
+    realtime_report,
+    stepping_config,
+)
 
 
 def test_deadlines_are_absolute_and_a_tick_late_by_more_than_a_period_is_missed() -> None:

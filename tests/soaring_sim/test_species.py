@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from soaring_sim.model import CD0, OSWALD_E
 from soaring_sim.species import ALIASES, SPECIES, get_airframe
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+
 from soaring_sim.summary import climb_summary, format_summary
 
 

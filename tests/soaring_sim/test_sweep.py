@@ -16,10 +16,19 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
+
 from soaring_sim.batch import fly_batch
 from soaring_sim.climb import END_REASONS, fly_climb
-from soaring_sim.sweep import (SweepError, chunk_path, dask_client, missing_chunks,
-                               plan_chunks, read_chunk, read_sweep, run_sweep)
+from soaring_sim.sweep import (
+    SweepError,
+    chunk_path,
+    dask_client,
+    missing_chunks,
+    plan_chunks,
+    read_chunk,
+    read_sweep,
+    run_sweep,
+)
 from soaring_sim.sweep_bag import CLIMB_FIELDS, SAMPLE_FIELDS, SWEEP_KEY
 from soaring_sim.sweep_config import SweepConfig, load_sweep_config, sweep_config_from_mapping
 from soaring_sim.sweep_step import grid_points, point_config

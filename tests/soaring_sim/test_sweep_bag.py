@@ -8,10 +8,21 @@ from pathlib import Path
 import numpy as np
 import pytest
 from rosbags.rosbag2 import StoragePlugin, Writer
+
 from soaring_sim.bag_io import TYPESTORE, BagError, reliable_qos
-from soaring_sim.sweep_bag import (CLIMB_FIELDS, CLIMB_TOPIC, INTEGER_FIELDS, JOINT_STATE,
-                                   SAMPLE_FIELDS, SAMPLE_TOPIC, SWEEP_KEY, SweepBagWriter, climb_stamps_ns,
-                                   read_sweep, sample_stamps_ns)
+from soaring_sim.sweep_bag import (
+    CLIMB_FIELDS,
+    CLIMB_TOPIC,
+    INTEGER_FIELDS,
+    JOINT_STATE,
+    SAMPLE_FIELDS,
+    SAMPLE_TOPIC,
+    SWEEP_KEY,
+    SweepBagWriter,
+    climb_stamps_ns,
+    read_sweep,
+    sample_stamps_ns,
+)
 
 FIXTURES = Path(__file__).resolve().parents[3] / 'shared' / 'fixtures' / 'rosbag2'
 META = {'species': ['BBA', 'GHA'], 'objectives': ['edot'], 'end_reasons': ['climb_end']}

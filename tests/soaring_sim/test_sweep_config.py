@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
-from soaring_sim.sweep_config import (count_lines, load_sweep_config,
-                                      sweep_config_from_mapping)
+
+from soaring_sim.sweep_config import count_lines, load_sweep_config, sweep_config_from_mapping
 
 CONFIGS = Path(__file__).resolve().parents[2] / 'configs'
 TINY: dict[str, Any] = {

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+
 from soaring_sim.bag_io import read_run
 from soaring_sim.climb import END_REASONS
 from soaring_sim.graph import run_graph

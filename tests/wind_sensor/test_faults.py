@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
-from wind_sensor.faults import (FAULT_NAMES, FaultySensor, SensorFaults, measure_series,
-                                quantise)
+
+from wind_sensor.faults import FAULT_NAMES, FaultySensor, SensorFaults, measure_series, quantise
 from wind_sensor.measurement import NoiseModel, measure
 
 J_TRUE = np.linspace(-1.0, 2.0, 41) ** 3 + 0.1

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from wind_sensor.measurement import (
     MEASUREMENT_NAMES,
     OBJECTIVES,

@@ -101,7 +101,9 @@ def _write(rows: list[dict[str, Any]], stem: Path) -> None:
 
 def _markdown(rows: list[dict[str, Any]]) -> str:
     columns = list(rows[0])
-    cell = (lambda v: f'{v:.4g}' if isinstance(v, float) else str(v))
+
+    def cell(v: Any) -> str:
+        return f'{v:.4g}' if isinstance(v, float) else str(v)
     lines = ['| ' + ' | '.join(columns) + ' |', '|' + '---|' * len(columns)]
     lines += ['| ' + ' | '.join(cell(r[c]) for c in columns) + ' |' for r in rows]
     return '\n'.join(lines) + '\n'

@@ -8,8 +8,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from .datasets import Dataset
-from .metrics import (Line, common_edges, fit_line, l2_distance, mean_line, percent_error,
-                      wasserstein)
+from .metrics import (
+    Line,
+    common_edges,
+    fit_line,
+    l2_distance,
+    mean_line,
+    percent_error,
+    wasserstein,
+)
 
 HISTOGRAM_BIN_MPS = {'V_a': 1.0, 'V_g': 1.0, 'VW_ref': 2.0}
 """Bin widths of the histograms (VW_ref: the sweep's 2 m/s discretisation)."""

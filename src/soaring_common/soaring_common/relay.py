@@ -21,7 +21,6 @@ from .signals import flush_publishers, init_with_stop_request
 from .spin import spin_until
 
 
-
 class RelayNode(Node):
     """Answers every message of ``input_topic`` with ``respond(msg)`` on ``output_topic``."""
 

@@ -27,7 +27,7 @@ from wind_sensor.measurement import SOURCE_QUANTITY
 from .climb import END_REASONS, Plant, advance, end_codes, initial_state
 from .config import ClimbConfig
 from .derived import DERIVED_NAMES, derived_quantities
-from .model import PSI, VA, Y, Z, Airframe, FloatArray, LogWind, ground_velocity_mps
+from .model import PSI, VA, Airframe, FloatArray, LogWind, Y, Z, ground_velocity_mps
 
 SHARED_FIELDS = ('objective', 'omega_radps', 'a1', 'a2', 'dt_s', 't_max_s', 'V_min_mps',
                  'CL_min', 'CL_max', 'z_ref_m', 'h0_m', *FAULT_NAMES)

@@ -18,9 +18,22 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .config import ClimbConfig
-from .fig2 import (N_LIMIT, OBJECTIVE_TOLERANCE, PAPER_DELTA_E_J, PAPER_WAN_TF_S, PHI_DEG,
-                   RANGE_TOLERANCE, SPECIES, TF_TOLERANCE, by_bank, featured_wan_row,
-                   fly_in_process, objective_pairs, plan, range_offsets)
+from .fig2 import (
+    N_LIMIT,
+    OBJECTIVE_TOLERANCE,
+    PAPER_DELTA_E_J,
+    PAPER_WAN_TF_S,
+    PHI_DEG,
+    RANGE_TOLERANCE,
+    SPECIES,
+    TF_TOLERANCE,
+    by_bank,
+    featured_wan_row,
+    fly_in_process,
+    objective_pairs,
+    plan,
+    range_offsets,
+)
 
 SEARCH_BOUNDS: dict[str, tuple[float, float]] = {
     'omega_radps': (10.0, 60.0), 'a1': (0.3, 3.0), 'a2': (0.03, 1.0),

@@ -21,8 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from .calibration import (SEARCH_BOUNDS, fig2_misfit, fig2_rows, random_search,  # noqa: E402
-                          refine, sensitivity)
+from .calibration import SEARCH_BOUNDS, fig2_misfit, fig2_rows, random_search, refine, sensitivity  # noqa: E402
 from .config import ClimbConfig  # noqa: E402
 from .fig2 import check_targets  # noqa: E402
 

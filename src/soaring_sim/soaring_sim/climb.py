@@ -24,8 +24,22 @@ from wind_sensor.measurement import SOURCE_QUANTITY
 from .config import ClimbConfig
 from .derived import DERIVED_NAMES, derived_quantities
 from .integrator import rk4_step
-from .model import (CL, GAMMA, N_STATES, PHI, PSI, SCALAR_MATH, SCALAR_MATH_ERRORS, STATE_NAMES,
-                    VA, Z, Airframe, FloatArray, LogWind, state_derivative)
+from .model import (
+    CL,
+    GAMMA,
+    N_STATES,
+    PHI,
+    PSI,
+    SCALAR_MATH,
+    SCALAR_MATH_ERRORS,
+    STATE_NAMES,
+    VA,
+    Airframe,
+    FloatArray,
+    LogWind,
+    Z,
+    state_derivative,
+)
 
 END_REASONS = ('climb_end', 'stall', 'ground_strike', 'time_limit', 'diverged')
 """climb_end: the flight path angle has come back down to 0 after climbing (the top of the

@@ -49,17 +49,22 @@ from dataclasses import dataclass
 from typing import Any
 
 import rclpy
-from rclpy.node import Node
 from nav_msgs.msg import Odometry
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from soaring_common.contract import (CLOCK_TOPIC, COMMAND_TOPIC, LINK_QOS, ODOM_TOPIC,
-                                     STATE_TOPIC, stamp_ns_of)
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-from rclpy.publisher import Publisher
-
+from soaring_common.contract import (
+    CLOCK_TOPIC,
+    COMMAND_TOPIC,
+    LINK_QOS,
+    ODOM_TOPIC,
+    STATE_TOPIC,
+    stamp_ns_of,
+)
 from soaring_common.params import EXIT_INTERRUPTED, EXIT_PEER_LOST, declare_all, fail
 from soaring_common.signals import StopRequest, flush_publishers, init_with_stop_request
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
@@ -70,8 +75,7 @@ from .config import ClimbConfig, config_from_mapping
 from .derived import derived_quantities
 from .messages import VehicleWire, command_from_msg
 from .model import FloatArray, ground_velocity_mps
-from .realtime import (CommandLatency, HeldCommand, TickSchedule, realtime_report,
-                       stepping_config)
+from .realtime import CommandLatency, HeldCommand, TickSchedule, realtime_report, stepping_config
 
 NODE_NAME = 'dynamics'
 PLANT_FIELDS = (

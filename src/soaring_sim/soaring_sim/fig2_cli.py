@@ -19,8 +19,19 @@ from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError
 from .config import ClimbConfig, config_from_mapping
-from .fig2 import (OBJECTIVES, PHI_DEG, SPECIES, check_targets, fly_all, fly_in_process,
-                   graph_flyer, markdown_table, plan, step_study, write_table)
+from .fig2 import (
+    OBJECTIVES,
+    PHI_DEG,
+    SPECIES,
+    check_targets,
+    fly_all,
+    fly_in_process,
+    graph_flyer,
+    markdown_table,
+    plan,
+    step_study,
+    write_table,
+)
 from .fig2_plot import plot_fig2
 from .graph import GraphError
 from .graph_cli import parse_assignments

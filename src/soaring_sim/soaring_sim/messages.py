@@ -14,7 +14,7 @@ from soaring_common.contract import COMMAND_NAME, WORLD_FRAME, time_msg
 from soaring_common.wire import CdrTemplate
 
 from .derived import PUBLISHED_NAMES
-from .model import GAMMA, N_STATES, PHI, PSI, X, Y, Z, FloatArray
+from .model import GAMMA, N_STATES, PHI, PSI, FloatArray, X, Y, Z
 
 BODY_FRAME = 'bird'
 

@@ -16,14 +16,21 @@ import time
 from pathlib import Path
 
 import rclpy
+from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
-from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from soaring_common.contract import (CLOCK_TOPIC, COMMAND_TOPIC, LINK_DEPTH, LINK_QOS,
-                                     MEASUREMENT_TOPIC, ODOM_TOPIC, STATE_TOPIC)
+from soaring_common.contract import (
+    CLOCK_TOPIC,
+    COMMAND_TOPIC,
+    LINK_DEPTH,
+    LINK_QOS,
+    MEASUREMENT_TOPIC,
+    ODOM_TOPIC,
+    STATE_TOPIC,
+)
 from soaring_common.params import EXIT_INTERRUPTED, declare_all, fail
 from soaring_common.signals import StopRequest
 from soaring_common.spin import spin_until

@@ -18,6 +18,7 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
 from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC  # noqa: E402
 from wind_sensor.faults import FAULT_NAMES  # noqa: E402
 

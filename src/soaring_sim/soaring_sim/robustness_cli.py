@@ -31,9 +31,21 @@ from .bag_io import BagError
 from .config import ClimbConfig, config_from_mapping
 from .graph import GraphError
 from .graph_cli import parse_assignments
-from .robustness import (FAULTS, RUN_COLUMNS, SUMMARY_COLUMNS, Case, fault_values, fly_all,
-                         fly_in_process, format_table, graph_flyer, plan, plot_robustness,
-                         summarise, write_csv)
+from .robustness import (
+    FAULTS,
+    RUN_COLUMNS,
+    SUMMARY_COLUMNS,
+    Case,
+    fault_values,
+    fly_all,
+    fly_in_process,
+    format_table,
+    graph_flyer,
+    plan,
+    plot_robustness,
+    summarise,
+    write_csv,
+)
 from .version import code_version
 
 PROG = 'robustness'

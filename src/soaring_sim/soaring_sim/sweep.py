@@ -21,8 +21,17 @@ from typing import Any
 
 from .sweep_assemble import write_bag
 from .sweep_bag import read_sweep
-from .sweep_chunks import (Chunk, SweepError, chunk_path, fly_chunk, missing_chunks,
-                           plan_chunks, prepare_dir, read_chunk, write_chunk)
+from .sweep_chunks import (
+    Chunk,
+    SweepError,
+    chunk_path,
+    fly_chunk,
+    missing_chunks,
+    plan_chunks,
+    prepare_dir,
+    read_chunk,
+    write_chunk,
+)
 from .sweep_config import SweepConfig
 from .sweep_select import Counts
 

@@ -18,8 +18,15 @@ import numpy as np
 
 from .batch import SAMPLE_FIELDS
 from .climb import END_REASONS
-from .sweep_bag import (CLIMB_FIELDS, CLIMB_TOPIC, INITIAL_FIELDS, SAMPLE_TOPIC,
-                        SweepBagWriter, climb_stamps_ns, sample_stamps_ns)
+from .sweep_bag import (
+    CLIMB_FIELDS,
+    CLIMB_TOPIC,
+    INITIAL_FIELDS,
+    SAMPLE_TOPIC,
+    SweepBagWriter,
+    climb_stamps_ns,
+    sample_stamps_ns,
+)
 from .sweep_bag import SAMPLE_FIELDS as BAG_SAMPLE_FIELDS
 from .sweep_chunks import Chunk, chunk_path, read_chunk
 from .sweep_config import SweepConfig, count_lines

@@ -17,8 +17,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .batch import (SAMPLE_FIELDS, SampleSpec, airspeed_floor_instants, all_instants,
-                    fly_batch, upwind_instants)
+from .batch import (
+    SAMPLE_FIELDS,
+    SampleSpec,
+    airspeed_floor_instants,
+    all_instants,
+    fly_batch,
+    upwind_instants,
+)
 from .sweep_config import SweepConfig
 from .version import code_version
 

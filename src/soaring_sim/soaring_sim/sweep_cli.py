@@ -27,8 +27,15 @@ from soaring_common.params import EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError, error_line, one_line
-from .sweep import (SweepError, SweepOutcome, dask_client, missing_chunks, plan_chunks,
-                    prepare_dir, run_sweep)
+from .sweep import (
+    SweepError,
+    SweepOutcome,
+    dask_client,
+    missing_chunks,
+    plan_chunks,
+    prepare_dir,
+    run_sweep,
+)
 from .sweep_config import SweepConfig, count_lines, load_sweep_config
 from .sweep_select import count_table
 from .version import code_version

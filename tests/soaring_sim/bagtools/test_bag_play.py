@@ -110,7 +110,8 @@ def test_unknown_types_are_named_and_the_rest_plays(tmp_path: Path, ros_domain: 
     string = TYPESTORE.types['std_msgs/msg/String']
     for i in range(3):
         stamp = 1_000_000_000 + i * 50_000_000
-        writer.write(known, stamp, TYPESTORE.serialize_cdr(string(data=f'w{i}'), string.__msgtype__))
+        writer.write(known, stamp,
+                     TYPESTORE.serialize_cdr(string(data=f'w{i}'), string.__msgtype__))
         writer.write(alien, stamp, b'\x00\x01\x00\x00\x07\x00\x00\x00')
     writer.close()
     plan = make_plan(bag)

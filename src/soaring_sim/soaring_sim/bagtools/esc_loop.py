@@ -15,9 +15,15 @@ from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
 
 from ..bag_io import BagError, read_custom_run, read_run
 from ..config import ClimbConfig, config_from_mapping
-from ..graph import (READY_TIMEOUT_S, RECORDER_NICENESS, GraphError, Supervisor, node_command,
-                     ros_environment, write_params_file)
-
+from ..graph import (
+    READY_TIMEOUT_S,
+    RECORDER_NICENESS,
+    GraphError,
+    Supervisor,
+    node_command,
+    ros_environment,
+    write_params_file,
+)
 
 
 @dataclass(frozen=True, kw_only=True)

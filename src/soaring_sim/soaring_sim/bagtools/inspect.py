@@ -4,7 +4,7 @@ bag has no metadata; every failure is a one-line BagError."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -137,7 +137,7 @@ def _from_mcap(bag: Path, files: list[Path]) -> BagSummary:
 def format_info(summary: BagSummary) -> str:
     """The bag as ``ros2 bag info`` prints it."""
     def stamp(t_ns: int) -> str:
-        when = datetime.fromtimestamp(t_ns // 1_000_000_000, tz=timezone.utc)
+        when = datetime.fromtimestamp(t_ns // 1_000_000_000, tz=UTC)
         return (f'{when:%b %d %Y %H:%M:%S}.{t_ns % 1_000_000_000 // 1_000_000:03d} UTC '
                 f'({t_ns // 1_000_000_000}.{t_ns % 1_000_000_000:09d})')
 
@@ -147,7 +147,8 @@ def format_info(summary: BagSummary) -> str:
         f'Files:             {", ".join(f.name for f in summary.files)}',
         f'Bag size:          {_size(summary.size_bytes)}',
         f'Storage id:        {summary.storage}',
-        f'Duration:          {summary.duration_ns // 1_000_000_000}.{summary.duration_ns % 1_000_000_000:09d}s',
+        f'Duration:          {summary.duration_ns // 1_000_000_000}.'
+        f'{summary.duration_ns % 1_000_000_000:09d}s',
         f'Start:             {stamp(summary.start_ns)}',
         f'End:               {stamp(summary.start_ns + summary.duration_ns)}',
         f'Messages:          {summary.message_count}',

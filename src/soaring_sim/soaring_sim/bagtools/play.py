@@ -130,8 +130,8 @@ def add_play_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--start-offset', type=float, default=0.0, metavar='S',
                         help='skip the first S seconds of the bag')
     parser.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
-                        help='before playing, wait until every topic has N subscribers (then 0.3 s for '
-                        'DDS matching to settle)')
+                        help='before playing, wait until every topic has N subscribers (then '
+                             '0.3 s for DDS matching to settle)')
     parser.add_argument('--wait-timeout', type=float, default=10.0, metavar='S',
                         help='give up waiting for subscribers after S seconds')
 

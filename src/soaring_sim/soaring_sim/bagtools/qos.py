@@ -5,8 +5,13 @@ from __future__ import annotations
 from typing import Any
 
 import yaml
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
-                       ReliabilityPolicy)
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    LivelinessPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+)
 
 DEFAULT_DEPTH = 10
 """Depth used when the recorded profile says 0 or has no KEEP_LAST depth (as ros2 bag does)."""
