@@ -19,11 +19,9 @@ from soaring_common.contract import STATE_TOPIC
 from soaring_common.params import EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
-from .bag_io import BagError, read_run
 from .climb import fly_climb
 from .config import ClimbConfig, config_from_mapping
 from .graph import GraphError, run_graph
-from .plots import plot_climb
 from .summary import climb_summary_of, format_summary
 from .version import code_version
 
@@ -112,6 +110,10 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f'soaring_graph: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
+    # rosbags and matplotlib load only once the settings are known to be good, so that bad
+    # input is refused in well under a second, even on a loaded machine.
+    from .bag_io import BagError
+
     out = args.out or Path('runs') / (f'{config.species}-{config.objective}-'
                                       f'{datetime.now():%Y%m%d-%H%M%S}')
     if (out / 'bag').exists():
@@ -144,6 +146,8 @@ class _Interrupted(Exception):
 
 
 def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bool = True):
+    from .bag_io import BagError, read_run
+
     run = run_graph(config, out, timeout_s=timeout_s, pin_cpus=pin_cpus)
     if run.interrupted:
         raise _Interrupted(run.bag)
@@ -171,6 +175,8 @@ def _fly_in_process(config: ClimbConfig):
 
 def _write_outputs(config: ClimbConfig, out: Path, c: dict[str, Any], wall_s: float,
                    extra: dict[str, Any]) -> dict[str, Any]:
+    from .plots import plot_climb
+
     out.mkdir(parents=True, exist_ok=True)
     climb = climb_summary_of(c)
     summary = {'species': config.species, 'objective': config.objective,
