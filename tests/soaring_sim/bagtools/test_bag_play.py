@@ -27,7 +27,8 @@ PLAY = [sys.executable, '-m', 'soaring_sim.bagtools.cli', 'play']
 
 
 class _Listener:
-    """A subscriber in this process that notes each message and its arrival time."""
+    """A subscriber in this process that notes each message and when the player sent it (the DDS
+    source timestamp, in s): the player's timing, free of this process's own wake-up delays."""
 
     def __init__(self, topic: str) -> None:
         self.context = rclpy.Context()
@@ -36,9 +37,12 @@ class _Listener:
         self.received: list[tuple[float, str]] = []
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.node.create_subscription(
-            String, topic, lambda m: self.received.append((time.perf_counter(), m.data)), qos)
+            String, topic, self._note, qos)
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+
+    def _note(self, msg: String, info: dict[str, int]) -> None:
+        self.received.append((info['source_timestamp'] / 1e9, msg.data))
 
     def spin_until(self, proc: subprocess.Popen[str], count: int, timeout_s: float) -> None:
         deadline = time.monotonic() + timeout_s
