@@ -4,8 +4,9 @@ others.
 A lockstep step is serial (state -> measurement -> command), so the dynamics, sensor and ESC
 never need two CPUs at once. On one CPU their hand-offs are same-CPU wake-ups (no
 inter-processor interrupt, warm caches) and the recorder, which takes every message of the run,
-has the other CPUs to itself; on this 2-core machine that made the lockstep graph about 1.15x
-faster and steadier (``bench_graph`` measures both placements in one run). Real-time runs are
+has the other CPUs to itself; on this 2-core machine that made the lockstep graph 1.2-1.9x
+faster in most runs, most when the shared host was slow (``bench_graph`` measures both
+placements in one run). Real-time runs are
 not pinned (see ``graph.run_graph``).
 """
 
