@@ -30,14 +30,13 @@ from .model import (
     N_STATES,
     PHI,
     PSI,
-    SCALAR_MATH,
-    SCALAR_MATH_ERRORS,
     STATE_NAMES,
     VA,
     Airframe,
     FloatArray,
     LogWind,
     Z,
+    on_one_state,
     state_derivative,
 )
 
@@ -102,12 +101,9 @@ def advance(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> Floa
     if np.ndim(x) == 1:
         u_one = float(u_CL)
 
-        def rhs(xs: FloatArray) -> FloatArray:
-            try:
-                return np.array(state_derivative(xs.tolist(), 0.0, u_one, plant.airframe,
-                                                 plant.wind, xp=SCALAR_MATH))
-            except SCALAR_MATH_ERRORS:  # numpy would give inf/NaN: the climb diverges
-                return np.full(N_STATES, np.nan)
+        def rhs(xs: FloatArray) -> FloatArray:  # NaN where math raises: the climb diverges
+            return on_one_state(state_derivative, xs, N_STATES, 0.0, u_one, plant.airframe,
+                                plant.wind)
     else:
         def rhs(xs: FloatArray) -> FloatArray:
             return state_derivative(xs, 0.0, u_CL, plant.airframe, plant.wind)

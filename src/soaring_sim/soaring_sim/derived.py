@@ -6,8 +6,6 @@ import numpy as np
 
 from .model import (
     NUMPY_MATH,
-    SCALAR_MATH,
-    SCALAR_MATH_ERRORS,
     STATE_NAMES,
     Airframe,
     FloatArray,
@@ -17,6 +15,7 @@ from .model import (
     energy_rate_mps,
     ground_speed_mps,
     load_factor,
+    on_one_state,
     total_energy_J,
     wind_rate_mps2,
 )
@@ -46,8 +45,5 @@ def derived_quantities(x: FloatArray, airframe: Airframe, wind: LogWind) -> Floa
     One state is worked out on Python floats (same arithmetic, several times faster); a state
     outside math's domain gives NaN rows, as numpy would give NaN or inf."""
     if np.ndim(x) == 1:
-        try:
-            return np.array(derived_rows(x.tolist(), airframe, wind, SCALAR_MATH))
-        except SCALAR_MATH_ERRORS:
-            return np.full(len(DERIVED_NAMES), np.nan)
+        return on_one_state(derived_rows, x, len(DERIVED_NAMES), airframe, wind)
     return np.stack(derived_rows(x, airframe, wind))

@@ -74,7 +74,7 @@ from .climb import Plant, initial_state, step_vehicle
 from .config import ClimbConfig, config_from_mapping
 from .derived import derived_quantities
 from .messages import VehicleWire, command_from_msg
-from .model import FloatArray, ground_velocity_mps
+from .model import FloatArray, ground_velocity_rows, on_one_state
 from .realtime import CommandLatency, HeldCommand, TickSchedule, realtime_report, stepping_config
 
 NODE_NAME = 'dynamics'
@@ -215,8 +215,8 @@ class DynamicsNode(Node):
         derived = derived_quantities(x, self.plant.airframe, self.plant.wind)
         yield self.state_pub, self.wire.state_bytes(stamp_ns, x, derived)
         yield self.clock_pub, self.wire.clock_bytes(stamp_ns)
-        yield self.odom_pub, self.wire.odom_bytes(stamp_ns, x,
-                                                  ground_velocity_mps(x, self.plant.wind))
+        yield self.odom_pub, self.wire.odom_bytes(
+            stamp_ns, x, on_one_state(ground_velocity_rows, x, 3, self.plant.wind))
 
     def publish_state(self, outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
         """Publish state k (``outgoing``: its messages when already built)."""

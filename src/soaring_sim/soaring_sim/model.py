@@ -78,6 +78,17 @@ inf or NaN, ``math`` raises one of SCALAR_MATH_ERRORS instead."""
 SCALAR_MATH_ERRORS = (ArithmeticError, ValueError)
 
 
+def on_one_state(rows_of: Callable[..., Sequence[float]], x: FloatArray, n_rows: int,
+                 *args: Any) -> FloatArray:
+    """``rows_of(x, *args, xp=SCALAR_MATH)`` for one state ``x`` of shape (8,), worked out on its
+    Python floats, as a float64 array of ``n_rows``; NaN rows where math raises (where numpy
+    would have given inf or NaN)."""
+    try:
+        return np.array(rows_of(x.tolist(), *args, xp=SCALAR_MATH), dtype=np.float64)
+    except SCALAR_MATH_ERRORS:
+        return np.full(n_rows, np.nan)
+
+
 @dataclass(frozen=True, kw_only=True)
 class Airframe:
     """Mass and wing geometry of one bird or vehicle."""
