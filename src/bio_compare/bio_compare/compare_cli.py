@@ -14,14 +14,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from soaring_common.params import EXIT_BAD_INPUT
 from soaring_sim.bag_io import BagError
 
 from . import pennycuick, richardson
 from .datasets import Dataset, field_dataset, sweep_datasets
 from .field_data import FieldDataError, read_lines, read_samples
 from .plots import plot_fig3, plot_fig4
-
-EXIT_BAD_INPUT = 2
 
 
 def build_parser() -> argparse.ArgumentParser:

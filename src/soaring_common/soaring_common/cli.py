@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import NoReturn
 
-from .params import EXIT_BAD_PARAMETER
+from .params import EXIT_BAD_INPUT
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -14,4 +14,4 @@ class OneLineParser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         print(f'{self.prog}: {message} (see --help)', file=sys.stderr)
-        sys.exit(EXIT_BAD_PARAMETER)
+        sys.exit(EXIT_BAD_INPUT)

@@ -11,7 +11,8 @@ import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 
-EXIT_BAD_PARAMETER = 2
+EXIT_BAD_INPUT = 2
+"""Exit code of a refusal: a bad parameter, setting, option or file (one line on stderr)."""
 EXIT_PEER_LOST = 3
 EXIT_INTERRUPTED = 130
 
@@ -29,7 +30,7 @@ def declare_all(node: Node, defaults: Mapping[str, Any], docs: Mapping[str, str]
     return values
 
 
-def fail(node_name: str, reason: str, code: int = EXIT_BAD_PARAMETER) -> NoReturn:
+def fail(node_name: str, reason: str, code: int = EXIT_BAD_INPUT) -> NoReturn:
     """Print ``node_name: reason`` on stderr, shut ROS down and exit with ``code``."""
     print(f'{node_name}: {reason}', file=sys.stderr, flush=True)
     if rclpy.ok():

@@ -14,7 +14,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError
@@ -37,7 +37,6 @@ from .graph import GraphError
 from .graph_cli import parse_assignments
 from .version import code_version
 
-EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
 STEP_STUDY_FACTOR = 10
 STEP_STUDY_LIMIT = 0.005

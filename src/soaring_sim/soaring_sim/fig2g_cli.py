@@ -10,14 +10,13 @@ import json
 import sys
 from pathlib import Path
 
-from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .config import ClimbConfig, config_from_mapping
 from .graph_cli import parse_assignments
 from .version import code_version
 
-EXIT_BAD_INPUT = 2
 EXIT_SOLVE_FAILED = 3
 
 

@@ -16,7 +16,7 @@ from typing import Any
 import yaml
 
 from soaring_common.contract import STATE_TOPIC
-from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .climb import fly_climb
@@ -25,7 +25,6 @@ from .graph import GraphError, run_graph
 from .summary import climb_summary_of, format_summary
 from .version import code_version
 
-EXIT_BAD_INPUT = 2
 EXIT_GRAPH_FAILED = 3
 REALTIME_FIELDS = ('dt_s', 'rate_hz', 'missed_deadlines', 'stale_steps', 'commands_received',
                    'lateness_ms_max', 'latency_ms_p50', 'latency_ms_p99', 'latency_ms_max')

@@ -24,7 +24,7 @@ from typing import Any
 from tqdm import tqdm
 
 from soaring_common.cli import OneLineParser
-from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError
@@ -49,7 +49,6 @@ from .robustness import (
 from .version import code_version
 
 PROG = 'robustness'
-EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
 DEFAULT_SEEDS = (0, 1, 2)
 

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from soaring_common.cli import OneLineParser
-from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError, error_line, one_line
@@ -41,7 +41,6 @@ from .sweep_select import count_table
 from .version import code_version
 
 PROG = 'sweep'
-EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
 DESCRIPTION = ('Fly every combination of a sweep config (supplement Table 2) with the batch '
                'engine, in chunks on a Dask cluster (default: one worker per core here), keep '

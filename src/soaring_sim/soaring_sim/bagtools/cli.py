@@ -12,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from ..bag_io import BagError
@@ -22,7 +22,6 @@ from .esc_loop import compare_commands, replay_into_esc
 from .inspect import format_info, summarize
 from .recover import recover
 
-EXIT_BAD_INPUT = 2
 EXIT_FAILED = 3
 
 
