@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -20,10 +21,11 @@ from soaring_sim.recorder_node import run_metadata
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 
 
-def write_run_bag(path: Path, config: ClimbConfig) -> Trajectory:
-    """Fly ``config`` in process and record state, measurement and command streams to ``path``."""
+def write_run_bag(path: Path, config: ClimbConfig, **recorder: Any) -> Trajectory:
+    """Fly ``config`` in process and record state, measurement and command streams to ``path``
+    (``recorder``: BagRecorder's options, e.g. compress=False, max_bag_size_bytes=...)."""
     trajectory = fly_climb(config)
-    bag = BagRecorder(path, {RUN_KEY: json.dumps(run_metadata(config))})
+    bag = BagRecorder(path, {RUN_KEY: json.dumps(run_metadata(config))}, **recorder)
     qos = reliable_qos(depth=10, transient_local=True)
     for topic in (STATE_TOPIC, MEASUREMENT_TOPIC, COMMAND_TOPIC):
         bag.add_topic(topic, JOINT_STATE, qos)

@@ -15,7 +15,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-FIXTURES = ROOT.parent / 'shared' / 'fixtures'
+FIXTURES = ROOT / 'tests' / 'fixtures'
+"""Bags the tests read: real ``ros2 bag record`` bags (``rosbag2/``, see its README) and a
+split run bag recorded by the project's own recorder (``soaring/``)."""
 LOCK_DIR = Path(os.environ.get('TMPDIR', '/tmp')) / 'soaring-ros-domains'
 DOMAIN_RANGE = range(1, 101)
 

@@ -7,6 +7,7 @@
   <maintainer email="dev@soaring.local">soaring developers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>soaring_common</exec_depend>
   <exec_depend>soaring_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from rosbags.rosbag2 import StoragePlugin, Writer
 
+from conftest import FIXTURES as ALL_FIXTURES
 from soaring_sim.bag_io import TYPESTORE, BagError, reliable_qos
 from soaring_sim.sweep_bag import (
     CLIMB_FIELDS,
@@ -24,7 +25,7 @@ from soaring_sim.sweep_bag import (
     sample_stamps_ns,
 )
 
-FIXTURES = Path(__file__).resolve().parents[3] / 'shared' / 'fixtures' / 'rosbag2'
+FIXTURES = ALL_FIXTURES / 'rosbag2'
 META = {'species': ['BBA', 'GHA'], 'objectives': ['edot'], 'end_reasons': ['climb_end']}
 
 

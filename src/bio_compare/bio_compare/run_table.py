@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-import argparse
 import csv
 import sys
 from pathlib import Path
 from typing import Any
 
-from soaring_common.contract import STATE_TOPIC
+from soaring_common.cli import OneLineParser
+from soaring_common.exit_codes import EXIT_BAD_INPUT
+from soaring_common.topics import STATE_TOPIC
 from soaring_sim.bag_io import BagError, read_run
 from soaring_sim.summary import climb_summary_of
 
@@ -38,7 +39,7 @@ def write_markdown(rows: list[dict[str, Any]], stream: Any) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog='run_table', description=__doc__)
+    parser = OneLineParser(prog='run_table', description=__doc__)
     parser.add_argument('bags', nargs='+', type=Path, help='rosbag2 directories of graph runs')
     parser.add_argument('--format', choices=('csv', 'markdown'), default='markdown')
     args = parser.parse_args(argv)
@@ -46,7 +47,7 @@ def main(argv: list[str] | None = None) -> int:
         rows = [run_row(bag) for bag in args.bags]
     except BagError as exc:
         print(f'run_table: {exc}', file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     if args.format == 'csv':
         writer = csv.DictWriter(sys.stdout, fieldnames=COLUMNS)
         writer.writeheader()

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import NoReturn
 
-from .params import EXIT_BAD_INPUT
+from .exit_codes import EXIT_BAD_INPUT
 
 
 class OneLineParser(argparse.ArgumentParser):

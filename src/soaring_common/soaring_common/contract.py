@@ -1,4 +1,5 @@
-"""The message contract of the graph: topic names, QoS, and how stamps are read and written."""
+"""The message contract of the graph: topic names and frames (from ``.topics``, which needs no
+ROS), QoS, and how stamps are read and written."""
 
 from __future__ import annotations
 
@@ -6,16 +7,16 @@ from builtin_interfaces.msg import Time
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .simtime import split_stamp, stamp_ns_of
-
-CLOCK_TOPIC = '/clock'
-STATE_TOPIC = '/bird/state'
-ODOM_TOPIC = '/bird/odom'
-MEASUREMENT_TOPIC = '/sensor/measurement'
-COMMAND_TOPIC = '/esc/command'
-COMMAND_NAME = 'C_L'
-WORLD_FRAME = 'world'
-"""frame_id of /bird/state and /bird/odom, which the sensor and the ESC copy into theirs."""
-"""/esc/command is a JointState with name [C_L] and velocity [dC_L/dt in 1/s]."""
+from .topics import (  # noqa: F401  (re-exported: the contract's names live in .topics)
+    BODY_FRAME,
+    CLOCK_TOPIC,
+    COMMAND_NAME,
+    COMMAND_TOPIC,
+    MEASUREMENT_TOPIC,
+    ODOM_TOPIC,
+    STATE_TOPIC,
+    WORLD_FRAME,
+)
 
 LINK_DEPTH = 10000
 LINK_QOS = QoSProfile(

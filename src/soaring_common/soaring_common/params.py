@@ -11,10 +11,12 @@ import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 
-EXIT_BAD_INPUT = 2
-"""Exit code of a refusal: a bad parameter, setting, option or file (one line on stderr)."""
-EXIT_PEER_LOST = 3
-EXIT_INTERRUPTED = 130
+from .exit_codes import (  # noqa: F401  (the codes live in the ROS-free .exit_codes)
+    EXIT_BAD_INPUT,
+    EXIT_INTERRUPTED,
+    EXIT_PEER_LOST,
+    EXIT_RUN_FAILED,
+)
 
 
 def declare_all(node: Node, defaults: Mapping[str, Any], docs: Mapping[str, str]) -> dict[str, Any]:

@@ -1,7 +1,11 @@
 """rosbag2 bags of a run: writing serialized messages as they crossed DDS, and reading them back.
 
 Bags are rosbag2 directories (metadata.yaml version 9, MCAP storage) written with rosbags. The
-run's settings sit in ``custom_data['soaring.run']`` as JSON.
+run's settings sit in ``custom_data['soaring.run']`` as JSON. Chunks are zstd-compressed by
+default (MCAP chunk compression, what ``ros2 bag record --storage-preset-profile zstd_fast``
+writes; metadata.yaml then names no bag-level compression), and a bag can be split into several
+MCAP files by size or by log-time span, as ``ros2 bag record --max-bag-size`` and
+``--max-bag-duration`` split theirs.
 """
 
 from __future__ import annotations
@@ -13,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 from rosbags.highlevel import AnyReader
 from rosbags.interfaces import (
     Qos,
@@ -23,6 +28,8 @@ from rosbags.interfaces import (
     QosTime,
 )
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+from rosbags.rosbag2.storage_mcap import McapWriter
 from rosbags.typesys import Stores, get_typestore
 
 from soaring_common.simtime import NS_PER_S, stamp_ns_of
@@ -66,13 +73,137 @@ def reliable_qos(*, depth: int, transient_local: bool) -> Qos:
     )
 
 
-class BagRecorder:
-    """Append serialized messages to a new MCAP rosbag2 bag; close() writes metadata.yaml."""
+class _FileName:
+    """Stands in for the directory rosbags' McapWriter names its one file after
+    (``dir / f'{dir.name}.mcap'``), so that it writes the file given instead."""
 
-    def __init__(self, path: Path, custom_data: dict[str, str]) -> None:
+    def __init__(self, file: Path) -> None:
+        self.file, self.name = file, file.stem
+
+    def __truediv__(self, _: str) -> Path:
+        return self.file
+
+
+class _McapFile(McapWriter):
+    """rosbags' MCAP storage writer on a named file, remembering the schemas and channels it
+    was given so that the next file of a split bag can start with them."""
+
+    def __init__(self, file: Path, compression: CompressionMode) -> None:
+        super().__init__(_FileName(file), compression)  # type: ignore[arg-type]
+        self.added: list[tuple[Any, str | None]] = []
+        self.start_ns, self.end_ns, self.count = 0, 0, 0
+
+    def add_msgtype(self, connection: Any) -> None:
+        super().add_msgtype(connection)
+        self.added.append((connection, None))
+
+    def add_connection(self, connection: Any, offered_qos_profiles: str) -> None:
+        super().add_connection(connection, offered_qos_profiles)
+        self.added.append((connection, offered_qos_profiles))
+
+    def replay(self, added: list[tuple[Any, str | None]]) -> None:
+        for connection, qos in added:
+            if qos is None:
+                self.add_msgtype(connection)
+            else:
+                self.add_connection(connection, qos)
+
+    def note(self, timestamp_ns: int) -> None:
+        if not self.count:
+            self.start_ns = self.end_ns = timestamp_ns
+        self.start_ns, self.end_ns = min(self.start_ns, timestamp_ns), max(self.end_ns,
+                                                                           timestamp_ns)
+        self.count += 1
+
+    def size_bytes(self) -> int:
+        """Bytes written so far, the pending chunk counted uncompressed."""
+        return self.bio.tell() + self.chunk.bio.tell()
+
+
+class SplitWriter(Writer):
+    """rosbags' Writer writing ``<bag>_0.mcap``, ``<bag>_1.mcap``, ...: a new file starts when
+    the current one has reached ``max_bag_size_bytes`` (the pending chunk counted uncompressed)
+    or spans ``max_bag_duration_ns`` of log time (0: no limit). Each file is a complete MCAP
+    file with its own schemas, channels, index and statistics; metadata.yaml lists them all."""
+
+    def __init__(self, path: Path, *, max_bag_size_bytes: int = 0,
+                 max_bag_duration_ns: int = 0) -> None:
+        super().__init__(path, version=9, storage_plugin=StoragePlugin.MCAP)
+        self.max_bag_size_bytes = max_bag_size_bytes
+        self.max_bag_duration_ns = max_bag_duration_ns
+        self.closed_files: list[_McapFile] = []
+
+    def open(self) -> None:
+        try:
+            self.path.mkdir(mode=0o755, parents=True)
+        except FileExistsError:
+            raise BagError(f'bag {self.path} already exists') from None
+        self.storage = self._new_file()
+
+    def _new_file(self) -> _McapFile:
+        index = len(self.closed_files)
+        return _McapFile(self.path / f'{self.path.name}_{index}.mcap', self.compression_mode)
+
+    def write(self, connection: Any, timestamp: int, data: bytes | memoryview) -> None:
+        current = self.storage
+        assert isinstance(current, _McapFile)
+        if current.count and (
+                (self.max_bag_size_bytes and current.size_bytes() >= self.max_bag_size_bytes)
+                or (self.max_bag_duration_ns
+                    and timestamp - current.start_ns >= self.max_bag_duration_ns)):
+            current.close(self.version, _file_metadata(current))
+            self.closed_files.append(current)
+            self.storage = self._new_file()
+            self.storage.replay(current.added)
+        super().write(connection, timestamp, data)
+        self.storage.note(timestamp)  # type: ignore[union-attr]
+
+    def close(self) -> None:
+        last = self.storage
+        assert isinstance(last, _McapFile)
+        super().close()
+        files = [*self.closed_files, last]
+        if len(files) == 1:
+            return
+        doc = yaml.safe_load(self.metapath.read_text())
+        info = doc['rosbag2_bagfile_information']
+        info['relative_file_paths'] = [f.path.name for f in files]
+        info['files'] = [_file_entry(f) for f in files]
+        tmp = self.metapath.with_suffix('.yaml.tmp')
+        tmp.write_text(yaml.safe_dump(doc, sort_keys=False))
+        tmp.replace(self.metapath)
+
+
+def _file_entry(f: _McapFile) -> dict[str, Any]:
+    return {'path': f.path.name, 'starting_time': {'nanoseconds_since_epoch': f.start_ns},
+            'duration': {'nanoseconds': f.end_ns - f.start_ns}, 'message_count': f.count}
+
+
+def _file_metadata(f: _McapFile) -> str:
+    """The rosbag2 metadata record stored inside a closed file of a split bag (its own span)."""
+    return yaml.safe_dump({'version': 9, 'storage_identifier': 'mcap',
+                           'relative_file_paths': [f.path.name], 'files': [_file_entry(f)],
+                           'message_count': f.count}, sort_keys=False).strip()
+
+
+class BagRecorder:
+    """Append serialized messages to a new MCAP rosbag2 bag; close() writes metadata.yaml.
+
+    ``compress``: zstd chunk compression (the default). ``max_bag_size_bytes`` /
+    ``max_bag_duration_ns`` > 0: split into several MCAP files (``SplitWriter``).
+    """
+
+    def __init__(self, path: Path, custom_data: dict[str, str], *, compress: bool = True,
+                 max_bag_size_bytes: int = 0, max_bag_duration_ns: int = 0) -> None:
         if path.exists():
             raise BagError(f'bag {path} already exists')
-        self._writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+        if max_bag_size_bytes or max_bag_duration_ns:
+            self._writer: Writer = SplitWriter(path, max_bag_size_bytes=max_bag_size_bytes,
+                                               max_bag_duration_ns=max_bag_duration_ns)
+        else:
+            self._writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+        if compress:
+            self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
         for key, value in custom_data.items():
             self._writer.set_custom_data(key, value)
         self._writer.open()

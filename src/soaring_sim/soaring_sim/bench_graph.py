@@ -8,12 +8,13 @@ ratios, all measured in one run so that a noisy shared machine affects them alik
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from soaring_common.cli import OneLineParser
 
 from .climb import fly_climb
 from .config import ClimbConfig, config_from_mapping
@@ -36,7 +37,7 @@ def _in_process_steps_per_s(config: ClimbConfig, min_wall_s: float = 2.0) -> tup
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog='bench_graph', description=__doc__)
+    parser = OneLineParser(prog='bench_graph', description=__doc__)
     parser.add_argument('--repeats', type=int, default=3,
                         help='graph runs of each placement (default 3)')
     parser.add_argument('--dt-s', type=float, default=0.005,

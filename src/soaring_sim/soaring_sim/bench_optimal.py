@@ -13,6 +13,8 @@ import statistics
 import sys
 import time
 
+from soaring_common.cli import OneLineParser
+
 from .climb import fly_climb
 from .config import config_from_mapping
 
@@ -20,8 +22,8 @@ PAPER_GPOPS_S = (20.0, 30.0)
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog='bench_optimal', description=__doc__.split('\n')[0],
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = OneLineParser(prog='bench_optimal', description=__doc__.split('\n')[0],
+                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument('--repeats', type=int, default=3, help='solves per t_f_max')
     parser.add_argument('--species', default='WAN', help='species')
     parser.add_argument('--phi-deg', type=float, default=10.0, help='fixed roll angle')

@@ -17,6 +17,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from soaring_common.cli import OneLineParser
+
 from .config import config_from_mapping
 from .graph import GraphError, run_graph
 
@@ -25,8 +27,8 @@ START_UP_ALLOWANCE_S = 120.0
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog='bench_realtime', description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = OneLineParser(prog='bench_realtime', description=__doc__,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--rate-hz', type=float, default=500.0,
                         help='steps per wall second; the step is 1 / rate (default 500)')
     parser.add_argument('--duration-s', type=float, default=60.0,

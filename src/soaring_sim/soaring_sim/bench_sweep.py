@@ -26,6 +26,8 @@ from pathlib import Path
 import numpy as np
 import psutil
 
+from soaring_common.cli import OneLineParser
+
 from .batch import fly_batch
 from .climb import fly_climb
 from .sweep_config import SweepConfig, load_sweep_config
@@ -104,8 +106,8 @@ def _size_mb(path: Path) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog='bench_sweep', description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = OneLineParser(prog='bench_sweep', description=__doc__,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--climbs', type=int, default=300,
                         help='climbs of the loop / batch comparison per config (default 300)')
     parser.add_argument('--no-full', action='store_true', help='skip the full sweeps')

@@ -1,4 +1,12 @@
-"""Conversion between the vehicle's arrays and its messages: /bird/state, /bird/odom, /clock."""
+"""Conversion between the vehicle's arrays and its messages: /bird/state, /bird/odom, /clock.
+
+Frames (REP 103 / REP 105; ``soaring_common.topics``): ``world`` is ENU (x east, y north, z up;
+the wind blows toward -y, psi = 90 deg flies upwind along +y) and ``bird`` is the body frame,
+FLU (x forward, y left, z up), whose attitude in ``world`` is the ZYX rotation yaw psi, pitch
+-gamma (nose up is a negative pitch about the left-pointing y axis), roll phi. /bird/odom's pose
+is ``bird`` in ``world``; its twist is expressed in ``bird`` (its child_frame_id), as
+nav_msgs/Odometry documents.
+"""
 
 from __future__ import annotations
 
@@ -10,13 +18,11 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from soaring_common.contract import COMMAND_NAME, WORLD_FRAME, time_msg
+from soaring_common.contract import BODY_FRAME, COMMAND_NAME, WORLD_FRAME, time_msg
 from soaring_common.wire import CdrTemplate
 
 from .derived import PUBLISHED_NAMES
 from .model import GAMMA, N_STATES, PHI, PSI, FloatArray, X, Y, Z
-
-BODY_FRAME = 'bird'
 
 
 def clock_msg(stamp_ns: int) -> Clock:
@@ -39,13 +45,27 @@ ODOM_VALUE_COUNT = 10
 
 
 def odom_values(x: FloatArray, ground_velocity_mps: Sequence[float]) -> list[float]:
-    """Position, attitude (yaw psi, pitch -gamma, roll phi) as a quaternion, inertial velocity.
+    """Position in ``world``, attitude (yaw psi, pitch -gamma, roll phi) as a quaternion, and
+    the inertial (ground) velocity expressed in the body frame ``bird`` (FLU)."""
+    roll, pitch, yaw = float(x[PHI]), -float(x[GAMMA]), float(x[PSI])
+    q = quaternion_from_euler(roll, pitch, yaw)
+    v_body = world_to_body(roll, pitch, yaw, [float(c) for c in ground_velocity_mps])
+    return [float(x[X]), float(x[Y]), float(x[Z]), *q, *v_body]
 
-    The velocity is the inertial one expressed in the world frame (not the body frame) so that
-    a 3D view can draw it without the attitude.
-    """
-    q = quaternion_from_euler(float(x[PHI]), -float(x[GAMMA]), float(x[PSI]))
-    return [float(x[X]), float(x[Y]), float(x[Z]), *q, *(float(c) for c in ground_velocity_mps)]
+
+def world_to_body(roll: float, pitch: float, yaw: float,
+                  v: Sequence[float]) -> tuple[float, float, float]:
+    """``v`` (world components) in the body frame: R^T v, R = Rz(yaw) Ry(pitch) Rx(roll), the
+    rotation of ``quaternion_from_euler``; angles in rad."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    vx, vy, vz = v
+    hx = cy * vx + sy * vy  # undo the yaw
+    hy = -sy * vx + cy * vy
+    fx = cp * hx - sp * vz  # undo the pitch
+    fz = sp * hx + cp * vz
+    return fx, cr * hy + sr * fz, -sr * hy + cr * fz  # undo the roll
 
 
 def odom_from_values(stamp_ns: int, values: Sequence[float]) -> Odometry:

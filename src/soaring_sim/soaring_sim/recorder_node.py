@@ -11,6 +11,7 @@ second signal closes the bag at once.
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -57,6 +58,39 @@ BATCH_S = 0.02
 than waking for each message, leaving the CPU to the loop."""
 
 
+BAG_DEFAULTS: dict[str, object] = {'bag_path': '', 'compression': 'zstd', 'max_bag_size': 0,
+                                   'max_bag_duration': 0.0}
+BAG_DOCS = {
+    'bag_path': 'directory of the new bag (must not exist)',
+    'compression': "'zstd' (MCAP chunk compression, as ros2 bag record's zstd_fast preset) or "
+                   "'none'",
+    'max_bag_size': 'bytes: start a new MCAP file once the current one reaches this size, as '
+                    'ros2 bag record --max-bag-size (0: one file)',
+    'max_bag_duration': 's of log (simulation) time: start a new MCAP file once the current one '
+                        'spans this long, as ros2 bag record --max-bag-duration (0: no limit)',
+}
+
+
+def bag_options(values: dict[str, object]) -> dict[str, object]:
+    """BagRecorder's keyword arguments from the recorder's bag parameters; ValueError with one
+    line when one is wrong."""
+    if not values['bag_path']:
+        raise ValueError('bag_path is required')
+    compression = values['compression']
+    if compression not in ('zstd', 'none'):
+        raise ValueError(f"compression must be 'zstd' or 'none', got {compression!r}")
+    size = values['max_bag_size']
+    if isinstance(size, bool) or not isinstance(size, int) or size < 0:
+        raise ValueError(f'max_bag_size must be an integer number of bytes >= 0, got {size!r}')
+    duration = values['max_bag_duration']
+    if (isinstance(duration, bool) or not isinstance(duration, int | float)
+            or not math.isfinite(duration) or duration < 0):
+        raise ValueError(f'max_bag_duration must be a finite number of s >= 0, got '
+                         f'{duration!r}')
+    return {'compress': compression == 'zstd', 'max_bag_size_bytes': size,
+            'max_bag_duration_ns': round(duration * 1e9)}
+
+
 def run_metadata(config: ClimbConfig) -> dict[str, object]:
     """The JSON object stored under custom_data['soaring.run']."""
     airframe = config.airframe()
@@ -74,15 +108,15 @@ class RecorderNode(Node):
     def __init__(self, stop: StopRequest) -> None:
         super().__init__(NODE_NAME)
         self.stop = stop
-        defaults = ClimbConfig().as_dict() | {'bag_path': ''}
-        values = declare_all(self, defaults, {'bag_path': 'directory of the new bag'})
-        bag_path = str(values.pop('bag_path'))
-        if not bag_path:
-            raise ValueError('bag_path is required')
+        defaults = ClimbConfig().as_dict() | BAG_DEFAULTS
+        values = declare_all(self, defaults, BAG_DOCS)
+        bag = {name: values.pop(name) for name in BAG_DEFAULTS}
+        storage = bag_options(bag)
         config = config_from_mapping(values)
         qos = reliable_qos(depth=LINK_DEPTH, transient_local=True)
         try:
-            self.bag = BagRecorder(Path(bag_path), {RUN_KEY: json.dumps(run_metadata(config))})
+            self.bag = BagRecorder(Path(str(bag['bag_path'])),
+                                   {RUN_KEY: json.dumps(run_metadata(config))}, **storage)
         except BagError as exc:
             raise ValueError(str(exc)) from None
         self.subs = []

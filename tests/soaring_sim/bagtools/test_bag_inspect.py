@@ -7,17 +7,16 @@ import sys
 from pathlib import Path
 
 import pytest
+from mcap.reader import make_reader
 
 from conftest import FIXTURES
 from soaring_sim.bag_io import BagError
 from soaring_sim.bagtools.inspect import format_info, summarize
 
 ROSBAG2 = FIXTURES / 'rosbag2'
-needs_fixtures = pytest.mark.skipif(not ROSBAG2.exists(), reason='shared fixtures not present')
 INFO = [sys.executable, '-m', 'soaring_sim.bagtools.cli', 'info']
 
 
-@needs_fixtures
 def test_talker_bag_is_described_like_ros2_bag_info() -> None:
     summary = summarize(ROSBAG2 / 'talker')
     assert summary.message_count == 20
@@ -32,7 +31,6 @@ def test_talker_bag_is_described_like_ros2_bag_info() -> None:
     assert 'Topic: /topic ' in text and 'Count: 10' in text
 
 
-@needs_fixtures
 def test_mcap_file_without_metadata_is_summarised_from_its_index(tmp_path: Path) -> None:
     lone = tmp_path / 'talker.mcap'
     lone.write_bytes((ROSBAG2 / 'talker' / 'talker.mcap').read_bytes())
@@ -49,7 +47,6 @@ def _truncated(tmp_path: Path) -> Path:
     return bag
 
 
-@needs_fixtures
 @pytest.mark.parametrize('make, reason', [
     (lambda p: _truncated(p), 'truncated'),
     (lambda p: (p / 'empty.mcap').write_bytes(b'') and p / 'empty.mcap' or p / 'empty.mcap',
@@ -66,3 +63,39 @@ def test_bad_files_get_one_line_and_exit_2(make, reason: str, tmp_path: Path) ->
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and reason in lines[0], result.stderr
+
+
+def _files_statistics(bag: Path) -> tuple[int, int, int]:
+    """(first log time, last log time, messages) over the bag's MCAP statistics records, read
+    with the mcap reader alone."""
+    stats = []
+    for path in bag.glob('*.mcap'):
+        with path.open('rb') as handle:
+            stats.append(make_reader(handle).get_summary().statistics)
+    return (min(s.message_start_time for s in stats), max(s.message_end_time for s in stats),
+            sum(s.message_count for s in stats))
+
+
+def test_wbag_info_shows_the_metadata_and_the_files_real_span() -> None:
+    wbag = ROSBAG2 / 'wbag'
+    first, last, count = _files_statistics(wbag)
+    assert (first, last, count) == (1000, 2998, 6074)
+    summary = summarize(wbag)
+    assert (summary.start_ns, summary.duration_ns) == (2623, 411)  # as metadata.yaml says
+    assert summary.messages_span_ns == (first, last)
+    assert [f.name for f in summary.files] == [f'wbag_{i}.mcap' for i in range(5)]
+    text = format_info(summary)
+    assert 'Duration:          0.000000411s' in text
+    assert 'Files start:       ' in text and '(0.000001000)' in text
+    assert 'Files end:         ' in text and '(0.000002998)' in text
+    assert 'disagrees with the MCAP files on start and duration' in text
+
+
+def test_a_consistent_split_bag_needs_no_note() -> None:
+    split = FIXTURES / 'soaring' / 'split_run'
+    first, last, count = _files_statistics(split)
+    summary = summarize(split)
+    assert (summary.start_ns, summary.start_ns + summary.duration_ns) == (first, last)
+    assert summary.message_count == count == 1415 and summary.disagreements() == []
+    assert len(summary.files) == 4 and 'Files start' not in format_info(summary)
+

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -15,6 +16,7 @@ import pytest
 from mcap.reader import make_reader
 
 from bag_factory import write_run_bag
+from conftest import FIXTURES
 from graph_helpers import finish, kill_session, start_graph, wait_for_steps
 from soaring_sim.bag_io import RUN_KEY, read_custom_run, read_run
 from soaring_sim.bagtools.inspect import summarize
@@ -55,16 +57,21 @@ def test_a_recorder_killed_mid_run_leaves_a_recoverable_bag(tmp_path: Path,
     states = record.streams['/bird/state']
     assert len(states) > 100
     _assert_prefix(states.stamp_ns, 200_000)
+    # The recorder takes what has queued every 20 ms, topic by topic, and compresses a chunk
+    # every 0.5 s, so at the last chunk boundary the topics can differ by a batch: tens of
+    # messages at this step rate (2,000 steps/s or fewer here), never a chunk's worth.
     for topic in TOPICS:
-        assert abs(record.counts[topic] - len(states)) <= 5, record.counts
+        assert abs(record.counts[topic] - len(states)) <= 50, record.counts
     assert read_custom_run(recovered)['dt_s'] == 0.0002  # the run settings came back too
     with (recovered / 'bag.recovered.mcap').open('rb') as handle:
         assert sum(1 for _ in make_reader(handle).iter_messages()) == total
 
 
-def test_a_truncated_file_gives_back_its_complete_chunks(tmp_path: Path) -> None:
+@pytest.mark.parametrize('compress', [True, False], ids=['zstd', 'uncompressed'])
+def test_a_truncated_file_gives_back_its_complete_chunks(tmp_path: Path, compress: bool) -> None:
     source = tmp_path / 'whole'
-    write_run_bag(source, ClimbConfig(dt_s=0.0002))  # about 40,000 messages, several chunks
+    # about 40,000 messages, several chunks
+    write_run_bag(source, ClimbConfig(dt_s=0.0002), compress=compress)
     mcap = next(source.glob('*.mcap'))
     cut = tmp_path / 'cut'
     cut.mkdir()
@@ -91,3 +98,32 @@ def test_recover_refuses_an_existing_target_and_bad_files(tmp_path: Path) -> Non
     result = subprocess.run([*RECOVER, str(tmp_path / 'b')], capture_output=True, text=True,
                             timeout=30)
     assert result.returncode == 2 and 'already exists' in result.stderr
+
+
+def test_a_split_bag_killed_in_its_last_file_is_recovered_whole_up_to_the_damage(
+        tmp_path: Path) -> None:
+    source = FIXTURES / 'soaring' / 'split_run'
+    cut = tmp_path / 'cut'
+    shutil.copytree(source, cut)
+    (cut / 'metadata.yaml').unlink()  # a recorder killed before it closed the bag
+    last = cut / 'split_run_3.mcap'
+    with last.open('rb') as handle:  # cut the last file in the middle of its last chunk
+        chunk = make_reader(handle).get_summary().chunk_indexes[-1]
+    last.write_bytes(last.read_bytes()[: chunk.chunk_start_offset + chunk.chunk_length // 2])
+    complete = 0
+    for path in sorted(source.glob('split_run_[012].mcap')):
+        with path.open('rb') as handle:
+            complete += make_reader(handle).get_summary().statistics.message_count
+    result = recover(cut, tmp_path / 'back')
+    assert result.stopped_by
+    assert complete <= result.total < summarize(source).message_count
+    back = read_run(tmp_path / 'back')
+    assert back.run == read_custom_run(source)  # from the sidecar
+    assert _chunk_compression(next((tmp_path / 'back').glob('*.mcap'))) == {'zstd'}
+    assert sum(back.counts.values()) == result.total
+
+
+def _chunk_compression(path: Path) -> set[str]:
+    with path.open('rb') as handle:
+        return {c.compression for c in make_reader(handle).get_summary().chunk_indexes}
+

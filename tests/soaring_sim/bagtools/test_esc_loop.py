@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from mcap.reader import make_reader
 
+from conftest import FIXTURES
 from soaring_sim.bag_io import read_run
 from soaring_sim.bagtools.esc_loop import compare_commands
 
@@ -37,12 +40,47 @@ def test_replayed_measurements_give_the_recorded_commands(tmp_path: Path,
 
 
 def test_esc_loop_refuses_a_bag_without_run_settings(tmp_path: Path) -> None:
-    from conftest import FIXTURES
     talker = FIXTURES / 'rosbag2' / 'talker'
-    if not talker.exists():
-        pytest.skip('shared fixtures not present')
     result = subprocess.run([sys.executable, '-m', 'soaring_sim.bagtools.cli', 'esc-loop',
                              str(talker), '--out', str(tmp_path / 'o')],
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 2
     assert len(result.stderr.strip().splitlines()) == 1 and 'run settings' in result.stderr
+
+
+def _damaged(tmp_path: Path, how: str) -> Path:
+    """The split run fixture with its file 2 cut or its file 2 zeroed inside its last chunk."""
+    bag = tmp_path / how
+    shutil.copytree(FIXTURES / 'soaring' / 'split_run', bag)
+    target = bag / 'split_run_2.mcap'
+    with target.open('rb') as handle:
+        chunk = make_reader(handle).get_summary().chunk_indexes[-1]
+    middle = chunk.chunk_start_offset + chunk.chunk_length // 2
+    data = bytearray(target.read_bytes())
+    if how == 'cut':  # no summary left: refused when the bag is opened
+        del data[middle:]
+    else:  # summary intact, a compressed chunk corrupt: refused by the player mid-play
+        data[middle:middle + 64] = bytes(64)
+    target.write_bytes(bytes(data))
+    return bag
+
+
+@pytest.mark.parametrize('how', ['cut', 'corrupt'])
+def test_esc_loop_refuses_a_damaged_bag_with_exit_2(how: str, tmp_path: Path,
+                                                    ros_domain: int) -> None:
+    loop = [sys.executable, '-m', 'soaring_sim.bagtools.cli', 'esc-loop',
+            str(_damaged(tmp_path, how)), '--rate', '8', '--out', str(tmp_path / 'o')]
+    result = subprocess.run(loop, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2, result.stdout + result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('soaring_bag esc-loop: '), result.stderr
+    assert 'cannot read' in lines[0]
+
+
+def test_esc_loop_refuses_an_existing_output_with_exit_2(tmp_path: Path) -> None:
+    (tmp_path / 'o' / 'bag').mkdir(parents=True)
+    result = subprocess.run([sys.executable, '-m', 'soaring_sim.bagtools.cli', 'esc-loop',
+                             str(FIXTURES / 'soaring' / 'split_run'), '--out',
+                             str(tmp_path / 'o')], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and 'already exists' in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1

@@ -12,7 +12,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
+from soaring_common.cli import OneLineParser
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
 from soaring_common.signals import interrupt_on_signals
 
 from ..bag_io import BagError
@@ -22,11 +23,12 @@ from .esc_loop import compare_commands, replay_into_esc
 from .inspect import format_info, summarize
 from .recover import recover
 
-EXIT_FAILED = 3
+EXIT_FAILED = EXIT_RUN_FAILED
+"""esc-loop: a node of the loop failed or timed out (not the bag: that is EXIT_BAD_INPUT)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog='soaring_bag', description='Inspect, play, recover rosbag2 MCAP bags, and replay '
         "a run's measurements into a fresh ESC node.",
         formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split('\n\n')[1])

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
+from soaring_common.exit_codes import EXIT_BAD_INPUT
 
 from ..bag_io import BagError, read_custom_run, read_run
 from ..config import ClimbConfig, config_from_mapping
@@ -64,7 +65,7 @@ def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
     out_dir.mkdir(parents=True, exist_ok=True)
     new_bag = out_dir / 'bag'
     if new_bag.exists():
-        raise GraphError(f'{new_bag} already exists; choose another --out')
+        raise BagError(f'{new_bag} already exists; choose another --out')
     (out_dir / 'logs').mkdir(exist_ok=True)
     params = write_params_file(config, out_dir / 'params.yaml', {'bag_path': str(new_bag)})
     sup = Supervisor(out_dir / 'logs', ros_environment())
@@ -84,11 +85,14 @@ def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
 
 
 def _wait_all(sup: Supervisor, timeout_s: float) -> None:
-    """Until every process has exited; a non-zero exit is a GraphError naming the process."""
+    """Until every process has exited; a non-zero exit is a GraphError naming the process, or a
+    BagError when the player refused the bag (a damaged file: bad input, not a graph failure)."""
     deadline = time.monotonic() + timeout_s
     while True:
         codes = sup.codes()
         for name, code in codes.items():
+            if name == 'player' and code == EXIT_BAD_INPUT:
+                raise BagError(sup.last_line(name).removeprefix('soaring_bag play: '))
             if code not in (None, 0):
                 raise GraphError(f'{name} exited with code {code}: {sup.last_line(name)}')
         if all(code == 0 for code in codes.values()):

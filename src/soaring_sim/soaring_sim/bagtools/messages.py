@@ -9,7 +9,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
 from ..bag_io import BagError, error_line
@@ -42,9 +41,10 @@ def _iter_file(path: Path, topics: set[str] | None,
                     start_time=start_ns, log_time_order=True):
                 yield RawMessage(channel.topic, schema.name if schema else '', message.log_time,
                                  message.data)
-    except (McapError, ValueError, EOFError, KeyError) as exc:
+    except Exception as exc:  # noqa: BLE001 (a damaged record: McapError, struct.error,
+        # ZstdError from a corrupt compressed chunk, ...; the consumer's errors never land here)
         raise BagError(f'cannot read {path}: {error_line(exc)} '
-                       '(truncated? try `soaring_bag recover`)') from None
+                       '(damaged or truncated? try `soaring_bag recover`)') from None
 
 
 def message_class(type_name: str) -> Any | None:

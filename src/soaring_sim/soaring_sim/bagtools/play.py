@@ -2,6 +2,10 @@
 
 Options: a rate factor, a topic filter, topic remapping, a start offset, and each topic's
 recorded QoS. Types not installed here are named and skipped; the rest play.
+
+What is played, and when, comes from the messages of every MCAP file of the bag, merged in log
+time order (the start offset counts from the first message the files' statistics name), never
+from metadata.yaml's start and duration, which can be wrong for a split bag.
 """
 
 from __future__ import annotations
@@ -15,9 +19,11 @@ from pathlib import Path
 
 import rclpy
 from rclpy.duration import Duration
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
-from soaring_common.params import EXIT_INTERRUPTED
+from soaring_common.cli import OneLineParser
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
 from soaring_common.signals import init_with_stop_request
 
 from ..bag_io import BagError
@@ -28,6 +34,8 @@ from .qos import playback_qos
 NODE_NAME = 'bag_player'
 SPIN_SLICE_S = 0.002
 """Sleep granularity while waiting for a message's due time."""
+PUBLISH_RETRY_S = 10.0
+"""How long a sample refused by a full keep-all history is retried before play gives up."""
 SETTLE_S = 0.3
 """Pause after the subscribers are matched: DDS matching is two-sided, and a reliable sample
 sent before the reader side has matched too waits for a heartbeat (hundreds of ms) to arrive."""
@@ -79,9 +87,9 @@ class PlayerNode(Node):
 
     def __init__(self, plan: PlayPlan) -> None:
         super().__init__(NODE_NAME)
-        qos = {t.name: t.offered_qos for t in plan.summary.topics}
+        qos = {t.name: playback_qos(t.offered_qos) for t in plan.summary.topics}
         self.pubs = {topic: self.create_publisher(message_class(type_name),
-                                                  plan.remap[topic], playback_qos(qos[topic]))
+                                                  plan.remap[topic], qos[topic])
                      for topic, type_name in plan.types.items()}
 
     def wait_for_subscribers(self, count: int, timeout_s: float, stop) -> bool:
@@ -94,9 +102,21 @@ class PlayerNode(Node):
         return False
 
 
+def first_log_time_ns(summary: BagSummary) -> int | None:
+    """The bag's first log time: from the files' statistics, else its first message."""
+    span = summary.messages_span_ns
+    if span is not None:
+        return span[0]
+    first = next(iter(iter_raw(summary.files)), None)
+    return None if first is None else first.log_time_ns
+
+
 def play(plan: PlayPlan, node: PlayerNode, stop) -> dict[str, int]:
     """Publish every message at its due time; returns messages published per topic."""
-    start_ns = plan.summary.start_ns + int(plan.start_offset_s * 1e9)
+    start_ns = None
+    if plan.start_offset_s > 0:
+        origin = first_log_time_ns(plan.summary)
+        start_ns = None if origin is None else origin + round(plan.start_offset_s * 1e9)
     sent = {topic: 0 for topic in plan.types}
     wall_start = None
     first_ns = None
@@ -108,13 +128,35 @@ def play(plan: PlayPlan, node: PlayerNode, stop) -> dict[str, int]:
         due = wall_start + (message.log_time_ns - first_ns) / 1e9 / plan.rate
         while (left := due - time.perf_counter()) > 0 and not stop.requested:
             time.sleep(min(left, SPIN_SLICE_S) if left > SPIN_SLICE_S else 0)
-        node.pubs[message.topic].publish(message.data)
+        _publish(node.pubs[message.topic], message.data, stop)
         sent[message.topic] += 1
     return sent
 
 
+class SubscribersTooSlow(Exception):
+    """A keep-all topic's subscribers acknowledged nothing for PUBLISH_RETRY_S."""
+
+
+def _publish(pub, data: bytes, stop) -> None:
+    """Publish; a keep-all history full of unacknowledged samples (rmw refuses the sample after
+    its blocking time) is retried until the subscribers catch up, so that nothing is dropped."""
+    deadline = time.monotonic() + PUBLISH_RETRY_S
+    while True:
+        try:
+            pub.publish(data)
+            return
+        except _rclpy.RCLError:
+            if stop.requested:  # Ctrl-C: play stops at this message
+                return
+            if time.monotonic() > deadline:
+                raise SubscribersTooSlow(
+                    f'{pub.topic_name}: the subscribers took nothing for {PUBLISH_RETRY_S:g} s '
+                    '(history full)') from None
+            time.sleep(0.01)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog='soaring_bag play', description='Republish a rosbag2 MCAP bag with its timing.',
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     add_play_arguments(parser)
@@ -124,9 +166,10 @@ def build_parser() -> argparse.ArgumentParser:
 def add_play_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('bag', type=Path, help='bag directory (or one .mcap file)')
     parser.add_argument('--rate', type=float, default=1.0, help='playback speed factor')
-    parser.add_argument('--topics', nargs='+', metavar='TOPIC', help='play only these topics')
-    parser.add_argument('--remap', nargs='+', default=[], metavar='OLD:=NEW',
-                        help='publish a recorded topic under another name')
+    parser.add_argument('--topics', nargs='+', action='extend', metavar='TOPIC',
+                        help='play only these topics (repeatable)')
+    parser.add_argument('--remap', nargs='+', action='extend', default=[], metavar='OLD:=NEW',
+                        help='publish a recorded topic under another name (repeatable)')
     parser.add_argument('--start-offset', type=float, default=0.0, metavar='S',
                         help='skip the first S seconds of the bag')
     parser.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
@@ -148,14 +191,15 @@ def run(args: argparse.Namespace) -> int:
                          start_offset_s=args.start_offset)
     except (BagError, ValueError) as exc:
         print(f'soaring_bag play: {exc}', file=sys.stderr)
-        return 2
-    for topic, type_name in plan.unknown_types.items():
-        print(f'soaring_bag play: skipping {topic}: type {type_name} is not installed here',
-              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    unknown = ', '.join(f'{t} ({ty})' for t, ty in plan.unknown_types.items())
     if not plan.types:
-        print('soaring_bag play: nothing to play (no topic of a type installed here)',
+        print(f'soaring_bag play: nothing to play: no topic of a type installed here '
+              f'({unknown})', file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if unknown:
+        print(f'soaring_bag play: skipping topics of types not installed here: {unknown}',
               file=sys.stderr)
-        return 1
     stop = init_with_stop_request([])
     node = PlayerNode(plan)
     try:
@@ -170,9 +214,12 @@ def run(args: argparse.Namespace) -> int:
         sent = play(plan, node, stop)
         for pub in node.pubs.values():
             pub.wait_for_all_acked(Duration(seconds=2.0))
-    except BagError as exc:
+    except BagError as exc:  # a file damaged past its summary: what came before has played
         print(f'soaring_bag play: {exc}', file=sys.stderr)
-        return 3
+        return EXIT_BAD_INPUT
+    except SubscribersTooSlow as exc:
+        print(f'soaring_bag play: {exc}', file=sys.stderr)
+        return EXIT_RUN_FAILED
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -29,15 +29,24 @@ def recorded_profiles(offered: Any) -> list[dict[str, Any]]:
 
 
 def playback_qos(offered: Any) -> QoSProfile:
-    """A profile matching what the recorded publisher offered (its first profile), keep-last."""
+    """A profile matching what the recorded publisher offered (its first profile).
+
+    History is not part of QoS matching, so the player chooses it: a reliable volatile topic is
+    played with KEEP_ALL, so that a burst of messages (a bag records many at one instant) never
+    overwrites one a subscriber has not acknowledged yet; otherwise keep-last with the recorded
+    depth (for a transient-local topic that is what a late subscriber gets).
+    """
     profiles = recorded_profiles(offered)
     profile = profiles[0] if profiles else {}
     depth = int(profile.get('depth') or 0) or DEFAULT_DEPTH
+    reliability = _enum(ReliabilityPolicy, profile.get('reliability'),
+                        ReliabilityPolicy.RELIABLE)
+    durability = _enum(DurabilityPolicy, profile.get('durability'), DurabilityPolicy.VOLATILE)
+    keep_all = (reliability == ReliabilityPolicy.RELIABLE
+                and durability == DurabilityPolicy.VOLATILE)
     return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=depth,
-        reliability=_enum(ReliabilityPolicy, profile.get('reliability'),
-                          ReliabilityPolicy.RELIABLE),
-        durability=_enum(DurabilityPolicy, profile.get('durability'), DurabilityPolicy.VOLATILE),
+        history=HistoryPolicy.KEEP_ALL if keep_all else HistoryPolicy.KEEP_LAST, depth=depth,
+        reliability=reliability, durability=durability,
         liveliness=_enum(LivelinessPolicy, profile.get('liveliness'), LivelinessPolicy.AUTOMATIC),
     )
 

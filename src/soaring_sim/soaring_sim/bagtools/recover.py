@@ -1,15 +1,17 @@
-"""Recover a bag whose writer was killed: every message of every complete chunk, re-written as a
-new, closed rosbag2 MCAP bag (the run settings come back from the recorder's sidecar file)."""
+"""Recover a bag whose writer was killed: every message of every complete chunk (compressed or
+not) of every MCAP file, re-written as a new, closed rosbag2 MCAP bag with zstd chunks (the run
+settings come back from the recorder's sidecar file)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from mcap.exceptions import McapError
 from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+from rosbags.rosbag2.errors import WriterError
 from rosbags.rosbag2.metadata import parse_qos
 
 from ..bag_io import RUN_KEY, RUN_SIDECAR, TYPESTORE, BagError, error_line
@@ -40,23 +42,28 @@ def recover(bag: Path, out: Path | None = None) -> Recovery:
     if out.exists():
         raise BagError(f'{out} already exists; choose another --out')
     writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
     sidecar = Path(bag) / RUN_SIDECAR if Path(bag).is_dir() else None
     if sidecar is not None and sidecar.exists():
         writer.set_custom_data(RUN_KEY, sidecar.read_text())
     writer.open()
     result = Recovery(source=Path(bag), out=out)
+    connections: dict[tuple[str, str, str], object] = {}
+    """One connection per (topic, type, encoding) over all files: a split bag repeats its
+    channels in every file, under ids of each file's own."""
     try:
         for path in files:
-            result.stopped_by = _copy_records(path, writer, result.counts) or result.stopped_by
+            result.stopped_by = (_copy_records(path, writer, result.counts, connections)
+                                 or result.stopped_by)
     finally:
         writer.close()
     return result
 
 
-def _copy_records(path: Path, writer: Writer, counts: dict[str, int]) -> str:
+def _copy_records(path: Path, writer: Writer, counts: dict[str, int],
+                  connections: dict[tuple[str, str, str], object]) -> str:
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
-    connections: dict[int, object] = {}
     with path.open('rb') as handle:
         try:
             for record in StreamReader(handle, validate_crcs=True).records:
@@ -68,12 +75,16 @@ def _copy_records(path: Path, writer: Writer, counts: dict[str, int]) -> str:
                     channel = channels.get(record.channel_id)
                     if channel is None:
                         continue
-                    if record.channel_id not in connections:
-                        connections[record.channel_id] = _connection(writer, channel, schemas)
-                    writer.write(connections[record.channel_id], record.log_time, record.data)
+                    schema = schemas.get(channel.schema_id)
+                    key = (channel.topic, schema.name if schema else '', channel.message_encoding)
+                    if key not in connections:
+                        connections[key] = _connection(writer, channel, schemas)
+                    writer.write(connections[key], record.log_time, record.data)
                     counts[channel.topic] = counts.get(channel.topic, 0) + 1
-        except (McapError, EOFError, ValueError, OSError, KeyError) as exc:
-            return error_line(exc)
+        except (BagError, WriterError):
+            raise
+        except Exception as exc:  # noqa: BLE001 a damaged record: McapError, struct.error
+            return error_line(exc)  # (cut inside a chunk), ZstdError (a corrupt chunk), ...
     return ''
 
 

@@ -1,0 +1,22 @@
+"""Topic names and frames of the message contract, free of ROS imports (``contract`` adds the
+QoS and the stamp helpers, which need rclpy).
+
+Frames (REP 103 / REP 105): ``world`` is the fixed ENU frame (x east, y north, z up; the wind
+blows toward -y, heading psi = 90 deg flies upwind along +y); ``bird`` is the body frame, FLU
+(x forward along the airspeed vector, y out of the left wing, z up through the back), rotated
+from ``world`` by yaw psi, pitch -gamma, roll phi (ZYX).
+"""
+
+from __future__ import annotations
+
+CLOCK_TOPIC = '/clock'
+STATE_TOPIC = '/bird/state'
+ODOM_TOPIC = '/bird/odom'
+MEASUREMENT_TOPIC = '/sensor/measurement'
+COMMAND_TOPIC = '/esc/command'
+COMMAND_NAME = 'C_L'
+"""/esc/command is a JointState with name [C_L] and velocity [dC_L/dt in 1/s]."""
+WORLD_FRAME = 'world'
+"""frame_id of /bird/state and /bird/odom, which the sensor and the ESC copy into theirs."""
+BODY_FRAME = 'bird'
+"""child_frame_id of /bird/odom: its twist is expressed in this frame."""

@@ -1,0 +1,100 @@
+"""The offline analysis runs on a machine without ROS wheels: its modules import, and
+``compare`` and ``run_table`` run, in a Python where rclpy and the ROS message packages cannot be
+imported."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bag_factory import write_run_bag
+from soaring_sim.config import ClimbConfig
+from soaring_sim.sweep import run_sweep
+from soaring_sim.sweep_config import sweep_config_from_mapping
+
+NO_ROS = '''
+import importlib.abc
+import sys
+
+ROS = {'rclpy', 'rcl_interfaces', 'builtin_interfaces', 'std_msgs', 'sensor_msgs', 'nav_msgs',
+       'rosgraph_msgs', 'geometry_msgs', 'rmw', 'rpyutils', 'rosidl_runtime_py',
+       'rosidl_parser', 'ament_index_python'}
+
+
+class NoRos(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in ROS:
+            raise ModuleNotFoundError(f'No module named {name!r} (ROS made unimportable)')
+        return None
+
+
+sys.meta_path.insert(0, NoRos())
+try:
+    import rclpy  # noqa: F401
+except ModuleNotFoundError:
+    pass
+else:
+    raise SystemExit('rclpy is still importable')
+'''
+ANALYSIS_MODULES = ['bio_compare.compare_cli', 'bio_compare.run_table', 'bio_compare.datasets',
+                    'bio_compare.field_data', 'bio_compare.metrics', 'bio_compare.richardson',
+                    'bio_compare.pennycuick', 'bio_compare.plots', 'soaring_common.cli',
+                    'soaring_common.exit_codes', 'soaring_common.topics', 'soaring_sim.bag_io',
+                    'soaring_sim.sweep_bag']
+SMALL = {
+    'name': 'tiny', 'species': ['WAN_b'], 'objectives': ['edot', 'wdot'],
+    'axes': {'VW_ref_mps': {'min': 7, 'max': 11, 'step': 2},
+             'z0_m': {'min': 0.5, 'max': 0.5, 'step': 0.5},
+             'V0_mps': {'min': 16, 'max': 18, 'step': 2},
+             'phi_deg': {'min': 0, 'max': 0, 'step': 22.5},
+             'psi0_deg': {'min': 67.5, 'max': 112.5, 'step': 22.5},
+             'CL0': {'min': 0.75, 'max': 0.75, 'step': 0.25}},
+    'fixed': {'z_ref_m': 10.0, 'h0_m': 0.03, 'dt_s': 0.01},
+    'selection': {'n_max_below': 3.0, 'VW_ref_below_mps': 15.0, 'sample_filter': 'upwind'},
+    'samples': {'resamples': 4, 'seed': 0, 'every_steps': 1},
+    'chunk_size': 50,
+}
+
+
+def _without_ros(code: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, '-c', NO_ROS + code], capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_the_analysis_modules_import_without_ros() -> None:
+    result = _without_ros(f'''
+import importlib
+for name in {ANALYSIS_MODULES!r}:
+    importlib.import_module(name)
+loaded = sorted(m for m in sys.modules if m.split('.')[0] in ROS)
+print('loaded ROS modules:', loaded)
+assert not loaded
+''')
+    assert result.returncode == 0, result.stderr
+    assert 'loaded ROS modules: []' in result.stdout
+
+
+def test_compare_and_run_table_run_without_ros(tmp_path: Path) -> None:
+    sweep = run_sweep(sweep_config_from_mapping(SMALL), tmp_path / 'sweep', progress=False)
+    assert sweep.bag is not None
+    write_run_bag(tmp_path / 'run', ClimbConfig(species='BBA'))
+    out = tmp_path / 'cmp'
+    result = _without_ros(f'''
+from bio_compare import compare_cli, run_table
+code = compare_cli.main([{str(sweep.bag)!r}, '--reference-dataset', 'J_Wdot',
+                         '--out', {str(out)!r}])
+assert code == 0, code
+assert run_table.main([{str(tmp_path / 'run')!r}, '--format', 'csv']) == 0
+''')
+    assert result.returncode == 0, result.stderr
+    assert (out / 'fig3.png').stat().st_size > 0 and (out / 'table3.csv').exists()
+    assert 'bag,species,objective' in result.stdout and ',BBA,' in result.stdout
+
+
+@pytest.mark.parametrize('package', ['bio_compare'])
+def test_setup_declares_what_the_analysis_imports(package: str) -> None:
+    setup = (Path(__file__).resolve().parents[2] / 'src' / package / 'setup.py').read_text()
+    assert "'soaring_common'" in setup and "'soaring_sim'" in setup

@@ -1,0 +1,63 @@
+"""Every command refuses a bad option the same way: one line on stderr, exit code 2 (the code
+the README documents for bad input), no usage block."""
+
+from __future__ import annotations
+
+import importlib
+import subprocess
+import sys
+
+import pytest
+
+from conftest import FIXTURES
+
+DOCUMENTED_BAD_INPUT = 2
+"""The README's exit code for a refusal (written here, not taken from the code under test)."""
+TALKER = str(FIXTURES / 'rosbag2' / 'talker')
+
+COMMANDS = [
+    # (command as it names itself, module whose main() it runs, a bad command line)
+    ('soaring_graph', 'soaring_sim.graph_cli', ['--phi-deg', 'abc']),
+    ('fig2', 'soaring_sim.fig2_cli', ['--phi-deg', 'abc']),
+    ('fig2g', 'soaring_sim.fig2g_cli', ['--intervals', 'abc']),
+    ('calibrate_esc', 'soaring_sim.calibration_cli', ['--no-such-option']),
+    ('robustness', 'soaring_sim.robustness_cli', ['--seeds', 'x']),
+    ('sweep', 'soaring_sim.sweep_cli', ['--no-such-option']),
+    ('soaring_bag', 'soaring_sim.bagtools.cli', ['frobnicate']),
+    ('soaring_bag play', 'soaring_sim.bagtools.cli', ['play', TALKER, '--rate', 'abc']),
+    ('soaring_bag info', 'soaring_sim.bagtools.cli', ['info']),
+    ('soaring_bag recover', 'soaring_sim.bagtools.cli', ['recover']),
+    ('soaring_bag esc-loop', 'soaring_sim.bagtools.cli', ['esc-loop', TALKER, '--rate', 'x']),
+    ('soaring_bag play (module)', 'soaring_sim.bagtools.play', [TALKER, '--rate', 'x']),
+    ('run_table', 'bio_compare.run_table', ['--format', 'xml', 'some_bag']),
+    ('compare', 'bio_compare.compare_cli', ['bag', '--style', 'foo', '--field', 'f.csv']),
+    ('bench_graph', 'soaring_sim.bench_graph', ['--repeats', 'x']),
+    ('bench_optimal', 'soaring_sim.bench_optimal', ['--repeats', 'x']),
+    ('bench_realtime', 'soaring_sim.bench_realtime', ['--rate-hz', 'x']),
+    ('bench_sweep', 'soaring_sim.bench_sweep', ['--climbs', 'x']),
+]
+
+
+@pytest.mark.parametrize('command, module, argv', COMMANDS, ids=[c[0] for c in COMMANDS])
+def test_a_bad_option_is_refused_in_one_line_with_exit_2(
+        command: str, module: str, argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    main = importlib.import_module(module).main
+    with pytest.raises(SystemExit) as refused:
+        main(argv)
+    assert refused.value.code == DOCUMENTED_BAD_INPUT
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and out == '', err
+    assert lines[0].startswith(f"{command.split(' (')[0]}: "), lines[0]
+    assert 'usage:' not in err
+
+
+@pytest.mark.parametrize('argv', [
+    ['-m', 'soaring_sim.fig2_cli', '--phi-deg', 'abc'],
+    ['-m', 'bio_compare.compare_cli', 'bag', '--style', 'foo', '--field', 'f.csv'],
+    ['-m', 'soaring_sim.bagtools.cli', 'play', TALKER, '--rate', 'abc'],
+], ids=['fig2', 'compare', 'soaring_bag play'])
+def test_the_installed_commands_refuse_in_one_line_too(argv: list[str]) -> None:
+    result = subprocess.run([sys.executable, *argv], capture_output=True, text=True, timeout=60)
+    assert result.returncode == DOCUMENTED_BAD_INPUT
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr
