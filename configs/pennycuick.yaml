@@ -15,9 +15,11 @@ axes:
 fixed:                  # any other ClimbConfig setting; unset ones keep their defaults
   z_ref_m: 31.5
   h0_m: 1.0e-3
-  gamma0_deg: 10.92
+  gamma0_deg: 0.0       # level flight: the paper lists no initial flight path angle (README, "Reading the paper")
   dt_s: 0.005           # chosen by the step study (README, "Paper-scale ESC dataset")
 selection:
+  complete_only: true   # only climbs ending at the top of the climb (climb_end):
+                        # "(iv) For each complete trajectory, select one random instant"
   n_max_below: 3.0      # load factor below 3 over the whole climb
   VW_ref_below_mps: null
   sample_filter: airspeed_floor
@@ -26,6 +28,8 @@ samples:
   resamples: 10         # ten uniform draws of one instant per kept climb
   seed: 0
   every_steps: 2        # candidate instants: every 2nd step (10 ms) and the last
+  order: draw_then_filter   # one instant among all candidates, kept if it passes the
+                            # filter (the paper's order); or filter_then_draw
 chunk_size: 4000
 paper:                  # the totals the supplement states, printed beside the grid's
   combinations: 103680

@@ -15,9 +15,11 @@ axes:
 fixed:
   z_ref_m: 10.0
   h0_m: 0.03
-  gamma0_deg: 10.92
+  gamma0_deg: 0.0       # level flight: the paper lists no initial flight path angle (README, "Reading the paper")
   dt_s: 0.005           # chosen by the step study (README, "Paper-scale ESC dataset")
 selection:
+  complete_only: true   # only climbs ending at the top of the climb (climb_end):
+                        # "(iv) For each complete trajectory, select one random instant"
   n_max_below: 3.0      # load factor below 3 over the whole climb
   VW_ref_below_mps: 15.0
   sample_filter: upwind # instants with 0 < psi < 180 deg and dy/dt > 0
@@ -25,6 +27,7 @@ samples:
   resamples: 10
   seed: 0
   every_steps: 2
+  order: draw_then_filter   # as the paper orders it; or filter_then_draw
 chunk_size: 4000
 paper:
   combinations: 186624

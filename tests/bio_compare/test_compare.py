@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bio_compare.datasets import sweep_datasets
+from bio_compare.datasets import Dataset, sweep_datasets
+from bio_compare.richardson import FIELD_VW_REF_BELOW_MPS, below_reference_wind
 from soaring_sim.sweep import run_sweep
 from soaring_sim.sweep_config import sweep_config_from_mapping
 
@@ -60,8 +61,76 @@ def test_richardson_compare_against_field_data(sweep_bag: Path, tmp_path: Path) 
     assert set(rows) == {'field', 'J_edot', 'J_Wdot'}
     # the field data are J_edot's own samples: lines and distributions nearly agree
     assert float(rows['J_edot']['DW_V_a']) < 0.5
-    assert float(rows['J_edot']['e_a_pct']) < 10 and float(rows['J_edot']['e_b_pct']) < 10
+    # (the slope itself is near 0 on this small grid, so its percent error is not small)
+    assert abs(float(rows['J_edot']['slope']) - float(rows['field']['slope'])) < 0.05
+    assert abs(float(rows['J_edot']['e_b_pct'])) < 10
+    e_a = (float(rows['J_edot']['slope']) / float(rows['field']['slope']) - 1) * 100
+    assert float(rows['J_edot']['e_a_pct']) == pytest.approx(e_a)  # signed
     assert (out / 'table3.md').read_text().startswith('| dataset |')
+
+
+def test_the_field_samples_are_cut_at_VW_ref_15_by_default(sweep_bag: Path,
+                                                             tmp_path: Path) -> None:
+    edot = next(d for d in sweep_datasets(sweep_bag) if d.name == 'J_edot')
+    n = len(edot)
+    strong = {k: np.asarray(v) for k, v in edot.columns.items()}
+    strong['VW_ref'] = np.where(np.arange(n) % 4 == 0, 16.0, strong['VW_ref'])  # 1 in 4 windy
+    field = _field_csv(tmp_path / 'field.csv', strong)
+    kept = int(np.sum(strong['VW_ref'] < 15.0))
+    runs = {}
+    for label, extra in (('cut', []), ('all', ['--field-vwref-below', 'none'])):
+        result = subprocess.run([*COMPARE, str(sweep_bag), '--field', str(field), '--out',
+                                 str(tmp_path / label), *extra],
+                                capture_output=True, text=True, timeout=120)
+        assert result.returncode == 0, result.stderr
+        runs[label] = result.stdout
+        with (tmp_path / label / 'table3.csv').open() as handle:
+            runs[label + ' field'] = next(csv.DictReader(handle))
+    assert f'field samples: {kept:,} of {n:,} with VW_ref < 15 m/s' in runs['cut']
+    assert 'field samples' not in runs['all']
+    assert float(runs['cut field']['mean_VW_ref']) < float(runs['all field']['mean_VW_ref'])
+
+
+def test_the_cut_keeps_the_samples_below_the_limit() -> None:
+    field = Dataset(name='field', columns={'VW_ref': np.array([3.0, 14.99, 15.0, 17.0]),
+                                           'V_g': np.arange(4.0),
+                                           'resample': np.zeros(4, dtype=np.int64)})
+    assert FIELD_VW_REF_BELOW_MPS == 15.0
+    kept = below_reference_wind(field, FIELD_VW_REF_BELOW_MPS)
+    assert kept.columns['V_g'].tolist() == [0.0, 1.0] and len(kept) == 2
+    assert below_reference_wind(field, None) is field
+    with pytest.raises(ValueError, match='no VW_ref column'):
+        below_reference_wind(Dataset(name='x', columns={'resample': np.zeros(1)}), 15.0)
+
+
+def test_the_sampled_quantities_can_be_read_by_either_definition(sweep_bag: Path) -> None:
+    default = {d.name: d for d in sweep_datasets(sweep_bag)}
+    other = {d.name: d for d in sweep_datasets(sweep_bag, ground_speed_as='3d',
+                                                wind_along_as='heading')}
+    for name, d in default.items():
+        o = other[name]
+        np.testing.assert_array_equal(d.columns['V_a'], o.columns['V_a'])
+        assert np.all(o.columns['V_g'] >= d.columns['V_g'])  # the 3-D norm adds the climb
+        assert np.all(d.columns['V_wf'] < 0)  # upwind filter: dy/dt > 0, a headwind
+        assert not np.allclose(o.columns['V_wf'], d.columns['V_wf'])
+
+
+
+def test_the_command_takes_the_definitions(sweep_bag: Path, tmp_path: Path) -> None:
+    tables = {}
+    for label, extra in (('default', []), ('old', ['--ground-speed', '3d', '--wind-along',
+                                                   'heading'])):
+        result = subprocess.run([*COMPARE, str(sweep_bag), '--reference-dataset', 'J_Wdot',
+                                 '--out', str(tmp_path / label), *extra],
+                                capture_output=True, text=True, timeout=120)
+        assert result.returncode == 0, result.stderr
+        with (tmp_path / label / 'table3.csv').open() as handle:
+            tables[label] = {r['dataset']: r for r in csv.DictReader(handle)}
+    assert float(tables['old']['J_edot']['mean_V_g']) > float(
+        tables['default']['J_edot']['mean_V_g'])
+    bad = subprocess.run([*COMPARE, str(sweep_bag), '--reference-dataset', 'J_Wdot',
+                          '--wind-along', 'course'], capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and 'course' in bad.stderr
 
 
 def test_dataset_against_dataset(sweep_bag: Path, tmp_path: Path) -> None:

@@ -48,6 +48,15 @@ def test_mean_line_and_percent_error() -> None:
     assert percent_error(1.05, 1.0) == pytest.approx(5.0)
 
 
+def test_percent_errors_are_signed_as_the_paper_prints_them() -> None:
+    """100 (ESC - reference) / reference: below a positive reference is negative (Table 3's
+    J_Wdot: -1.60, -3.32)."""
+    assert percent_error(0.95, 1.0) == pytest.approx(-5.0)
+    assert percent_error(14.0, 16.0) == pytest.approx(-12.5)
+    assert percent_error(-0.33, -0.3) == pytest.approx(10.0)  # further from 0 than a negative
+    assert percent_error(-0.27, -0.3) == pytest.approx(-10.0)
+
+
 def test_a_line_needs_two_distinct_x() -> None:
     with pytest.raises(ValueError, match='2 or more distinct'):
         fit_line([1.0, 1.0], [2.0, 3.0])

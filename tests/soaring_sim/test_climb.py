@@ -126,8 +126,10 @@ def test_advance_never_leaves_CL_limits() -> None:
 
 
 def _pair(**changes: float) -> tuple[FloatArray, FloatArray]:
-    """(x_prev, x): the initial state and a copy with the given state entries replaced."""
+    """(x_prev, x): the initial state, climbing (gamma 0.1 rad), and a copy with the given state
+    entries replaced."""
     x_prev = initial_state(DEFAULT)
+    x_prev[GAMMA] = 0.1
     x = x_prev.copy()
     index = {'z': Z, 'V_a': VA, 'gamma': GAMMA}
     for name, value in changes.items():

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from soaring_sim.fig2 import PHI_DEG
+
 pytestmark = pytest.mark.graph
 NUMERIC = ('t_f_s', 'delta_E_J', 'CL_min', 'CL_max', 'n_max', 'across_wind_m', 'upwind_m')
 
@@ -24,11 +26,11 @@ def _fig2(out: Path, *extra: str) -> list[dict[str, object]]:
 def test_one_species_gives_the_same_table_both_ways(tmp_path: Path, ros_domain: int) -> None:
     in_process = _fig2(tmp_path / 'in_process')
     graph = _fig2(tmp_path / 'graph', '--graph')
-    assert len(graph) == len(in_process) == 16
+    assert len(graph) == len(in_process) == 2 * len(PHI_DEG)
     for a, b in zip(in_process, graph):
         assert (a['species'], a['objective'], a['phi_deg'], a['end_reason']) == (
             b['species'], b['objective'], b['phi_deg'], b['end_reason'])
         for key in NUMERIC:
             assert b[key] == pytest.approx(a[key], rel=1e-9, abs=1e-9), (key, a, b)
     bags = sorted((tmp_path / 'graph' / 'graph_runs').glob('*/bag/metadata.yaml'))
-    assert len(bags) == 16
+    assert len(bags) == 2 * len(PHI_DEG)

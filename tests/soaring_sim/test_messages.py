@@ -74,11 +74,12 @@ def test_odometry_twist_is_the_ground_velocity_in_the_body_frame(
     np.testing.assert_allclose([t.x, t.y, t.z], v_body, atol=1e-12)
 
 
-def test_odometry_twist_at_the_start_of_the_default_climb() -> None:
-    """WAN, phi = 10 deg, t = 0: ground velocity (0, 11.67, 3.30) m/s in ENU; hand-rotated into
-    the body frame (yaw 90 deg, pitch -10.92 deg, roll 10 deg) it is (12.09, 0.18, 1.01) m/s,
-    and the message's own orientation takes it back to the world velocity."""
-    config = ClimbConfig()
+def test_odometry_twist_at_the_start_of_the_issue_climb() -> None:
+    """The climb the issue measured (WAN, phi = 10 deg, the earlier defaults V0 17.4 m/s,
+    gamma0 10.92 deg, z0 0.8824 m, VW_ref 8.266 m/s), t = 0: ground velocity (0, 11.67, 3.30)
+    m/s in ENU; hand-rotated into the body frame (yaw 90 deg, pitch -10.92 deg, roll 10 deg) it
+    is (12.09, 0.18, 1.01) m/s, and the message's own orientation takes it back."""
+    config = ClimbConfig(V0_mps=17.4, gamma0_deg=10.92, z0_m=0.8824, VW_ref_mps=8.266, CL0=0.7578)
     plant = Plant.from_config(config)
     x = initial_state(config)
     v_world = ground_velocity_mps(x, plant.wind)

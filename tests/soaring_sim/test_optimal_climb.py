@@ -49,7 +49,11 @@ def test_optimum_flies_the_same_through_the_simulator_step(esc_and_optimum) -> N
 
 
 def test_bad_bounds_are_refused() -> None:
-    with pytest.raises(ValueError, match='t_f_max_s must exceed'):
+    with pytest.raises(ValueError, match='t_f_max_s must be finite and exceed'):
         climb_problem(CONFIG, 0.0)
+    with pytest.raises(ValueError, match='t_f_max_s must be finite'):
+        climb_problem(CONFIG, float('nan'))
+    with pytest.raises(ValueError, match='CL_bounds must satisfy'):
+        climb_problem(CONFIG, 2.0, CL_bounds=(1.0, 1.0))
     with pytest.raises(ValueError, match='CL_rate_max_per_s must be > 0'):
         climb_problem(CONFIG, 2.0, CL_rate_max_per_s=0.0)

@@ -18,7 +18,7 @@ from soaring_sim.config import ClimbConfig
 from soaring_sim.robustness import RUN_COLUMNS, fault_values, summarise
 from soaring_sim.robustness_cli import main
 
-SHORT = ('--set', 't_max_s=0.5')
+SHORT = ('--set', 't_max_s=0.5', '--set', 'dt_s=0.0025')
 """200 steps per run: enough to see a fault, quick to fly."""
 
 
@@ -35,7 +35,8 @@ def test_tiny_sweep_writes_every_run_the_summary_and_the_figure(
         (0.0, 4), (0.0, 5), (0.2, 4), (0.2, 5)]
     assert {r['fault'] for r in rows} == {'noise_sigma'}
     assert {r['mode'] for r in rows} == {'in-process'}
-    reference = fly_climb(ClimbConfig(noise_sigma=0.2, seed=5, t_max_s=0.5)).column('E')
+    reference = fly_climb(ClimbConfig(noise_sigma=0.2, seed=5, t_max_s=0.5,
+                                      dt_s=0.0025)).column('E')
     assert float(rows[3]['delta_E_J']) == reference[-1] - reference[0]
     assert rows[0]['delta_E_J'] == rows[1]['delta_E_J'] != rows[2]['delta_E_J']
     assert all(r['end_reason'] == 'time_limit' and int(r['steps']) == 200 for r in rows)

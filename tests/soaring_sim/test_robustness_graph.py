@@ -19,7 +19,7 @@ from soaring_sim.model import STATE_NAMES
 pytestmark = pytest.mark.graph
 FAULTS = {'bias': 0.02, 'delay_steps': 3, 'dropout_prob': 0.1, 'quant_step': 0.001}
 """With noise_sigma = 0.05 (the swept fault): every fault on at once."""
-SHORT = {'t_max_s': 1.0}
+SHORT = {'t_max_s': 1.0, 'dt_s': 0.0025}
 
 
 def test_graph_run_with_faults_equals_the_in_process_run(tmp_path: Path,

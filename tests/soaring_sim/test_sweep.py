@@ -40,7 +40,7 @@ TINY: dict[str, Any] = {
              'z0_m': {'min': 0.5, 'max': 2.5, 'step': 1.0},
              'psi0_deg': {'min': 45, 'max': 135, 'step': 45},
              'CL0': {'min': 0.5, 'max': 1.0, 'step': 0.25}},
-    'fixed': {'z_ref_m': 31.5, 'h0_m': 1.0e-3, 'dt_s': 0.01},
+    'fixed': {'z_ref_m': 31.5, 'h0_m': 1.0e-3, 'dt_s': 0.01, 'V0_mps': 16.0},
     'selection': {'n_max_below': 2.0, 'VW_ref_below_mps': 10.0,
                   'sample_filter': 'airspeed_floor',
                   'airspeed_floor_mps': {'BBA': 18.0, 'WAN': 8.98}},  # BBA: above V0
@@ -100,21 +100,30 @@ def test_the_bag_holds_every_climb_and_the_samples_of_the_kept_ones(
     assert meta['species'] == ['BBA', 'WAN_a'] and meta['objectives'] == ['edot', 'wdot']
     assert meta['end_reasons'] == list(END_REASONS) and meta['config'] == tiny.as_dict()
     assert set(record.species()) == {'BBA', 'WAN_a'}
-    kept = ((climbs['delta_E_J'] > 0) & (climbs['n_max'] < 2.0)
+    complete = climbs['end_code'] == END_REASONS.index('climb_end') + 1
+    kept = ((climbs['delta_E_J'] > 0) & complete & (climbs['n_max'] < 2.0)
             & (climbs['VW_ref_mps'] < 10.0))
     floor = np.where(climbs['species'] == 0, 18.0, 8.98)
     counts = meta['counts']
-    assert counts['total']['net_gain'] == int((climbs['delta_E_J'] > 0).sum())
-    assert counts['total']['VW_ref<10'] == int(kept.sum())
-    assert counts['total']['n_max<2'] > counts['total']['VW_ref<10']
+    total = counts['total']
+    assert total['net_gain'] == int((climbs['delta_E_J'] > 0).sum())
+    assert total['complete'] == int(((climbs['delta_E_J'] > 0) & complete).sum())
+    assert total['VW_ref<10'] == int(kept.sum())
+    assert total['n_max<2'] > total['VW_ref<10']
     assert counts['BBA edot']['sampled'] == 0 < counts['WAN_a edot']['sampled']
-    assert counts['total']['sampled'] < counts['total']['VW_ref<10']
-    assert len(samples['climb_id']) == meta['counts']['total']['sampled'] * 3
+    assert total['sampled'] < total['VW_ref<10']
+    assert len(samples['climb_id']) == total['points'] <= total['sampled'] * 3
+    assert len(set(samples['climb_id'])) == total['sampled']
+    assert total['complete/filter_then_draw sampled'] >= total['sampled']  # drawn among passing
+    assert total['complete/filter_then_draw points'] == 3 * total[
+        'complete/filter_then_draw sampled']
     assert set(samples['climb_id']) <= set(climbs['climb_id'][kept])
     assert np.all(samples['V_a'] >= floor[samples['climb_id']])
     assert np.all(samples['t_s'] <= climbs['t_f_s'][samples['climb_id']])
-    np.testing.assert_array_equal(samples['resample'][:3], [0, 1, 2])
-    assert not np.isnan(samples['V_g']).any()
+    assert set(samples['resample']) == {0, 1, 2}
+    for name in SAMPLE_FIELDS:
+        assert not np.isnan(samples[name]).any(), name
+    np.testing.assert_allclose(samples['V_g'], np.hypot(samples['xdot'], samples['ydot']))
 
 
 def test_dask_gives_the_same_bag_as_this_process(tiny: SweepConfig, reference: Path,
@@ -171,10 +180,21 @@ def test_the_command_sweeps_and_prints_counts(tmp_path: Path) -> None:
     done = _cli(str(config), '--out', str(tmp_path / 'out'), '--no-dask', '--limit', '20')
     assert done.returncode == 0, done.stderr
     assert '81 combinations per species-objective' in done.stdout
-    assert 'paper keeps 10,691' in done.stdout and 'sampled' in done.stdout
+    assert '10,691 net-energy-gaining DS maneuvers' in done.stdout and 'sampled' in done.stdout
+    assert 'every reading' in done.stdout and '* complete/draw_then_filter' in done.stdout
     summary = json.loads((tmp_path / 'out' / 'summary.json').read_text())
     assert summary['counts']['total']['simulated'] == 80
     assert SWEEP_KEY in (tmp_path / 'out' / 'bag' / 'metadata.yaml').read_text()
+    other = tmp_path / 'other.yaml'
+    other.write_text(yaml.safe_dump(TINY | {'name': 'other', 'species': ['WAN_a']}))
+    both = _cli(str(other), '--out', str(tmp_path / 'other'), '--no-dask', '--limit', '20',
+                '--with-sweep', str(tmp_path / 'out'))
+    assert both.returncode == 0, both.stderr
+    assert 'both sweeps together (other + tiny)' in both.stdout
+    refused = _cli(str(other), '--out', str(tmp_path / 'other'), '--no-dask', '--limit', '20',
+                   '--with-sweep', str(tmp_path / 'absent'))
+    assert refused.returncode == 2 and 'no ' in refused.stderr and 'summary.json' in \
+        refused.stderr
 
 
 @pytest.mark.parametrize(('content', 'match'), [

@@ -41,6 +41,8 @@ def test_shipped_grids_multiply_out_as_the_table_prints_them() -> None:
     assert rich.selection.VW_ref_below_mps == 15.0 and penny.selection.VW_ref_below_mps is None
     assert penny.floor_mps('WAN') == 8.98 and penny.floor_mps('GHA') == 6.54
     assert rich.floor_mps('WAN_b') == 0.0
+    for config in (penny, rich):  # the paper's reading
+        assert config.selection.complete_only and config.sample_order == 'draw_then_filter'
 
 
 def test_counts_are_printed_beside_the_paper_with_the_discrepancy_named() -> None:
@@ -87,6 +89,8 @@ def test_as_dict_loads_back_to_the_same_config() -> None:
     (('fixed', 'noise_sigma'), 0.1, r'ideal sensor'),
     (('selection', 'sample_filter'), 'downwind', r'sample_filter must be one of'),
     (('selection', 'sample_filter'), 'airspeed_floor', r'no floor for BBA'),
+    (('selection', 'complete_only'), 'yes', r'selection.complete_only must be true or false'),
+    (('samples', 'order'), 'random', r'samples.order must be one of draw_then_filter, '),
     (('samples', 'resamples'), 0, r'samples.resamples must be in'),
     (('axes', 'V0_mps'), {'min': 2, 'max': 20, 'step': 2}, r'BBA edot: V0_mps \(2.0\) must'),
     (('axes', 'CL0'), {'min': 0.5, 'max': 2.0, 'step': 0.5}, r'grid corner .*CL0'),

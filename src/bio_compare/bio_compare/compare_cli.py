@@ -14,8 +14,15 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from soaring_common.params import EXIT_BAD_INPUT
+from soaring_common.cli import OneLineParser
+from soaring_common.exit_codes import EXIT_BAD_INPUT
 from soaring_sim.bag_io import BagError
+from soaring_sim.sample_quantities import (
+    DEFAULT_GROUND_SPEED,
+    DEFAULT_WIND_ALONG,
+    GROUND_SPEEDS,
+    WIND_ALONG,
+)
 
 from . import pennycuick, richardson
 from .datasets import Dataset, field_dataset, sweep_datasets
@@ -24,7 +31,7 @@ from .plots import plot_fig3, plot_fig4
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog='compare', description='Compare ESC sweep datasets with field data or with each '
         'other, as the paper does (Fig. 3/Table 3, Fig. 4/Table 4).',
         formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split('\n\n')[1])
@@ -39,13 +46,41 @@ def build_parser() -> argparse.ArgumentParser:
                      help='compare against one of the bags\' datasets, e.g. J_Wdot')
     parser.add_argument('--out', type=Path, default=Path('runs/compare'),
                         help='output directory (default runs/compare)')
+    parser.add_argument('--ground-speed', choices=GROUND_SPEEDS, default=DEFAULT_GROUND_SPEED,
+                        help='V_g of the sweep samples: horizontal, as GPS measures it '
+                             '(Richardson et al. 2018; default), or 3d, the norm of the '
+                             'inertial velocity; used by both styles')
+    parser.add_argument('--wind-along', choices=WIND_ALONG, default=DEFAULT_WIND_ALONG,
+                        help='V_wf of the sweep samples: VW_ref times the cosine of the angle '
+                             'between the wind and the ground track (Richardson et al. 2018; '
+                             'default) or the air-relative heading')
+    parser.add_argument('--field-vwref-below', type=_wind_limit,
+                        default=richardson.FIELD_VW_REF_BELOW_MPS, metavar='MPS',
+                        help='richardson style: keep the field samples with VW_ref below MPS '
+                             f'(default {richardson.FIELD_VW_REF_BELOW_MPS:g}, the supplement\'s '
+                             'cut; "none" keeps them all)')
     return parser
+
+
+def _wind_limit(text: str) -> float | None:
+    """A wind speed limit in m/s (> 0), or None for 'none'."""
+    if text.strip().lower() == 'none':
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a wind speed in m/s or none') \
+            from None
+    if not value > 0.0 or value == float('inf'):
+        raise argparse.ArgumentTypeError(f'{text!r} is not a finite wind speed > 0')
+    return value
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        datasets = [d for bag in args.bags for d in sweep_datasets(bag)]
+        datasets = [d for bag in args.bags for d in sweep_datasets(
+            bag, ground_speed_as=args.ground_speed, wind_along_as=args.wind_along)]
         reference, lines, means = _reference(args, datasets)
         if reference is not None:
             datasets = [d for d in datasets if d is not reference]
@@ -77,7 +112,16 @@ def main(argv: list[str] | None = None) -> int:
 
 def _reference(args: argparse.Namespace, datasets: list[Dataset]):
     if args.field is not None:
-        return field_dataset(read_samples(args.field, args.style)), {}, {}
+        field = field_dataset(read_samples(args.field, args.style))
+        if args.style == 'richardson' and args.field_vwref_below is not None:
+            kept = richardson.below_reference_wind(field, args.field_vwref_below)
+            print(f'field samples: {len(kept):,} of {len(field):,} with VW_ref < '
+                  f'{args.field_vwref_below:g} m/s')
+            if len(kept) < 2:
+                raise ValueError(f'{args.field}: fewer than 2 samples with VW_ref < '
+                                 f'{args.field_vwref_below:g} m/s')
+            field = kept
+        return field, {}, {}
     if args.lines is not None:
         if args.style != 'pennycuick':
             raise ValueError('--lines is for the pennycuick style (use --field for richardson)')

@@ -8,6 +8,12 @@ from pathlib import Path
 
 import numpy as np
 
+from soaring_sim.sample_quantities import (
+    DEFAULT_GROUND_SPEED,
+    DEFAULT_WIND_ALONG,
+    ground_speed,
+    wind_along_flight,
+)
 from soaring_sim.sweep_bag import read_sweep
 
 from .field_data import FieldSamples
@@ -41,10 +47,16 @@ class Dataset:
         return len(self.columns['resample'])
 
 
-def sweep_datasets(bag: Path) -> list[Dataset]:
-    """One dataset per objective of a sweep bag (its kept climbs' sampled instants)."""
+def sweep_datasets(bag: Path, *, ground_speed_as: str = DEFAULT_GROUND_SPEED,
+                   wind_along_as: str = DEFAULT_WIND_ALONG) -> list[Dataset]:
+    """One dataset per objective of a sweep bag (its data points), with V_g and V_wf in m/s
+    recomputed from the stored velocity, heading and reference wind by the definitions named
+    (soaring_sim.sample_quantities: ``'horizontal'`` or ``'3d'`` ground speed, wind along the
+    ``'track'`` or the ``'heading'``; the defaults are Richardson et al.'s, as stored)."""
     record = read_sweep(bag)
-    s = record.samples
+    s = dict(record.samples)
+    s['V_g'] = ground_speed(s, ground_speed_as)
+    s['V_wf'] = wind_along_flight(s, wind_along_as)
     if not len(s.get('resample', [])):
         raise ValueError(f'{bag} holds no sampled instants (no climb was kept)')
     objectives = record.objectives('samples')

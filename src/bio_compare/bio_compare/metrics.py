@@ -39,8 +39,10 @@ def mean_line(lines: list[Line], source: str = '') -> Line:
 
 
 def percent_error(value: float, reference: float) -> float:
-    """|value - reference| / |reference| in percent."""
-    return abs(value - reference) / abs(reference) * 100.0
+    """Signed error 100 (value - reference) / reference in percent, as the paper's Tables 3
+    and 4 print e_a% and e_b% (e.g. -1.60 and -3.32 for J_Wdot): negative when the value lies
+    below a positive reference (or above a negative one)."""
+    return (value - reference) / reference * 100.0
 
 
 def common_edges(a: ArrayLike, b: ArrayLike, width: float) -> FloatArray:

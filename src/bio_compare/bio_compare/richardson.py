@@ -20,6 +20,22 @@ from .metrics import (
 
 HISTOGRAM_BIN_MPS = {'V_a': 1.0, 'V_g': 1.0, 'VW_ref': 2.0}
 """Bin widths of the histograms (VW_ref: the sweep's 2 m/s discretisation)."""
+FIELD_VW_REF_BELOW_MPS = 15.0
+"""The supplement: "For the comparison with [Richardson et al.] ... we isolate the data-points
+for which V_Wref < 15 m/s, since about 97.5% of the data falls within this range": the cut the
+comparison applies to the field samples (the ESC sweep makes its own:
+selection.VW_ref_below_mps)."""
+
+
+def below_reference_wind(dataset: Dataset, below_mps: float | None) -> Dataset:
+    """The samples of ``dataset`` with VW_ref < ``below_mps`` (m/s; None: all of them);
+    ValueError if the dataset has no VW_ref column."""
+    if below_mps is None:
+        return dataset
+    if 'VW_ref' not in dataset.columns:
+        raise ValueError(f'{dataset.name} has no VW_ref column to cut at {below_mps:g} m/s')
+    keep = np.asarray(dataset.columns['VW_ref'], dtype=np.float64) < below_mps
+    return Dataset(name=dataset.name, columns={k: v[keep] for k, v in dataset.columns.items()})
 
 
 def regression(dataset: Dataset) -> Line:

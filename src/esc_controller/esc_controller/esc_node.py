@@ -6,9 +6,9 @@ of the state measured) is answered at once by one command (JointState, name ``C_
 stamp, so the same measurements always give the same commands.
 
 Parameters (defaults in brackets):
-- ``omega_radps`` dither angular frequency, rad/s [39.85]
-- ``a1`` gain of the J-weighted dither sin(omega t), 1/(units of J) [0.406]
-- ``a2`` amplitude of the plain dither cos(omega t), dimensionless [0.1181]
+- ``omega_radps`` dither angular frequency, rad/s [10]
+- ``a1`` gain of the J-weighted dither sin(omega t), 1/(units of J) [0.05]
+- ``a2`` amplitude of the plain dither cos(omega t), dimensionless [1]
 - ``qos_reliability`` 'reliable' | 'best_effort' ['reliable']
 - ``qos_durability`` 'transient_local' | 'volatile' ['transient_local']
 - ``qos_depth`` keep-last depth, >= 1 [10000]

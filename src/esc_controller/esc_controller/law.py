@@ -20,25 +20,31 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True, kw_only=True)
 class EscGains:
-    """Tuning of the law: dither angular frequency in rad/s and the two amplitudes."""
+    """Tuning of the law: dither angular frequency in rad/s and the two amplitudes.
 
-    omega_radps: float
-    a1: float
-    a2: float
+    Each is a float, or an array of one value per climb for the batch engine (its climbs may
+    each have their own tuning; a calibration flies many tunings in one batch).
+    """
+
+    omega_radps: float | FloatArray
+    a1: float | FloatArray
+    a2: float | FloatArray
 
     def __post_init__(self) -> None:
         for name in ('omega_radps', 'a1', 'a2'):
-            value = getattr(self, name)
-            if not math.isfinite(value) or value <= 0.0:
-                raise ValueError(f'ESC gain {name} must be a positive finite number, got {value!r}')
+            value = np.asarray(getattr(self, name), dtype=np.float64)
+            if not (np.isfinite(value).all() and (value > 0.0).all()):
+                raise ValueError(f'ESC gain {name} must be a positive finite number, '
+                                 f'got {getattr(self, name)!r}')
 
 
-DEFAULT_GAINS = EscGains(omega_radps=39.85, a1=0.406, a2=0.1181)
-"""The one universal tuning (README, "ESC tuning"): found by ``calibrate_esc`` against the paper's
-Fig. 2 and used unchanged for every species, roll angle and objective."""
+DEFAULT_GAINS = EscGains(omega_radps=10.0, a1=0.05, a2=1.0)
+"""The one universal tuning (README, "Reproducing Fig. 2"): the grid values ``calibrate_esc``
+picks against the paper's Fig. 2, used unchanged for every species, roll angle and objective."""
 
 
-def dither_pair(t_s: FloatArray | float, omega_radps: float) -> tuple[FloatArray, FloatArray]:
+def dither_pair(t_s: FloatArray | float,
+                omega_radps: float | FloatArray) -> tuple[FloatArray, FloatArray]:
     """(u21, u22) = (sin(omega t), cos(omega t)): the order that maximises J."""
     phase = omega_radps * np.asarray(t_s, dtype=np.float64)
     return np.sin(phase), np.cos(phase)
@@ -49,7 +55,7 @@ def lift_rate_command(
 ) -> FloatArray:
     """dC_L/dt in 1/s for measured objective J at time t (scalar or batch)."""
     u21, u22 = dither_pair(t_s, gains.omega_radps)
-    sqrt_w = math.sqrt(gains.omega_radps)
+    sqrt_w = np.sqrt(gains.omega_radps)  # correctly rounded, as math.sqrt
     return np.asarray(J) * sqrt_w * gains.a1 * u21 + sqrt_w * gains.a2 * u22
 
 

@@ -4,18 +4,20 @@ The climbs of a batch are stepped together (they share the step and so the dithe
 arrays of shape ``(8, N)`` through the same ``climb.advance`` and ``climb.end_codes`` the
 dynamics node uses; a climb that ends is dropped from the working set. Each climb's result is
 the one ``climb.fly_climb`` gives for it alone: energy gain, peak load factor, end and, when
-asked, instants drawn uniformly at random among the climb's samples that pass a filter.
+asked, instants drawn uniformly at random among the climb's candidate instants, then kept if
+they pass a filter (or drawn among those that pass: SAMPLE_ORDERS).
 
 The draw needs no trajectory storage: every candidate instant gets a key from a counter-based
 hash of (seed, climb id, step, resample), and the instant with the largest key is kept, which is
-a uniform draw among the candidates. The keys depend on nothing else, so a climb gets the same
-instants whichever batch, chunk or worker flies it.
+a uniform draw among the candidates (among the passing ones: the largest key of those). The
+keys depend on nothing else, so a climb gets the same instants whichever batch, chunk or worker
+flies it, and both draw orders share them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,26 +29,51 @@ from wind_sensor.measurement import SOURCE_QUANTITY
 from .climb import END_REASONS, Plant, advance, end_codes, initial_state
 from .config import ClimbConfig
 from .derived import DERIVED_NAMES, derived_quantities
-from .model import PSI, VA, Airframe, FloatArray, LogWind, Y, Z, ground_velocity_mps
+from .model import CL, GAMMA, PSI, VA, Airframe, FloatArray, LogWind, Y, Z, ground_velocity_mps
+from .sample_quantities import horizontal_ground_speed_mps, wind_along_track_mps
 
-SHARED_FIELDS = ('objective', 'omega_radps', 'a1', 'a2', 'dt_s', 't_max_s', 'V_min_mps',
-                 'CL_min', 'CL_max', 'z_ref_m', 'h0_m', *FAULT_NAMES)
-"""Settings every climb of one batch must share (the rest may differ per climb)."""
-SAMPLE_FIELDS = ('t_s', 'V_a', 'V_g', 'V_wf', 'z', 'psi_deg')
-"""What is kept of a sampled instant: time, airspeed, ground speed, wind along the flight
-direction (m/s; see ``wind_along_flight_mps``), height (m) and heading (deg)."""
+SHARED_FIELDS = ('objective', 'dt_s', 't_max_s', 'V_min_mps', 'CL_min', 'CL_max', 'z_ref_m',
+                 'h0_m', *FAULT_NAMES)
+"""Settings every climb of one batch must share (the rest, the ESC gains included, may differ
+per climb)."""
+GAIN_FIELDS = ('omega_radps', 'a1', 'a2')
+SAMPLE_FIELDS = ('t_s', 'V_a', 'V_g', 'V_wf', 'z', 'psi_deg', 'gamma_deg', 'xdot', 'ydot',
+                 'zdot', 'W')
+"""What is kept of a sampled instant (see ``instant_columns``): time (s), airspeed, ground speed
+and wind along the flight (m/s; the default definitions of soaring_sim.sample_quantities),
+height (m), heading and flight path angle (deg), the inertial velocity components and the wind
+at the bird's height (m/s), from which every definition of V_g and V_wf can be recomputed."""
+SAMPLE_ORDERS = ('draw_then_filter', 'filter_then_draw')
+"""How a resample's instant is drawn: one instant uniformly among all the climb's candidates,
+kept only if it passes the filter (the paper's order: "(iv) For each complete trajectory, select
+one random instant ... we isolate the samples for which ..."), or uniformly among the
+candidates that pass (every climb with a passing instant then gives every resample)."""
 
 SampleFilter = Callable[[FloatArray, FloatArray, Plant, FloatArray], np.ndarray]
 """(states (8, n), derived (6, n), plant of those climbs, their floors (n,)) -> which of the
 instants may be drawn."""
 
 
-def wind_along_flight_mps(x: FloatArray, VW_ref_mps: FloatArray) -> FloatArray:
-    """Wind in the direction of flight, as Richardson et al. (2018) define it from reanalysis
-    wind at 10 m: the reference wind times the cosine of the angle between wind and heading.
-    The wind blows toward -y and psi = 90 deg flies upwind, so V_wf = -VW_ref sin(psi)
-    (negative: a headwind)."""
-    return -np.asarray(VW_ref_mps) * np.sin(x[PSI])
+def wind_along_flight_mps(x: FloatArray, wind: LogWind) -> FloatArray:
+    """Wind in the direction of flight of states ``x`` (8, n), in m/s, tailwind positive, as
+    Richardson et al. (2018) relate the flight direction of the ground track to the wind:
+    V_wf = VW_ref cos(angle of the horizontal ground velocity to the direction the wind blows
+    toward) = -VW_ref ydot / sqrt(xdot^2 + ydot^2) (soaring_sim.sample_quantities)."""
+    v = ground_velocity_mps(x, wind)
+    return wind_along_track_mps(v[0], v[1], wind.VW_ref_mps)
+
+
+def instant_columns(x: FloatArray, wind: LogWind) -> dict[str, FloatArray]:
+    """SAMPLE_FIELDS but ``t_s`` of states ``x`` (8, n) in ``wind`` (VW_ref one per state):
+    V_a, V_g (horizontal), V_wf (along the track), W, xdot, ydot, zdot in m/s, z in m,
+    psi_deg and gamma_deg in deg."""
+    v = ground_velocity_mps(x, wind)
+    return {
+        'V_a': x[VA], 'V_g': horizontal_ground_speed_mps(v[0], v[1]),
+        'V_wf': wind_along_track_mps(v[0], v[1], wind.VW_ref_mps), 'z': x[Z],
+        'psi_deg': np.degrees(x[PSI]), 'gamma_deg': np.degrees(x[GAMMA]), 'xdot': v[0],
+        'ydot': v[1], 'zdot': v[2], 'W': wind.speed_mps(x[Z]),
+    }
 
 
 def all_instants(x: FloatArray, derived: FloatArray, plant: Plant,
@@ -71,28 +98,46 @@ def airspeed_floor_instants(x: FloatArray, derived: FloatArray, plant: Plant,
 
 @dataclass(frozen=True, kw_only=True)
 class SampleSpec:
-    """How instants are drawn: ``resamples`` draws per climb among the instants every
-    ``every_steps`` steps (and the last) that pass ``keep``."""
+    """How instants are drawn: ``resamples`` draws per climb among the candidate instants
+    (every ``every_steps`` steps, and the last), filtered by ``keep`` in the ``order`` of
+    SAMPLE_ORDERS. Both orders' outcomes are tracked whichever is stored (BatchResult)."""
 
     resamples: int = 10
     seed: int = 0
     every_steps: int = 4
     keep: SampleFilter = all_instants
+    order: str = SAMPLE_ORDERS[0]
+
+    def __post_init__(self) -> None:
+        if self.order not in SAMPLE_ORDERS:
+            raise ValueError(f'sample order must be one of {", ".join(SAMPLE_ORDERS)}, '
+                             f'got {self.order!r}')
 
 
 @dataclass(kw_only=True)
 class BatchResult:
     """Per climb (index i of the batch): its summary, and ``samples[field]`` of shape
-    (N, resamples) (NaN where the climb had no instant to draw)."""
+    (N, resamples) (NaN where a resample has no data point: no candidate passed the filter,
+    or, drawing then filtering, the drawn instant did not pass).
+
+    ``any_passing`` (N,): some candidate instant passed the filter (a climb filter-then-draw
+    keeps); ``drawn_passing`` (N, resamples): the instant drawn among all candidates passed (the
+    data points draw-then-filter keeps). Both come from the same keys, whichever order fills
+    ``samples``."""
 
     climb_ids: np.ndarray
     delta_E_J: FloatArray
     n_max: FloatArray
+    CL_min: FloatArray
+    CL_max: FloatArray
+    """The lowest and highest C_L of each climb."""
     t_f_s: FloatArray
     end_code: np.ndarray
     """1 + index into END_REASONS."""
     steps: np.ndarray
     samples: dict[str, FloatArray]
+    any_passing: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    drawn_passing: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=bool))
 
     def end_reasons(self) -> list[str]:
         return [END_REASONS[c - 1] for c in self.end_code]
@@ -129,27 +174,30 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
         'm_kg': np.array([a.m_kg for a in frames]), 'S_m2': np.array([a.S_m2 for a in frames]),
         'AR': np.array([a.AR for a in frames]),
         'VW_ref_mps': np.array([c.VW_ref_mps for c in configs]),
+        **{name: np.array([getattr(c, name) for c in configs]) for name in GAIN_FIELDS},
         'floor': (np.zeros(count) if sample_floor_mps is None
                   else np.asarray(sample_floor_mps, dtype=np.float64)),
     }
-    gains = EscGains(omega_radps=shared.omega_radps, a1=shared.a1, a2=shared.a2)
     source = DERIVED_NAMES.index(SOURCE_QUANTITY[shared.objective])
     x = np.stack([initial_state(c) for c in configs], axis=1)
     active = np.arange(count)
-    plant = _plant(shared, per_climb, active)
+    plant, plant_gains = _plant(shared, per_climb, active), _gains(per_climb, active)
     E0 = derived_quantities(x, plant.airframe, plant.wind)[DERIVED_NAMES.index('E')]
     result = _empty_result(ids, samples)
-    best_key = np.zeros((count, samples.resamples), dtype=np.uint64) if samples else None
+    draws = _Draws.empty(count, samples.resamples) if samples else None
     codes = np.zeros(count, dtype=np.int8)
     k = 0
     while True:
         d = derived_quantities(x, plant.airframe, plant.wind)
         n = d[DERIVED_NAMES.index('n')]
-        np.maximum.at(result.n_max, active, n)
+        # active holds each climb once, so plain fancy indexing is safe (and faster than .at)
+        result.n_max[active] = np.maximum(result.n_max[active], n)
+        result.CL_min[active] = np.minimum(result.CL_min[active], x[CL])
+        result.CL_max[active] = np.maximum(result.CL_max[active], x[CL])
         finishing = codes != 0
         if samples and (k % samples.every_steps == 0 or finishing.any()):
             due = np.ones(len(active), bool) if k % samples.every_steps == 0 else finishing
-            _draw(result, best_key, samples, x, d, plant, per_climb['floor'][active],
+            _draw(result, draws, samples, x, d, plant, per_climb['floor'][active],
                   active, ids, k, due)
         if finishing.any():
             done = active[finishing]
@@ -161,9 +209,9 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
             active, x, codes = active[keep], x[:, keep], codes[keep]
             d = d[:, keep]
             if not len(active):
-                return result
-            plant = _plant(shared, per_climb, active)
-        u = lift_rate_command(step_time_s(k, shared.dt_s), d[source], gains)
+                return _with_samples(result, draws, samples, per_climb['VW_ref_mps'], shared)
+            plant, plant_gains = _plant(shared, per_climb, active), _gains(per_climb, active)
+        u = lift_rate_command(step_time_s(k, shared.dt_s), d[source], plant_gains)
         x_next = advance(x, u, plant)
         codes = end_codes(x, x_next, step_time_s(k + 1, shared.dt_s), plant)
         x = x_next
@@ -179,41 +227,91 @@ def _plant(shared: ClimbConfig, per_climb: dict[str, np.ndarray], active: np.nda
                  CL_max=shared.CL_max, V_min_mps=shared.V_min_mps, t_max_s=shared.t_max_s)
 
 
+def _gains(per_climb: dict[str, np.ndarray], active: np.ndarray) -> EscGains:
+    return EscGains(**{name: per_climb[name][active] for name in GAIN_FIELDS})
+
+
 def _empty_result(ids: np.ndarray, samples: SampleSpec | None) -> BatchResult:
     count = len(ids)
     resamples = samples.resamples if samples else 0
     return BatchResult(
         climb_ids=ids, delta_E_J=np.full(count, np.nan), n_max=np.full(count, -np.inf),
+        CL_min=np.full(count, np.inf), CL_max=np.full(count, -np.inf),
         t_f_s=np.full(count, np.nan), end_code=np.zeros(count, dtype=np.int8),
         steps=np.zeros(count, dtype=np.int64),
-        samples={name: np.full((count, resamples), np.nan) for name in SAMPLE_FIELDS})
+        samples={name: np.full((count, resamples), np.nan) for name in SAMPLE_FIELDS},
+        any_passing=np.zeros(count, dtype=bool),
+        drawn_passing=np.zeros((count, resamples), dtype=bool))
 
 
-def _draw(result: BatchResult, best_key: np.ndarray, spec: SampleSpec, x: FloatArray,
+DRAWN_STATE = (('V_a', VA), ('gamma', GAMMA), ('psi', PSI), ('z', Z))
+"""The state components kept of a drawn instant; every sample field derives from them."""
+
+
+@dataclass(frozen=True)
+class _Draws:
+    """Per climb and resample (arrays (N, R)): the key of the instant drawn so far among all
+    candidates (``best_any``) and among the passing ones (``best_passing``), 0 before any; and
+    the time (s) and ``DRAWN_STATE`` of the instant of the stored order."""
+
+    best_any: np.ndarray
+    best_passing: np.ndarray
+    values: dict[str, FloatArray]
+
+    @classmethod
+    def empty(cls, count: int, resamples: int) -> _Draws:
+        shape = (count, resamples)
+        return cls(best_any=np.zeros(shape, dtype=np.uint64),
+                   best_passing=np.zeros(shape, dtype=np.uint64),
+                   values={name: np.zeros(shape) for name in ('t_s', *dict(DRAWN_STATE))})
+
+
+def _draw(result: BatchResult, draws: _Draws, spec: SampleSpec, x: FloatArray,
           d: FloatArray, plant: Plant, floor: FloatArray, active: np.ndarray, ids: np.ndarray,
           k: int, due: np.ndarray) -> None:
-    """Offer this step's instants of the due climbs that pass the filter to every resample."""
-    eligible = due & spec.keep(x, d, plant, floor)
-    if not eligible.any():
+    """Offer this step's instants of the due climbs to every resample, in both orders: as the
+    draw among all candidates (a data point if it passes the filter) and as the draw among the
+    passing ones; ``spec.order`` says whose instant is kept for ``result.samples``."""
+    if not due.any():
         return
-    rows = active[eligible]
+    passes = spec.keep(x, d, plant, floor)[due]
+    rows = active[due]
+    result.any_passing[rows] |= passes
     keys = instant_keys(spec.seed, ids[rows], k, spec.resamples)  # (n, R), never 0
-    better = keys > best_key[rows]
-    if not better.any():
+    best = draws.best_any[rows]
+    i, r = np.nonzero(keys > best)  # this instant is now the draw among all candidates
+    draws.best_any[rows] = np.maximum(keys, best)
+    result.drawn_passing[rows[i], r] = passes[i]
+    passing_keys = np.where(passes[:, None], keys, np.uint64(0))
+    best = draws.best_passing[rows]
+    if spec.order == 'filter_then_draw':
+        i, r = np.nonzero(passing_keys > best)
+    draws.best_passing[rows] = np.maximum(passing_keys, best)
+    if not len(i):
         return
-    best_key[rows] = np.where(better, keys, best_key[rows])
-    xe = x[:, eligible]
-    values = {
-        't_s': np.full(len(rows), step_time_s(k, plant.dt_s)),
-        'V_a': xe[VA],
-        'V_g': d[DERIVED_NAMES.index('V_g'), eligible],
-        'V_wf': wind_along_flight_mps(xe, plant.wind.VW_ref_mps[eligible]),
-        'z': xe[Z],
-        'psi_deg': np.degrees(xe[PSI]),
-    }
-    for name, column in values.items():
-        store = result.samples[name]
-        store[rows] = np.where(better, column[:, None], store[rows])
+    at = np.flatnonzero(due)[i]
+    draws.values['t_s'][rows[i], r] = step_time_s(k, plant.dt_s)
+    for name, index in DRAWN_STATE:
+        draws.values[name][rows[i], r] = x[index, at]
+
+
+def _with_samples(result: BatchResult, draws: _Draws | None, spec: SampleSpec | None,
+                  VW_ref_mps: FloatArray, shared: ClimbConfig) -> BatchResult:
+    """``result`` with ``samples`` filled from the drawn instants (NaN where no data point)."""
+    if draws is None or spec is None:
+        return result
+    count, resamples = draws.best_any.shape
+    x = np.zeros((8, count * resamples))
+    for name, index in DRAWN_STATE:
+        x[index] = draws.values[name].ravel()
+    wind = LogWind(VW_ref_mps=np.repeat(VW_ref_mps, resamples), z_ref_m=shared.z_ref_m,
+                   h0_m=shared.h0_m)
+    columns = instant_columns(x, wind) | {'t_s': draws.values['t_s'].ravel()}
+    points = (result.drawn_passing if spec.order == 'draw_then_filter'
+              else np.repeat(result.any_passing[:, None], resamples, axis=1))
+    for name in SAMPLE_FIELDS:
+        result.samples[name] = np.where(points, columns[name].reshape(count, resamples), np.nan)
+    return result
 
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)

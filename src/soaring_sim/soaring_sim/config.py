@@ -25,11 +25,14 @@ MAX_RATE_HZ = 1000.0
 class ClimbConfig:
     """One windward climb: bird, wind, initial state, ESC tuning, sensor and stepping.
 
-    Angles in degrees, lengths in m, speeds in m/s, times in s. ``m_kg``, ``S_m2`` and ``AR`` of
-    0 mean "the species' value" (supplement Table 1). Sensor faults (all seeded by ``seed``):
-    ``noise_sigma`` and ``bias`` in units of J, ``delay_steps`` steps of delay, ``dropout_prob``
-    the chance a measurement is lost, ``quant_step`` the quantisation step (0: none). ``mode``
-    'realtime' steps the dynamics node on the wall clock at ``rate_hz`` instead of in lockstep.
+    The defaults are the paper's featured Fig. 2 climb (WAN, J_edot, phi = 10 deg) as read in
+    soaring_sim.paper_reading: level start (gamma0 = 0), WAN's Table 2 grid state, the one
+    calibrated ESC tuning. Angles in degrees, lengths in m, speeds in m/s, times in s.
+    ``m_kg``, ``S_m2`` and ``AR`` of 0 mean "the species' value" (supplement Table 1). Sensor
+    faults (all seeded by ``seed``): ``noise_sigma`` and ``bias`` in units of J,
+    ``delay_steps`` steps of delay, ``dropout_prob`` the chance a measurement is lost,
+    ``quant_step`` the quantisation step (0: none). ``mode`` 'realtime' steps the dynamics node
+    on the wall clock at ``rate_hz`` instead of in lockstep.
     """
 
     species: str = 'WAN'
@@ -38,14 +41,14 @@ class ClimbConfig:
     AR: float = 0.0
     objective: str = 'edot'
     phi_deg: float = 10.0
-    VW_ref_mps: float = 8.266
+    VW_ref_mps: float = 10.0
     z_ref_m: float = 31.5
     h0_m: float = 1e-3
-    z0_m: float = 0.8824
-    V0_mps: float = 17.4
-    gamma0_deg: float = 10.92
+    z0_m: float = 1.5
+    V0_mps: float = 20.0
+    gamma0_deg: float = 0.0
     psi0_deg: float = 90.0
-    CL0: float = 0.7578
+    CL0: float = 1.0
     CL_min: float = 0.0
     CL_max: float = 1.5
     omega_radps: float = DEFAULT_GAINS.omega_radps
@@ -57,7 +60,7 @@ class ClimbConfig:
     dropout_prob: float = 0.0
     quant_step: float = 0.0
     seed: int = 0
-    dt_s: float = 0.0025
+    dt_s: float = 0.00125
     t_max_s: float = 30.0
     V_min_mps: float = 4.0
     mode: str = 'lockstep'

@@ -1,5 +1,5 @@
 """The paper's Fig. 2 study: windward climbs of WAN, BBA and GHA at fixed roll angles, sensing
-edot or Wdot, all with one ESC tuning and one set of initial conditions (ClimbConfig defaults).
+edot or Wdot, all with one ESC tuning, each species from its grid state (soaring_sim.paper_reading).
 
 This module plans the runs, flies them (in this process or through the ROS 2 graph), tabulates
 them, checks them against the paper's published figures and runs the step-size study.
@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -22,13 +22,13 @@ from .climb import fly_climb
 from .config import ClimbConfig, validate
 from .graph import run_graph
 from .model import FloatArray
+from .paper_reading import FIG2_PHI_DEG
 from .summary import climb_summary_of
 
 SPECIES = ('WAN', 'BBA', 'GHA')
 OBJECTIVES = ('edot', 'wdot')
-PHI_DEG = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0)
-"""Roll angles flown. The paper does not list those of Fig. 2; these include its featured 10 deg
-and stay inside the 0-45 deg span of the supplement's grid."""
+PHI_DEG = FIG2_PHI_DEG
+"""Roll angles flown (soaring_sim.paper_reading: the paper does not list those of Fig. 2)."""
 
 PAPER_DELTA_E_J = {'WAN': (58.0, 107.0), 'BBA': (34.0, 50.0), 'GHA': (35.0, 51.0)}
 """Fig. 2 caption: range of energy gain over the roll angles shown, per species."""
@@ -68,10 +68,13 @@ class Fig2Run:
 
 
 def plan(base: ClimbConfig, *, species: Sequence[str] = SPECIES,
-         objectives: Sequence[str] = OBJECTIVES,
-         phi_deg: Sequence[float] = PHI_DEG) -> list[ClimbConfig]:
-    """Every (species, objective, roll angle) of the study, the rest as in ``base``."""
-    configs = [dataclasses.replace(base, species=s, objective=o, phi_deg=float(p))
+         objectives: Sequence[str] = OBJECTIVES, phi_deg: Sequence[float] = PHI_DEG,
+         states: Mapping[str, Mapping[str, float]] | None = None) -> list[ClimbConfig]:
+    """Every (species, objective, roll angle) of the study, the rest as in ``base``; a species
+    named in ``states`` starts from those settings (initial state and wind)."""
+    states = states or {}
+    configs = [dataclasses.replace(base, species=s, objective=o, phi_deg=float(p),
+                                   **states.get(s, {}))
                for s in species for o in objectives for p in phi_deg]
     for config in configs:
         validate(config)
@@ -199,6 +202,50 @@ def _species_checks(species: str, rows: list[dict[str, Any]]) -> list[TargetChec
                       + ' < '.join(f'{a:.1f}' for a in across) + ' m'),
             met=falls and grows))
     return checks
+
+
+def species_errors(species: str, rows: Sequence[dict[str, Any]]) -> list[float]:
+    """Each gain target of one species' rows divided by its tolerance (<= 1 means met): the
+    range's two ends, J_edot against J_Wdot at each roll angle, and a penalty for any gain that
+    rises with the bank."""
+    errors: list[float] = []
+    if species in PAPER_DELTA_E_J:
+        _, _, off_lo, off_hi = range_offsets(species, rows)
+        errors += [abs(off_lo) / RANGE_TOLERANCE, abs(off_hi) / RANGE_TOLERANCE]
+    for edot_gain, wdot_gain in objective_pairs(rows).values():
+        errors.append(abs(wdot_gain / edot_gain - 1) / OBJECTIVE_TOLERANCE
+                      if edot_gain > 0 else 10.0)
+    for objective in ('edot', 'wdot'):
+        ordered = [r['delta_E_J'] for r in by_bank(rows, objective)]
+        rises = sum(max(0.0, b - a) for a, b in zip(ordered, ordered[1:]))
+        errors.append(rises / max(1.0, abs(ordered[0])) * 10.0 if ordered else 0.0)
+    return errors
+
+
+def featured_errors(rows: Sequence[dict[str, Any]]) -> list[float]:
+    """The featured climb's t_f error divided by its tolerance, if that climb was flown."""
+    wan = featured_wan_row(rows)
+    return [] if wan is None else [abs(wan['t_f_s'] / PAPER_WAN_TF_S - 1) / TF_TOLERANCE]
+
+
+def fig2_errors(rows: Sequence[dict[str, Any]]) -> list[float]:
+    """Each Fig. 2 target's error divided by its tolerance (<= 1 means met)."""
+    errors: list[float] = []
+    for species in PAPER_DELTA_E_J:
+        mine = [r for r in rows if r['species'] == species]
+        if mine:
+            errors += species_errors(species, mine)
+    errors += featured_errors(rows)
+    errors.append(max(r['n_max'] for r in rows) / N_LIMIT)
+    if any(r['end_reason'] != 'climb_end' for r in rows):
+        errors.append(5.0)
+    return errors
+
+
+def fig2_misfit(rows: Sequence[dict[str, Any]]) -> float:
+    """max(errors) + mean(errors)/10: below 1.1 only when every target is met."""
+    errors = fig2_errors(rows)
+    return max(errors) + 0.1 * sum(errors) / len(errors)
 
 
 def featured_wan_row(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:

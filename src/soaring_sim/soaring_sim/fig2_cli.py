@@ -1,6 +1,7 @@
 """``fig2``: fly the paper's Fig. 2 study and write its figure, table, step study and target checks.
 
     fig2 --out runs/fig2            # in-process loop, all three species, both objectives
+                                    # (each species from its grid state, paper_reading)
     fig2 --graph --species WAN      # through the ROS 2 graph, one bag per climb
 """
 
@@ -14,6 +15,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from soaring_common.cli import OneLineParser
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
@@ -35,6 +37,7 @@ from .fig2 import (
 from .fig2_plot import plot_fig2
 from .graph import GraphError
 from .graph_cli import parse_assignments
+from .paper_reading import FIG2_STATES
 from .version import code_version
 
 EXIT_RUN_FAILED = 3
@@ -43,7 +46,7 @@ STEP_STUDY_LIMIT = 0.005
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog='fig2', description=__doc__.split('\n')[0].split(': ', 1)[1],
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument('--out', type=Path, default=Path('runs/fig2'),
@@ -67,9 +70,11 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
     try:
-        base = config_from_mapping(ClimbConfig().as_dict() | parse_assignments(args.set))
+        assignments = parse_assignments(args.set)
+        base = config_from_mapping(ClimbConfig().as_dict() | assignments)
+        states = species_states(args.species, set(assignments))
         configs = plan(base, species=args.species, objectives=args.objectives,
-                       phi_deg=args.phi_deg)
+                       phi_deg=args.phi_deg, states=states)
     except ValueError as exc:
         print(f'fig2: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -90,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     plot_fig2(runs, args.out / 'fig2.png')
     checks = check_targets(rows)
     report: dict[str, Any] = {'mode': mode, 'code_version': code_version(),
-                              'tuning': _tuning(base), 'rows': rows,
+                              'tuning': _tuning(base), 'states': states, 'rows': rows,
                               'targets': [c.__dict__ for c in checks]}
     print(markdown_table(rows))
     for check in checks:
@@ -110,6 +115,12 @@ def main(argv: list[str] | None = None) -> int:
     (args.out / 'fig2_report.json').write_text(json.dumps(report, indent=2) + '\n')
     print(f'wrote {args.out}/fig2.png, fig2_table.csv, fig2_table.md, fig2_report.json')
     return 0
+
+
+def species_states(species: list[str], overridden: set[str]) -> dict[str, dict[str, float]]:
+    """Each species' Fig. 2 grid state (paper_reading.FIG2_STATES), less what ``--set`` set."""
+    return {name: {k: v for k, v in FIG2_STATES[name].items() if k not in overridden}
+            for name in species if name in FIG2_STATES}
 
 
 def _tuning(config: ClimbConfig) -> dict[str, Any]:

@@ -1,64 +1,120 @@
 """``fig2g``: optimal windward climbs for several t_f_max beside the ESC climb (Fig. 2g).
 
-    fig2g --out runs/optimal        # WAN at 10 deg: t_f_max 1, 2, t_f_ESC, 6 s; species gaps
+    fig2g --out runs/optimal                     # every reading; figure and verdicts: caption
+    fig2g --out runs/optimal --reading esc-warm  # one reading only
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
+from typing import Any
 
-from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
+from soaring_common.cli import OneLineParser
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
 from soaring_common.signals import interrupt_on_signals
 
 from .config import ClimbConfig, config_from_mapping
 from .graph_cli import parse_assignments
+from .optimal.readings import DEFAULT_READING, READINGS, T_F_MIN_S
+from .paper_reading import fig2_config
 from .version import code_version
 
-EXIT_SOLVE_FAILED = 3
+PROG = 'fig2g'
+EXIT_SOLVE_FAILED = EXIT_RUN_FAILED
+ALL_READINGS = 'all'
+MIN_INTERVALS = 4
+DESCRIPTION = (
+    'Optimal windward climbs (direct collocation, CasADi + IPOPT) for t_f_max = 1, 2, t_f_ESC '
+    'and 6 s beside the ESC climb, the paper\'s Fig. 2g, under each reading of how its GPOPS-II '
+    'runs were posed: ' + '; '.join(f'{r.name}: {r.summary}' for r in READINGS.values())
+    + f'. Default: all readings, {DEFAULT_READING} first (its figure is fig2g.png); then one '
+    'verdict line per caption statement and reading.')
+
+
+def _finite(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f'{text!r} is not a finite number')
+    return value
+
+
+def _bound_s(text: str) -> float:
+    value = _finite(text)
+    if not value > T_F_MIN_S:
+        raise argparse.ArgumentTypeError(f'{text!r} must exceed {T_F_MIN_S:g} s')
+    return value
+
+
+def _intervals(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a whole number') from None
+    if value < MIN_INTERVALS:
+        raise argparse.ArgumentTypeError(f'{text!r} must be >= {MIN_INTERVALS}')
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog='fig2g', description=__doc__.split('\n')[0].split(': ', 1)[1],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = OneLineParser(prog=PROG, description=DESCRIPTION,
+                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument('--out', type=Path, default=Path('runs/optimal'),
-                        help='output directory (figure, tables, report)')
+                        help='output directory (figures, tables, report)')
+    parser.add_argument('--reading', choices=[*READINGS, ALL_READINGS], default=ALL_READINGS,
+                        help='which problem to solve (see above)')
     parser.add_argument('--species', default='WAN', help='species of the t_f_max study')
-    parser.add_argument('--phi-deg', type=float, default=10.0, help='fixed roll angle')
-    parser.add_argument('--t-f-max-s', nargs='+', type=float, default=[1.0, 2.0, 6.0],
+    parser.add_argument('--phi-deg', type=_finite, default=10.0, help='fixed roll angle')
+    parser.add_argument('--t-f-max-s', nargs='+', type=_bound_s, default=[1.0, 2.0, 6.0],
                         metavar='S', help="final-time bounds (the ESC's t_f is always added)")
-    parser.add_argument('--intervals', type=int, default=argparse.SUPPRESS,
+    parser.add_argument('--intervals', type=_intervals, default=argparse.SUPPRESS,
                         help='Hermite-Simpson intervals (default: climb_ocp.N_INTERVALS, 60)')
     parser.add_argument('--set', action='append', default=[], metavar='KEY=VALUE',
-                        help='override a ClimbConfig default (repeatable)')
+                        help='override a setting of the base config (repeatable)')
     parser.add_argument('--no-species', action='store_true',
                         help='skip the per-species ESC-versus-optimum gaps')
     return parser
 
 
+def config_for(species: str, phi_deg: float, overrides: dict[str, Any]) -> ClimbConfig:
+    """The checked config of one species' climb: its Fig. 2 set-up
+    (``paper_reading.fig2_config``), then the ``--set`` overrides, at roll angle ``phi_deg``."""
+    base = fig2_config(species, 'edot', phi_deg)
+    return config_from_mapping(base.as_dict() | overrides
+                               | {'species': species, 'phi_deg': phi_deg})
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
+    readings = list(READINGS) if args.reading == ALL_READINGS else [args.reading]
+    readings.sort(key=lambda name: name != DEFAULT_READING)  # the default reading first
     try:
-        settings = ClimbConfig().as_dict() | parse_assignments(args.set)
-        config = config_from_mapping(settings | {'species': args.species,
-                                                 'phi_deg': args.phi_deg})
-        if any(t <= 0.05 for t in args.t_f_max_s):
-            raise ValueError('every --t-f-max-s must exceed 0.05 s')
-        if getattr(args, 'intervals', 4) < 4:
-            raise ValueError(f'--intervals must be >= 4, got {args.intervals}')
-    except ValueError as exc:
-        print(f'fig2g: {exc}', file=sys.stderr)
+        overrides = parse_assignments(args.set)
+        config = config_for(args.species, args.phi_deg, overrides)
+    except (ValueError, KeyError) as exc:
+        print(f'{PROG}: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
         from .optimal import climb_ocp
-        from .optimal.fig2g import GAP_COLUMNS, TABLE_COLUMNS, run_study, species_gaps, write_table
+        from .optimal.fig2g import (
+            GAP_COLUMNS,
+            TABLE_COLUMNS,
+            markdown_table,
+            run_study,
+            species_gaps,
+            write_table,
+        )
         from .optimal.fig2g_plot import plot_fig2g
+        from .optimal.fig2g_verdict import caption_verdicts, tally
     except ImportError as exc:
-        print(f'fig2g: CasADi is needed ({exc}); pip install casadi', file=sys.stderr)
+        print(f'{PROG}: CasADi is needed ({exc}); pip install casadi', file=sys.stderr)
         return EXIT_BAD_INPUT
     n = getattr(args, 'intervals', None) or climb_ocp.N_INTERVALS
     args.out.mkdir(parents=True, exist_ok=True)
@@ -66,38 +122,52 @@ def main(argv: list[str] | None = None) -> int:
     def progress(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
 
+    source = 'paper_reading.fig2_config'
+    figures = {name: 'fig2g.png' if i == 0 else f'fig2g_{name}.png'
+               for i, name in enumerate(readings)}
     try:
-        progress(f'fig2g: {config.species} at phi {config.phi_deg:g} deg, {n} intervals')
-        study = run_study(config, fixed_t_f_max_s=args.t_f_max_s, n_intervals=n,
-                          progress=progress)
+        progress(f'{PROG}: {config.species} at phi {config.phi_deg:g} deg ({source}), {n} '
+                 f'intervals, readings {", ".join(readings)}')
+        study = run_study(config, readings=readings, fixed_t_f_max_s=args.t_f_max_s,
+                          n_intervals=n, progress=progress)
         write_table(study.rows, TABLE_COLUMNS, args.out / 'fig2g_table.csv',
                     args.out / 'fig2g_table.md')
-        plot_fig2g(study, args.out / 'fig2g.png')
+        for name, file_name in figures.items():
+            plot_fig2g(study, args.out / file_name, name)
         gaps = []
         if not args.no_species:
-            progress('species gaps at t_f_max = t_f_ESC (phi as above, default settings)')
-            base = config_from_mapping(settings | {'phi_deg': args.phi_deg})
-            gaps = species_gaps(base, n_intervals=n, progress=progress)
+            progress('species gaps at t_f_max = t_f_ESC (phi and --set as above)')
+            gaps = species_gaps(lambda name: config_for(name, args.phi_deg, overrides),
+                                readings=readings, n_intervals=n, progress=progress)
             write_table(gaps, GAP_COLUMNS, args.out / 'fig2g_species.csv',
                         args.out / 'fig2g_species.md')
     except KeyboardInterrupt:
-        print('fig2g: interrupted', file=sys.stderr)
+        print(f'{PROG}: interrupted', file=sys.stderr)
         return EXIT_INTERRUPTED
     except (RuntimeError, ValueError) as exc:
-        print(f'fig2g: solve failed: {exc}', file=sys.stderr)
+        print(f'{PROG}: solve failed: {exc}', file=sys.stderr)
         return EXIT_SOLVE_FAILED
-    report = {'code_version': code_version(), 'config': config.as_dict(), 'intervals': n,
-              'rows': study.rows, 'species_gaps': gaps}
+    verdicts = caption_verdicts(study.rows, readings, study.esc.t_f_s, study.esc.delta_E_J,
+                                (config.CL_min, config.CL_max))
+    report = {'code_version': code_version(), 'config': config.as_dict(),
+              'base_config': source, 'intervals': n,
+              'readings': {name: vars(READINGS[name]) for name in readings},
+              'figures': figures, 'rows': study.rows, 'species_gaps': gaps,
+              'verdicts': [vars(v) for v in verdicts]}
     (args.out / 'fig2g_report.json').write_text(json.dumps(report, indent=2) + '\n')
-    from .fig2 import markdown_table
     print(markdown_table(study.rows, TABLE_COLUMNS))
     if gaps:
         print(markdown_table(gaps, GAP_COLUMNS))
+    for line in [v.line() for v in verdicts] + tally(verdicts, readings):
+        print(line)
     failed = [r for r in study.rows + gaps if r.get('success') is False]
     for row in failed:
-        print(f'fig2g: IPOPT did not succeed: {row["status"]}', file=sys.stderr)
-    names = 'fig2g.png, fig2g_table.csv, fig2g_table.md, fig2g_report.json'
-    print(f'wrote {args.out}/{names}' + (', fig2g_species.csv, fig2g_species.md' if gaps else ''))
+        print(f'{PROG}: IPOPT did not succeed ({row["reading"]}): {row["status"]}',
+              file=sys.stderr)
+    names = ', '.join([*figures.values(), 'fig2g_table.csv', 'fig2g_table.md',
+                       'fig2g_report.json']
+                      + (['fig2g_species.csv', 'fig2g_species.md'] if gaps else []))
+    print(f'wrote {args.out}/{{{names}}}')
     return EXIT_SOLVE_FAILED if failed else 0
 
 

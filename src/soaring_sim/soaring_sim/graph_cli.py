@@ -15,6 +15,7 @@ from typing import Any
 
 import yaml
 
+from soaring_common.cli import OneLineParser
 from soaring_common.contract import STATE_TOPIC
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
@@ -22,6 +23,7 @@ from soaring_common.signals import interrupt_on_signals
 from .climb import fly_climb
 from .config import ClimbConfig, config_from_mapping
 from .graph import GraphError, run_graph
+from .paper_reading import FIG2_STATES
 from .summary import climb_summary_of, format_summary
 from .version import code_version
 
@@ -33,7 +35,7 @@ soaring_sim.realtime); dt_s replaces the configured one, which real time ignores
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog='soaring_graph',
         description='Fly one ESC windward climb through the ROS 2 graph (dynamics, sensor, ESC '
                     'and recorder as separate processes, lockstep or, with --set mode=realtime, '
@@ -73,7 +75,8 @@ def parse_assignments(items: list[str]) -> dict[str, Any]:
 
 
 def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
-    """Merge --params-file, then --set, then the named options (later wins)."""
+    """Merge --params-file, then --set, then the named options (later wins), over the species'
+    Fig. 2 grid state (soaring_sim.paper_reading.FIG2_STATES) where one is named."""
     values: dict[str, Any] = {}
     if args.params_file is not None:
         values |= _read_settings_file(args.params_file)
@@ -82,7 +85,7 @@ def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
                        ('phi_deg', args.phi_deg)):
         if value is not None:
             values[key] = value
-    return values
+    return FIG2_STATES.get(str(values.get('species', 'WAN')), {}) | values
 
 
 def _read_settings_file(path: Path) -> dict[str, Any]:

@@ -30,7 +30,7 @@ from .sweep_bag import (
 from .sweep_bag import SAMPLE_FIELDS as BAG_SAMPLE_FIELDS
 from .sweep_chunks import Chunk, chunk_path, read_chunk
 from .sweep_config import SweepConfig, count_lines
-from .sweep_select import Counts, add_counts, empty_counts, stage_masks
+from .sweep_select import Counts, add_counts, chunk_counts, empty_counts, stage_masks
 from .version import code_version
 
 STAMPS = 'climb id in us; resample r of a climb at +(r + 1) ns'
@@ -53,7 +53,8 @@ def write_bag(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk],
         initial = config.setting_values(chunk.group, np.arange(chunk.start, chunk.stop),
                                         INITIAL_FIELDS)
         masks = stage_masks(config, arrays, initial['VW_ref_mps'])
-        add_counts(counts, f'{species} {objective}', masks, arrays['end_code'])
+        add_counts(counts, f'{species} {objective}',
+                   chunk_counts(config, arrays, initial['VW_ref_mps']))
         writer.write(_rows(config, chunk, arrays, initial, masks['sampled']))
     ids = {'species': list(config.species), 'objectives': list(config.objectives)}
     writer.close({'config': config.as_dict(), **ids, 'end_reasons': list(END_REASONS),
@@ -76,7 +77,8 @@ def write_bag(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk],
 def _rows(config: SweepConfig, chunk: Chunk, arrays: dict[str, np.ndarray],
           initial: dict[str, np.ndarray],
           kept: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """The two topics' (stamps, values) of one chunk."""
+    """The two topics' (stamps, values) of one chunk: every climb, and every data point of
+    the ``kept`` climbs (a resample whose instant was drawn and passed the filter)."""
     n = len(chunk)
     species, objective = config.groups()[chunk.group]
     index = {'species': np.full(n, config.species.index(species), dtype=np.float64),
@@ -84,10 +86,8 @@ def _rows(config: SweepConfig, chunk: Chunk, arrays: dict[str, np.ndarray],
     climb = arrays | initial | index
     climb_values = np.column_stack([climb[name] for name in CLIMB_FIELDS])
     ids = arrays['climb_id']
-    resamples = config.resamples
-    rows_kept = np.flatnonzero(kept)
-    rep = np.repeat(rows_kept, resamples)
-    r = np.tile(np.arange(resamples), len(rows_kept))
+    points = kept[:, None] & ~np.isnan(arrays['sample_t_s'])
+    rep, r = np.nonzero(points)  # climb-major, resamples in order
     sample = {name: arrays[f'sample_{name}'][rep, r] for name in SAMPLE_FIELDS}
     sample |= {'climb_id': ids[rep], 'resample': r, 'species': index['species'][rep],
                'objective': index['objective'][rep], 'VW_ref_mps': initial['VW_ref_mps'][rep]}

@@ -4,7 +4,11 @@ Topics (sensor_msgs/msg/JointState, ``name`` = the field names below, ``position
 indices are floats on the wire and integers once read back):
 
 - ``/sweep/climb``: one message per simulated climb, fields CLIMB_FIELDS;
-- ``/sweep/sample``: one message per kept climb and resample, fields SAMPLE_FIELDS.
+- ``/sweep/sample``: one message per data point (a kept climb's resample whose drawn instant
+  passed the sample filter), fields SAMPLE_FIELDS: V_g and V_wf by the default definitions of
+  soaring_sim.sample_quantities (horizontal ground speed, wind along the ground track), and the
+  inertial velocity (xdot, ydot, zdot), the wind W at the bird's height, the flight path angle
+  and heading from which any other definition is recomputed.
 
 ``species`` and ``objective`` are indices into the lists of ``custom_data['soaring.sweep']``
 (JSON: the sweep config, the index tables, the code version, the counts); ``end_code`` is
@@ -35,7 +39,8 @@ INITIAL_FIELDS = ('VW_ref_mps', 'z0_m', 'V0_mps', 'phi_deg', 'psi0_deg', 'CL0')
 CLIMB_FIELDS = ('climb_id', 'species', 'objective', *INITIAL_FIELDS, 'delta_E_J', 'n_max',
                 't_f_s', 'end_code', 'steps')
 SAMPLE_FIELDS = ('climb_id', 'resample', 'species', 'objective', 'VW_ref_mps', 't_s', 'V_a',
-                 'V_g', 'V_wf', 'z', 'psi_deg')
+                 'V_g', 'V_wf', 'z', 'psi_deg', 'gamma_deg', 'xdot', 'ydot', 'zdot', 'W')
+"""Units: m/s for speeds and velocity components, s, m, deg."""
 INTEGER_FIELDS = frozenset({'climb_id', 'resample', 'species', 'objective', 'end_code', 'steps'})
 NS_PER_CLIMB = 1000
 """Stamp of climb i: i microseconds; its resample r: i us + (r + 1) ns."""

@@ -30,8 +30,10 @@ from .version import code_version
 
 FILTERS = {'all': all_instants, 'upwind': upwind_instants,
            'airspeed_floor': airspeed_floor_instants}
-CLIMB_ARRAYS = ('climb_id', 'delta_E_J', 'n_max', 't_f_s', 'end_code', 'steps')
-"""What a chunk file holds per climb, beside ``sample_<field>`` arrays of shape (n, resamples)."""
+CLIMB_ARRAYS = ('climb_id', 'delta_E_J', 'n_max', 't_f_s', 'end_code', 'steps', 'any_passing')
+"""What a chunk file holds per climb, beside ``drawn_passing`` and the ``sample_<field>``
+arrays of shape (n, resamples) (see batch.BatchResult: ``any_passing`` and ``drawn_passing``
+give both draw orders' data points, whichever order filled the samples)."""
 MANIFEST = 'sweep.json'
 
 
@@ -75,11 +77,13 @@ def fly_chunk(config: SweepConfig, chunk: Chunk) -> dict[str, np.ndarray]:
     species, _ = config.groups()[chunk.group]
     ids = climb_ids(config, chunk)
     spec = SampleSpec(resamples=config.resamples, seed=config.sample_seed,
-                      every_steps=config.every_steps, keep=FILTERS[config.selection.sample_filter])
+                      every_steps=config.every_steps, keep=FILTERS[config.selection.sample_filter],
+                      order=config.sample_order)
     result = fly_batch(config.climb_configs(chunk.group, chunk.start, chunk.stop),
                        climb_ids=ids, samples=spec,
                        sample_floor_mps=np.full(len(ids), config.floor_mps(species)))
     out = {'climb_id': ids} | {name: getattr(result, name) for name in CLIMB_ARRAYS[1:]}
+    out['drawn_passing'] = result.drawn_passing
     return out | {f'sample_{name}': result.samples[name] for name in SAMPLE_FIELDS}
 
 

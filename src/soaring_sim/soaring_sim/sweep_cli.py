@@ -5,7 +5,9 @@
 
 Prints the grid's combinations and simulations beside the paper's, flies the chunks the output
 directory lacks (a killed sweep resumes from its finished chunks), then prints the counts kept
-at each selection stage and writes DIR/bag and DIR/summary.json.
+at each selection stage, every reading's counts against the paper's 10,691 (with
+``--with-sweep OTHER_DIR``, those of both sweeps together) and writes DIR/bag and
+DIR/summary.json.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ from .sweep import (
     run_sweep,
 )
 from .sweep_config import SweepConfig, count_lines, load_sweep_config
-from .sweep_select import count_table
+from .sweep_select import combined_table, config_variant, count_table
 from .version import code_version
 
 PROG = 'sweep'
@@ -52,6 +54,7 @@ examples:
   sweep configs/richardson.yaml --out runs/richardson --workers 2
   sweep configs/richardson.yaml --out runs/quick --limit 500 --no-dask
   sweep configs/pennycuick.yaml --out runs/pennycuick --scheduler tcp://10.0.0.5:8786
+  sweep configs/pennycuick.yaml --out runs/pennycuick --with-sweep runs/richardson
 
 run the same command again to resume a sweep that was stopped (Ctrl-C, --max-chunks, a
 crash): finished chunks are kept and not flown again; the bag is rebuilt from the chunks.
@@ -89,6 +92,10 @@ def build_parser() -> argparse.ArgumentParser:
                              'for a quick look')
     parser.add_argument('--max-chunks', type=_count, default=None, metavar='N',
                         help='fly at most N chunks in this run, then stop (resume later)')
+    parser.add_argument('--with-sweep', type=Path, action='append', default=[], metavar='DIR',
+                        help='a finished sweep (its DIR/summary.json) whose counts are added '
+                             'to this one\'s against the paper\'s 10,691 (both sweeps together); '
+                             'repeatable')
     return parser
 
 
@@ -101,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         config = load_sweep_config(args.config)
         out = args.out or Path('runs') / f'sweep-{config.name}'
+        others = [_other_sweep(path) for path in args.with_sweep]
         prepare_dir(out, config)
     except (ValueError, SweepError) as exc:
         print(f'{PROG}: {exc}', file=sys.stderr)
@@ -136,7 +144,24 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # a worker's failure or a lost scheduler, whatever Dask calls it
         print(f'{PROG}: sweep failed: {error_line(exc)}', file=sys.stderr)
         return EXIT_RUN_FAILED
-    return _report(config, out, args, outcome, time.perf_counter() - started)
+    return _report(config, out, args, outcome, time.perf_counter() - started, others)
+
+
+def _other_sweep(path: Path) -> tuple[str, dict[str, int], int]:
+    """(name, 'total' counts, resamples) of the finished sweep in ``path`` (ValueError)."""
+    summary = path / 'summary.json'
+    try:
+        data = json.loads(summary.read_text())
+        other = (str(data['config']['name']), dict(data['counts']['total']),
+                 int(data['config']['samples']['resamples']))
+        combined_table([other], chosen='')  # refuses counts of another code version
+        return other
+    except FileNotFoundError:
+        raise ValueError(f'--with-sweep {path}: no {summary} (finish that sweep first)') \
+            from None
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f'--with-sweep {path}: cannot use {summary}: {one_line(exc)}') \
+            from None
 
 
 @contextmanager
@@ -168,7 +193,7 @@ def _children_ignore_sigint() -> Iterator[None]:
 
 
 def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: SweepOutcome,
-            wall_s: float) -> int:
+            wall_s: float, others: list[tuple[str, dict[str, int], int]]) -> int:
     flown = sum(len(c) for c in outcome.flown)
     rate = f', {flown / outcome.fly_s:,.0f} climbs/s' if flown and outcome.fly_s > 0 else ''
     if outcome.flown:
@@ -180,6 +205,10 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
         return 0
     for line in count_table(config, outcome.counts):
         print(line)
+    if others:
+        for line in combined_table([(config.name, outcome.counts['total'], config.resamples),
+                                    *others], config_variant(config)):
+            print(line)
     messages = outcome.messages or {}
     print(f'wrote {outcome.bag} ({", ".join(f"{t} {n:,}" for t, n in messages.items())} '
           f'messages) in {outcome.bag_s:.1f} s; total {wall_s:.1f} s')

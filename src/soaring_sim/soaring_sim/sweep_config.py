@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .batch import SHARED_FIELDS, shared_settings
+from .batch import SAMPLE_ORDERS, SHARED_FIELDS, shared_settings
 from .config import OBJECTIVES, ClimbConfig, config_from_mapping
 from .species import get_airframe
 
@@ -36,8 +36,9 @@ _TOP_KEYS = {'name', 'species', 'objectives', 'axes', 'fixed', 'selection', 'sam
              'chunk_size', 'paper'}
 _REQUIRED = ('species', 'objectives', 'axes')
 _AXIS_KEYS = ('min', 'max', 'step')
-_SELECTION_KEYS = {'n_max_below', 'VW_ref_below_mps', 'sample_filter', 'airspeed_floor_mps'}
-_SAMPLE_KEYS = {'resamples', 'seed', 'every_steps'}
+_SELECTION_KEYS = {'complete_only', 'n_max_below', 'VW_ref_below_mps', 'sample_filter',
+                   'airspeed_floor_mps'}
+_SAMPLE_KEYS = {'resamples', 'seed', 'every_steps', 'order'}
 _PAPER_KEYS = {'combinations', 'simulations'}
 _NOT_FIXED = ('species', 'objective')
 _FLOAT_FIELDS = tuple(f.name for f in dataclasses.fields(ClimbConfig)
@@ -63,10 +64,12 @@ class Axis:
 
 @dataclass(frozen=True, kw_only=True)
 class Selection:
-    """Which climbs are kept: net energy gain, n_max below ``n_max_below`` (None: any), VW_ref
-    below ``VW_ref_below_mps`` (None: any), and at least one instant passing ``sample_filter``
-    (with ``airspeed_floor_mps`` per species for 'airspeed_floor')."""
+    """Which climbs are kept: net energy gain, complete (ended at the top of the climb,
+    'climb_end') when ``complete_only``, n_max below ``n_max_below`` (None: any), VW_ref below
+    ``VW_ref_below_mps`` (None: any), and at least one data point: a sampled instant passing
+    ``sample_filter`` (with ``airspeed_floor_mps`` per species for 'airspeed_floor')."""
 
+    complete_only: bool = True
     n_max_below: float | None = 3.0
     VW_ref_below_mps: float | None = None
     sample_filter: str = 'all'
@@ -86,6 +89,9 @@ class SweepConfig:
     resamples: int = 10
     sample_seed: int = 0
     every_steps: int = 1
+    sample_order: str = SAMPLE_ORDERS[0]
+    """One of batch.SAMPLE_ORDERS: draw among all candidates then filter (the paper's), or
+    filter then draw."""
     chunk_size: int = 4000
     paper_combinations: int | None = None
     paper_simulations: int | None = None
@@ -147,12 +153,13 @@ class SweepConfig:
             'objectives': list(self.objectives),
             'axes': {a.name: {'min': a.min, 'max': a.max, 'step': a.step} for a in self.axes},
             'fixed': dict(self.fixed),
-            'selection': {'n_max_below': sel.n_max_below,
+            'selection': {'complete_only': sel.complete_only,
+                          'n_max_below': sel.n_max_below,
                           'VW_ref_below_mps': sel.VW_ref_below_mps,
                           'sample_filter': sel.sample_filter,
                           'airspeed_floor_mps': dict(sel.airspeed_floor_mps)},
             'samples': {'resamples': self.resamples, 'seed': self.sample_seed,
-                        'every_steps': self.every_steps},
+                        'every_steps': self.every_steps, 'order': self.sample_order},
             'chunk_size': self.chunk_size,
         }
         paper = {'combinations': self.paper_combinations, 'simulations': self.paper_simulations}
@@ -208,6 +215,8 @@ def sweep_config_from_mapping(data: Mapping[str, Any]) -> SweepConfig:
         resamples=_integer(samples.get('resamples', 10), 'samples.resamples', 1, MAX_RESAMPLES),
         sample_seed=_integer(samples.get('seed', 0), 'samples.seed', 0),
         every_steps=_integer(samples.get('every_steps', 1), 'samples.every_steps', 1),
+        sample_order=_choice(samples.get('order', SAMPLE_ORDERS[0]), 'samples.order',
+                             SAMPLE_ORDERS),
         chunk_size=_integer(data.get('chunk_size', 4000), 'chunk_size', 1),
         paper_combinations=_optional_int(paper.get('combinations'), 'paper.combinations'),
         paper_simulations=_optional_int(paper.get('simulations'), 'paper.simulations'),
@@ -259,6 +268,12 @@ def _integer(value: Any, where: str, low: int, high: int | None = None) -> int:
         bound = f'>= {low}' if high is None else f'in [{low}, {high}]'
         raise ValueError(f'{where} must be {bound}, got {value}')
     return value
+
+
+def _choice(value: Any, where: str, choices: tuple[str, ...]) -> str:
+    if value not in choices:
+        raise ValueError(f'{where} must be one of {", ".join(choices)}, got {value!r}')
+    return str(value)
 
 
 def _optional_int(value: Any, where: str) -> int | None:
@@ -315,10 +330,11 @@ def _selection(value: Any, species: tuple[str, ...]) -> Selection:
     below = {k: (getattr(defaults, k) if k not in data else None if data[k] is None
                  else _number(data[k], f'selection.{k}')) for k in ('n_max_below',
                                                                      'VW_ref_below_mps')}
-    sample_filter = data.get('sample_filter', 'all')
-    if sample_filter not in SAMPLE_FILTERS:
-        raise ValueError(f'selection.sample_filter must be one of {", ".join(SAMPLE_FILTERS)}, '
-                         f'got {sample_filter!r}')
+    sample_filter = _choice(data.get('sample_filter', 'all'), 'selection.sample_filter',
+                            SAMPLE_FILTERS)
+    complete_only = data.get('complete_only', defaults.complete_only)
+    if not isinstance(complete_only, bool):
+        raise ValueError(f'selection.complete_only must be true or false, got {complete_only!r}')
     floors_in = _mapping(data.get('airspeed_floor_mps') or {}, 'selection.airspeed_floor_mps')
     floors = {}
     for name, floor in floors_in.items():
@@ -328,7 +344,7 @@ def _selection(value: Any, species: tuple[str, ...]) -> Selection:
         missing = [s for s in species if _canonical(s) not in floors]
         if missing:
             raise ValueError(f'selection.airspeed_floor_mps: no floor for {", ".join(missing)}')
-    return Selection(n_max_below=below['n_max_below'],
+    return Selection(complete_only=complete_only, n_max_below=below['n_max_below'],
                      VW_ref_below_mps=below['VW_ref_below_mps'], sample_filter=sample_filter,
                      airspeed_floor_mps=floors)
 

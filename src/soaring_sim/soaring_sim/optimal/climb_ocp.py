@@ -4,20 +4,23 @@ Dynamics: ``soaring_sim.model.state_derivative`` on CasADi symbols (state x, y, 
 psi, phi, C_L; roll rate 0, control u = dC_L/dt). The problem, for one ``ClimbConfig``:
 
 - initial state: the ESC climb's, ``soaring_sim.climb.initial_state(config)`` (C_L0 included);
-- roll angle fixed at ``phi_deg`` (phi held by its bounds), C_L in [CL_min, CL_max];
+- roll angle fixed at ``phi_deg`` (phi held by its bounds), C_L in ``CL_bounds`` (default the
+  config's [CL_min, CL_max]; +-inf for none);
 - |dC_L/dt| <= ``CL_RATE_MAX_PER_S`` (10 /s: the ESC's dither peaks at 9.3 /s for WAN at 10 deg,
   so the optimum may move C_L at least as fast as the ESC does);
 - a windward climb: gamma >= 0 throughout and gamma(t_f) = 0, the top of the climb where the
   ESC climb ends (``climb_end``); gamma <= 80 deg keeps 1/cos(gamma) finite;
 - load factor L/(m g) <= ``N_MAX`` (3) at every node and midpoint; z >= h0; V_a >= V_min_mps;
-- final time free in [``T_F_MIN_S``, t_f_max];
+- final time free in [``T_F_MIN_S``, t_f_max], or fixed at t_f_max (``t_f_fixed``);
 - maximise the energy gain E(t_f) - E(0), E = ``total_energy_J``, less a small rate penalty
   ``CL_RATE_WEIGHT_JS`` * integral of (dC_L/dt)^2 dt (1e-3 J s: under 0.1 J here). Without it
   the rate is not unique while C_L sits on a bound, and Hermite-Simpson lets it chatter between
   nodes and midpoints; the reported gain is the energy alone.
 
-The ESC climb (``fly_climb``) is the warm start: its states up to min(t_f_max, t_f_ESC) and its
-C_L averaged over one dither period (the raw dither would alias on the collocation grid).
+Initial guesses: the ESC climb (``esc_guess``: its states up to min(t_f_max, t_f_ESC), C_L
+averaged over one dither period, as the raw dither would alias on the collocation grid), or a
+straight line over [0, t_f_max] that needs no ESC climb (``straight_guess``). Which bounds and
+guess a solve uses is its reading (``readings``).
 """
 
 from __future__ import annotations
@@ -35,8 +38,11 @@ from ..model import (
     GAMMA,
     N_STATES,
     PHI,
+    PSI,
     VA,
     FloatArray,
+    X,
+    Y,
     Z,
     load_factor,
     state_derivative,
@@ -44,12 +50,12 @@ from ..model import (
 )
 from .casadi_math import CASADI_MATH
 from .collocation import Guess, Ocp, Solution, solve
+from .readings import ESC_WARM, T_F_MIN_S, Reading, get_reading
 
 CL_RATE_MAX_PER_S = 10.0
 CL_RATE_WEIGHT_JS = 1e-3
 N_MAX = 3.0
 GAMMA_MAX_DEG = 80.0
-T_F_MIN_S = 0.05
 N_INTERVALS = 60
 ENERGY_SCALE_J = 100.0
 X_SCALE = (50.0, 50.0, 10.0, 20.0, 1.0, 1.0, 1.0, 1.0)
@@ -57,12 +63,19 @@ X_SCALE = (50.0, 50.0, 10.0, 20.0, 1.0, 1.0, 1.0, 1.0)
 
 
 def climb_problem(config: ClimbConfig, t_f_max_s: float,
-                  CL_rate_max_per_s: float = CL_RATE_MAX_PER_S) -> Ocp:
-    """The windward climb of ``config`` with final time at most ``t_f_max_s``."""
-    if not t_f_max_s > T_F_MIN_S:
-        raise ValueError(f't_f_max_s must exceed {T_F_MIN_S} s, got {t_f_max_s!r}')
+                  CL_rate_max_per_s: float = CL_RATE_MAX_PER_S, *,
+                  CL_bounds: tuple[float, float] | None = None,
+                  t_f_fixed: bool = False) -> Ocp:
+    """The windward climb of ``config`` with final time at most ``t_f_max_s`` (exactly
+    ``t_f_max_s`` if ``t_f_fixed``), C_L within ``CL_bounds`` (default: the config's box)."""
+    if not (math.isfinite(t_f_max_s) and t_f_max_s > T_F_MIN_S):
+        raise ValueError(f't_f_max_s must be finite and exceed {T_F_MIN_S} s, '
+                         f'got {t_f_max_s!r}')
     if not CL_rate_max_per_s > 0.0:
         raise ValueError(f'CL_rate_max_per_s must be > 0, got {CL_rate_max_per_s!r}')
+    CL_lb, CL_ub = (config.CL_min, config.CL_max) if CL_bounds is None else CL_bounds
+    if not CL_lb < CL_ub:
+        raise ValueError(f'CL_bounds must satisfy lower < upper, got {CL_bounds!r}')
     airframe, wind = config.airframe(), config.wind()
     x0 = initial_state(config)
     phi = math.radians(config.phi_deg)
@@ -71,7 +84,7 @@ def climb_problem(config: ClimbConfig, t_f_max_s: float,
     lb[Z], lb[VA], lb[GAMMA], ub[GAMMA] = wind.h0_m, config.V_min_mps, 0.0, math.radians(
         GAMMA_MAX_DEG)
     lb[PHI] = ub[PHI] = phi
-    lb[CL], ub[CL] = config.CL_min, config.CL_max
+    lb[CL], ub[CL] = CL_lb, CL_ub
     final_lb, final_ub = lb.copy(), ub.copy()
     final_lb[GAMMA] = final_ub[GAMMA] = 0.0
 
@@ -87,7 +100,7 @@ def climb_problem(config: ClimbConfig, t_f_max_s: float,
         x_lb=lb, x_ub=ub, x_initial_lb=x0, x_initial_ub=x0,
         x_final_lb=final_lb, x_final_ub=final_ub,
         u_lb=[-CL_rate_max_per_s], u_ub=[CL_rate_max_per_s],
-        t_f_lb_s=T_F_MIN_S, t_f_ub_s=t_f_max_s,
+        t_f_lb_s=t_f_max_s if t_f_fixed else T_F_MIN_S, t_f_ub_s=t_f_max_s,
         mayer=energy_loss,
         lagrange=lambda x, u, p: CL_RATE_WEIGHT_JS / ENERGY_SCALE_J * u[0] ** 2,
         path=lambda x, u, p: load_factor(x, airframe), path_lb=[-np.inf], path_ub=[N_MAX],
@@ -108,6 +121,28 @@ def esc_guess(esc: Trajectory, t_f_max_s: float, omega_radps: float) -> Guess:
     return Guess(t_s=t, x=x, u=u[:, None])
 
 
+def straight_guess(config: ClimbConfig, t_f_s: float) -> Guess:
+    """A guess without an ESC climb: the straight line from the initial state at t = 0 to a
+    plausible end state at ``t_f_s``, linearly interpolated (as GPOPS-II interpolates a guess
+    given at a few points).
+
+    End state: flown straight on at the initial airspeed V0, heading psi0 and climb angle
+    gamma0 falling linearly to 0 (the required end), so x and y advance by V0 cos(gamma0)
+    (cos, sin)(psi0) t_f (air-relative: the wind's drift ignored) and z by
+    V0 sin(gamma0) t_f / 2; V_a, psi, phi and C_L hold their initial values; dC_L/dt = 0.
+    """
+    if not (math.isfinite(t_f_s) and t_f_s > 0.0):
+        raise ValueError(f't_f_s must be finite and > 0, got {t_f_s!r}')
+    start = initial_state(config)
+    end = start.copy()
+    V0, gamma0, psi0 = start[VA], start[GAMMA], start[PSI]
+    end[X] += V0 * math.cos(gamma0) * math.cos(psi0) * t_f_s
+    end[Y] += V0 * math.cos(gamma0) * math.sin(psi0) * t_f_s
+    end[Z] += V0 * math.sin(gamma0) * t_f_s / 2.0
+    end[GAMMA] = 0.0
+    return Guess(t_s=np.array([0.0, t_f_s]), x=np.array([start, end]), u=np.zeros((2, 1)))
+
+
 @dataclass(frozen=True, kw_only=True)
 class ClimbOptimum:
     """One solved windward climb with its figures (energies in J, times in s)."""
@@ -116,6 +151,10 @@ class ClimbOptimum:
     solution: Solution
     E_J: FloatArray
     n: FloatArray
+    reading: str
+    """The name of the reading it was solved under (``readings.READINGS``)."""
+    CL_bounds: tuple[float, float]
+    """The (lower, upper) C_L bounds of the solve (+-inf for none), for the replay."""
 
     @property
     def delta_E_J(self) -> float:
@@ -128,8 +167,8 @@ class ClimbOptimum:
     def row(self) -> dict[str, float | str | bool | int]:
         """The Fig. 2g table row (C_L to 1e-6: IPOPT stays ~1e-8 inside its bounds)."""
         s = self.solution
-        return {'t_f_max_s': self.t_f_max_s, 't_f_s': s.t_f_s, 'solve_s': s.solve_s,
-                'ipopt_s': s.ipopt_s, 'delta_E_J': self.delta_E_J,
+        return {'reading': self.reading, 't_f_max_s': self.t_f_max_s, 't_f_s': s.t_f_s,
+                'solve_s': s.solve_s, 'ipopt_s': s.ipopt_s, 'delta_E_J': self.delta_E_J,
                 'CL_min': round(float(self.CL.min()), 6), 'CL_max': round(float(self.CL.max()), 6),
                 'n_max': float(self.n.max()), 'iterations': s.iterations,
                 'status': s.status, 'success': s.success}
@@ -137,15 +176,23 @@ class ClimbOptimum:
 
 def solve_climb(config: ClimbConfig, t_f_max_s: float, *, esc: Trajectory | None = None,
                 n_intervals: int = N_INTERVALS,
-                CL_rate_max_per_s: float = CL_RATE_MAX_PER_S) -> ClimbOptimum:
-    """Solve the windward climb of ``config`` for one t_f_max, warm-started from its ESC climb
-    (flown here unless given)."""
-    problem = climb_problem(config, t_f_max_s, CL_rate_max_per_s)
-    esc = fly_climb(config) if esc is None else esc
-    guess = esc_guess(esc, t_f_max_s, config.omega_radps)
+                CL_rate_max_per_s: float = CL_RATE_MAX_PER_S,
+                reading: Reading | str = ESC_WARM) -> ClimbOptimum:
+    """Solve the windward climb of ``config`` for one t_f_max under ``reading`` (default
+    'esc-warm': warm-started from the ESC climb, flown here unless given; C_L boxed)."""
+    reading = get_reading(reading)
+    CL_bounds = reading.CL_bounds(config)
+    problem = climb_problem(config, t_f_max_s, CL_rate_max_per_s, CL_bounds=CL_bounds,
+                            t_f_fixed=reading.t_f == 'fixed')
+    if reading.guess == 'esc':
+        esc = fly_climb(config) if esc is None else esc
+        guess = esc_guess(esc, t_f_max_s, config.omega_radps)
+    else:
+        guess = straight_guess(config, t_f_max_s)
     solution = solve(problem, guess, n_intervals=n_intervals)
     airframe = config.airframe()
     states = solution.x.T
     return ClimbOptimum(t_f_max_s=t_f_max_s, solution=solution,
                         E_J=np.asarray(total_energy_J(states, airframe)),
-                        n=np.asarray(load_factor(states, airframe)))
+                        n=np.asarray(load_factor(states, airframe)),
+                        reading=reading.name, CL_bounds=CL_bounds)

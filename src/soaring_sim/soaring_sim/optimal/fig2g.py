@@ -1,14 +1,14 @@
 """The Fig. 2g study: optimal windward climbs for several t_f_max beside the ESC climb.
 
 For one config (WAN at phi = 10 deg by default) the ESC climb is flown once (``fly_climb``,
-timed), and the optimal climb is solved for t_f_max = 1 s, 2 s, the ESC's t_f and 6 s. The
-species comparison solves each species at t_f_max = its own ESC t_f.
+timed), and the optimal climb is solved for t_f_max = 1 s, 2 s, the ESC's t_f and 6 s under
+each chosen reading (``readings``). The species comparison solves each species at
+t_f_max = its own ESC t_f.
 """
 
 from __future__ import annotations
 
 import csv
-import dataclasses
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -20,18 +20,20 @@ import numpy as np
 
 from ..climb import Trajectory, fly_climb
 from ..config import ClimbConfig
-from ..fig2 import markdown_table
 from ..model import FloatArray, total_energy_J
 from .climb_ocp import N_INTERVALS, ClimbOptimum, solve_climb
+from .readings import DEFAULT_READING
 from .replay import replay
 
 FIXED_T_F_MAX_S = (1.0, 2.0, 6.0)
 SPECIES = ('WAN', 'BBA', 'GHA')
-TABLE_COLUMNS = ('t_f_max_s', 't_f_s', 'solve_s', 'delta_E_J', 'delta_E_replay_J', 'CL_min',
-                 'CL_max', 'n_max', 'iterations', 'status')
-GAP_COLUMNS = ('species', 't_f_ESC_s', 'delta_E_ESC_J', 'delta_E_opt_J', 'gap_J', 'gap_pct',
-               't_f_opt_s', 'solve_s', 'status')
+TABLE_COLUMNS = ('reading', 't_f_max_s', 't_f_s', 'solve_s', 'delta_E_J', 'vs_ESC_pct',
+                 'delta_E_replay_J', 'CL_min', 'CL_max', 'n_max', 'iterations', 'status')
+GAP_COLUMNS = ('species', 'reading', 't_f_ESC_s', 'delta_E_ESC_J', 'delta_E_opt_J', 'gap_J',
+               'gap_pct', 't_f_opt_s', 'solve_s', 'status')
 Progress = Callable[[str], None]
+ConfigFor = Callable[[str], ClimbConfig]
+"""species name -> the config of that species' climb."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -52,8 +54,9 @@ class EscClimb:
 
     def row(self) -> dict[str, Any]:
         CL = self.trajectory.x[:, -1]
-        return {'t_f_max_s': 'ESC', 't_f_s': self.t_f_s, 'solve_s': self.wall_s,
-                'delta_E_J': self.delta_E_J, 'delta_E_replay_J': self.delta_E_J,
+        return {'reading': 'ESC', 't_f_max_s': 'ESC', 't_f_s': self.t_f_s,
+                'solve_s': self.wall_s, 'delta_E_J': self.delta_E_J, 'vs_ESC_pct': 0.0,
+                'delta_E_replay_J': self.delta_E_J,
                 'CL_min': float(CL.min()), 'CL_max': float(CL.max()),
                 'n_max': float(self.trajectory.column('n').max()), 'iterations': 0,
                 'status': self.trajectory.end_reason}
@@ -73,58 +76,84 @@ def t_f_max_plan(esc_t_f_s: float, fixed: Sequence[float] = FIXED_T_F_MAX_S) -> 
     return sorted({*map(float, fixed), esc_t_f_s})
 
 
-def optimum_row(config: ClimbConfig, optimum: ClimbOptimum) -> dict[str, Any]:
-    """The table row of one optimum, with its gain flown open loop through the simulator."""
-    _, x = replay(config, optimum.solution)
+def percent_of(value: float, reference: float) -> float:
+    """100 (value - reference) / |reference|, NaN for a zero reference."""
+    return 100.0 * (value - reference) / abs(reference) if reference else math.nan
+
+
+def optimum_row(config: ClimbConfig, optimum: ClimbOptimum,
+                esc_delta_E_J: float = math.nan) -> dict[str, Any]:
+    """The table row of one optimum, with its gain flown open loop through the simulator (C_L
+    within the solve's own bounds) and its gain relative to the ESC's (%)."""
+    _, x = replay(config, optimum.solution, optimum.CL_bounds)
     E = total_energy_J(x.T, config.airframe())
-    return optimum.row() | {'delta_E_replay_J': float(E[-1] - E[0])}
+    return optimum.row() | {'delta_E_replay_J': float(E[-1] - E[0]),
+                            'vs_ESC_pct': percent_of(optimum.delta_E_J, esc_delta_E_J)}
 
 
 @dataclass(frozen=True, kw_only=True)
 class Fig2gStudy:
-    """The ESC climb and the optima of one config."""
+    """The ESC climb of one config and its optima per reading (in the order run)."""
 
     config: ClimbConfig
     esc: EscClimb
-    optima: list[ClimbOptimum]
+    optima: dict[str, list[ClimbOptimum]]
     rows: list[dict[str, Any]]
 
 
-def run_study(config: ClimbConfig, *, fixed_t_f_max_s: Sequence[float] = FIXED_T_F_MAX_S,
+def run_study(config: ClimbConfig, *, readings: Sequence[str] = (DEFAULT_READING,),
+              fixed_t_f_max_s: Sequence[float] = FIXED_T_F_MAX_S,
               n_intervals: int = N_INTERVALS, progress: Progress = print) -> Fig2gStudy:
-    """Fly the ESC climb, then solve the optimum for each t_f_max of the plan."""
+    """Fly the ESC climb, then solve the optimum for each reading and t_f_max of the plan."""
     esc = fly_esc(config)
     progress(f'ESC climb: t_f {esc.t_f_s:.4g} s, delta_E {esc.delta_E_J:.4g} J '
              f'({esc.trajectory.end_reason}, {esc.wall_s:.3f} s wall)')
-    optima, rows = [], []
-    for t_f_max in t_f_max_plan(esc.t_f_s, fixed_t_f_max_s):
-        optimum = solve_climb(config, t_f_max, esc=esc.trajectory, n_intervals=n_intervals)
-        optima.append(optimum)
-        rows.append(optimum_row(config, optimum))
-        progress(_line(optimum))
+    optima: dict[str, list[ClimbOptimum]] = {}
+    rows = []
+    for reading in readings:
+        optima[reading] = []
+        for t_f_max in t_f_max_plan(esc.t_f_s, fixed_t_f_max_s):
+            optimum = solve_climb(config, t_f_max, esc=esc.trajectory, n_intervals=n_intervals,
+                                  reading=reading)
+            optima[reading].append(optimum)
+            rows.append(optimum_row(config, optimum, esc.delta_E_J))
+            progress(_line(optimum))
     return Fig2gStudy(config=config, esc=esc, optima=optima, rows=rows + [esc.row()])
 
 
-def species_gaps(base: ClimbConfig, species: Sequence[str] = SPECIES, *,
-                 n_intervals: int = N_INTERVALS, progress: Progress = print
-                 ) -> list[dict[str, Any]]:
-    """Per species: the optimal gain at t_f_max = that species' ESC t_f against the ESC gain."""
+def species_gaps(config_for: ConfigFor, species: Sequence[str] = SPECIES, *,
+                 readings: Sequence[str] = (DEFAULT_READING,), n_intervals: int = N_INTERVALS,
+                 progress: Progress = print) -> list[dict[str, Any]]:
+    """Per species and reading: the optimal gain at t_f_max = that species' ESC t_f against
+    the ESC gain (J and %)."""
     rows = []
     for name in species:
-        config = dataclasses.replace(base, species=name)
+        config = config_for(name)
         esc = fly_esc(config)
-        optimum = solve_climb(config, esc.t_f_s, esc=esc.trajectory, n_intervals=n_intervals)
-        gap = optimum.delta_E_J - esc.delta_E_J
-        rows.append({'species': name, 't_f_ESC_s': esc.t_f_s, 'delta_E_ESC_J': esc.delta_E_J,
-                     'delta_E_opt_J': optimum.delta_E_J, 'gap_J': gap,
-                     'gap_pct': 100.0 * gap / esc.delta_E_J if esc.delta_E_J else math.nan,
-                     't_f_opt_s': optimum.solution.t_f_s, 'solve_s': optimum.solution.solve_s,
-                     'status': optimum.solution.status, 'success': optimum.solution.success})
-        progress(f'{name}: ESC {esc.delta_E_J:.4g} J in {esc.t_f_s:.4g} s, optimum '
-                 f'{optimum.delta_E_J:.4g} J in {optimum.solution.t_f_s:.4g} s '
-                 f'(gap {gap:+.4g} J, {rows[-1]["gap_pct"]:+.3g}%), IPOPT '
-                 f'{optimum.solution.status}')
+        for reading in readings:
+            optimum = solve_climb(config, esc.t_f_s, esc=esc.trajectory,
+                                  n_intervals=n_intervals, reading=reading)
+            s = optimum.solution
+            gap = optimum.delta_E_J - esc.delta_E_J
+            rows.append({'species': name, 'reading': reading, 't_f_ESC_s': esc.t_f_s,
+                         'delta_E_ESC_J': esc.delta_E_J, 'delta_E_opt_J': optimum.delta_E_J,
+                         'gap_J': gap, 'gap_pct': percent_of(optimum.delta_E_J, esc.delta_E_J),
+                         't_f_opt_s': s.t_f_s, 'solve_s': s.solve_s, 'status': s.status,
+                         'success': s.success})
+            progress(f'{name} [{reading}]: ESC {esc.delta_E_J:.4g} J in {esc.t_f_s:.4g} s, '
+                     f'optimum {optimum.delta_E_J:.4g} J in {s.t_f_s:.4g} s (gap {gap:+.4g} J, '
+                     f'{rows[-1]["gap_pct"]:+.3g}%), IPOPT {s.status}')
     return rows
+
+
+def markdown_table(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:
+    """A Markdown table of ``rows``, floats to 4 significant figures (as ``soaring_sim.fig2``'s,
+    which is not imported: it pulls in the ROS 2 graph)."""
+    def cell(value: Any) -> str:
+        return f'{value:.4g}' if isinstance(value, float) else str(value)
+    lines = ['| ' + ' | '.join(columns) + ' |', '|' + '---|' * len(columns)]
+    lines += ['| ' + ' | '.join(cell(row[c]) for c in columns) + ' |' for row in rows]
+    return '\n'.join(lines) + '\n'
 
 
 def write_table(rows: Sequence[dict[str, Any]], columns: Sequence[str], csv_path: Path,
@@ -140,6 +169,7 @@ def write_table(rows: Sequence[dict[str, Any]], columns: Sequence[str], csv_path
 def _line(optimum: ClimbOptimum) -> str:
     s = optimum.solution
     verdict = s.status if s.success else f'FAILED ({s.status})'
-    return (f't_f_max {optimum.t_f_max_s:.4g} s: t_f {s.t_f_s:.4g} s, delta_E '
-            f'{optimum.delta_E_J:.4g} J, C_L {optimum.CL.min():.3f}-{optimum.CL.max():.3f}, '
-            f'n_max {optimum.n.max():.3g}, {s.solve_s:.2f} s, IPOPT {verdict}')
+    return (f'[{optimum.reading}] t_f_max {optimum.t_f_max_s:.4g} s: t_f {s.t_f_s:.4g} s, '
+            f'delta_E {optimum.delta_E_J:.4g} J, C_L {optimum.CL.min():.3f} to '
+            f'{optimum.CL.max():.3f}, n_max {optimum.n.max():.3g}, {s.solve_s:.2f} s, '
+            f'IPOPT {verdict}')

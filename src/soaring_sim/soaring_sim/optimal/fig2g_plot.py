@@ -1,4 +1,4 @@
-"""The Fig. 2g layout: E(t) above C_L(t) for each t_f_max, the ESC climb overlaid.
+"""The Fig. 2g layout: E(t) above C_L(t) for each t_f_max of one reading, the ESC climb overlaid.
 
 Each optimum's legend entry gives t_f_max, the solve time t_comp, delta_E and the C_L range;
 a vertical dotted line marks the ESC's t_f.
@@ -14,16 +14,19 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 
 from .fig2g import Fig2gStudy  # noqa: E402
+from .readings import get_reading  # noqa: E402
 
 
-def plot_fig2g(study: Fig2gStudy, path: Path) -> Path:
-    """Write the figure to ``path``."""
+def plot_fig2g(study: Fig2gStudy, path: Path, reading: str | None = None) -> Path:
+    """Write the figure of ``reading`` (default: the first reading of the study) to ``path``."""
+    reading = next(iter(study.optima)) if reading is None else reading
+    optima = study.optima[reading]
     fig, (ax_e, ax_c) = plt.subplots(2, 1, figsize=(8.0, 7.0), sharex=True,
                                      constrained_layout=True)
     colors = plt.get_cmap('viridis')
-    count = max(1, len(study.optima) - 1)
+    count = max(1, len(optima) - 1)
     esc_t_f = study.esc.t_f_s
-    for i, optimum in enumerate(study.optima):
+    for i, optimum in enumerate(optima):
         s = optimum.solution
         star = '*' if abs(optimum.t_f_max_s - esc_t_f) < 1e-12 else ''
         label = (f'$t_{{f,max}}$ = {optimum.t_f_max_s:.3g} s{star}: $t_{{comp}}$ '
@@ -53,8 +56,9 @@ def plot_fig2g(study: Fig2gStudy, path: Path) -> Path:
     ax_e.legend(fontsize=7, loc='lower right', title='$t_{f,max}$: $t_{comp}$, '
                 '$\\Delta E$, $C_{L,max}$/$C_{L,min}$', title_fontsize=7)
     ax_e.set_title(f'(g) {c.species}, $\\phi$ = {c.phi_deg:g}°: direct collocation (CasADi + '
-                   f'IPOPT) for several $t_{{f,max}}$ (* = ESC $t_f$, red dotted line)',
-                   fontsize=9)
+                   f'IPOPT) for several $t_{{f,max}}$ (* = ESC $t_f$, red dotted line)\n'
+                   f'reading "{reading}": {get_reading(reading).summary}; dashed: '
+                   f'$C_L$ in [{c.CL_min:g}, {c.CL_max:g}]', fontsize=9)
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path

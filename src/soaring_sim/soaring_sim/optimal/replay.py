@@ -31,11 +31,17 @@ def control_at(solution: Solution, t_s: FloatArray | float, column: int = 0) -> 
     return u0 * (1 - s) * (1 - 2 * s) + um * 4 * s * (1 - s) + u1 * s * (2 * s - 1)
 
 
-def replay(config: ClimbConfig, solution: Solution) -> tuple[FloatArray, FloatArray]:
+def replay(config: ClimbConfig, solution: Solution,
+           CL_bounds: tuple[float, float] | None = None) -> tuple[FloatArray, FloatArray]:
     """(t_s, x (M, 8)): the optimal lift-rate history flown from the optimum's initial state with
-    the simulator's step, shrunk from ``config.dt_s`` so that t_f is a whole number of steps."""
+    the simulator's step, shrunk from ``config.dt_s`` so that t_f is a whole number of steps.
+
+    The step clips C_L to ``CL_bounds`` (the solve's; default the config's [CL_min, CL_max]),
+    so an optimum posed without a C_L box is flown without one too."""
     steps = max(1, math.ceil(solution.t_f_s / config.dt_s - 1e-9))
     plant = dataclasses.replace(Plant.from_config(config), dt_s=solution.t_f_s / steps)
+    if CL_bounds is not None:
+        plant = dataclasses.replace(plant, CL_min=CL_bounds[0], CL_max=CL_bounds[1])
     dt = plant.dt_s
     x = solution.x[0].copy()
     xs = [x]
