@@ -8,12 +8,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 from typing import Any
 
-from soaring_common.cli import OneLineParser
+from soaring_common.cli import OneLineParser, finite_float
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
 from soaring_common.signals import interrupt_on_signals
 
@@ -35,18 +34,8 @@ DESCRIPTION = (
     'verdict line per caption statement and reading.')
 
 
-def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f'{text!r} is not a finite number')
-    return value
-
-
 def _bound_s(text: str) -> float:
-    value = _finite(text)
+    value = finite_float(text)
     if not value > T_F_MIN_S:
         raise argparse.ArgumentTypeError(f'{text!r} must exceed {T_F_MIN_S:g} s')
     return value
@@ -70,7 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--reading', choices=[*READINGS, ALL_READINGS], default=ALL_READINGS,
                         help='which problem to solve (see above)')
     parser.add_argument('--species', default='WAN', help='species of the t_f_max study')
-    parser.add_argument('--phi-deg', type=_finite, default=10.0, help='fixed roll angle')
+    parser.add_argument('--phi-deg', type=finite_float, default=10.0, help='fixed roll angle')
     parser.add_argument('--t-f-max-s', nargs='+', type=_bound_s, default=[1.0, 2.0, 6.0],
                         metavar='S', help="final-time bounds (the ESC's t_f is always added)")
     parser.add_argument('--intervals', type=_intervals, default=argparse.SUPPRESS,

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import textwrap
 from collections.abc import Callable, Iterable
@@ -23,7 +22,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from soaring_common.cli import OneLineParser
+from soaring_common.cli import OneLineParser, finite_float
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
@@ -53,18 +52,8 @@ EXIT_RUN_FAILED = 3
 DEFAULT_SEEDS = (0, 1, 2)
 
 
-def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f'{text!r} is not a finite number')
-    return value
-
-
 def _positive(text: str) -> float:
-    value = _finite(text)
+    value = finite_float(text)
     if value <= 0.0:
         raise argparse.ArgumentTypeError(f'{text!r} is not > 0')
     return value
@@ -108,9 +97,9 @@ def build_parser() -> argparse.ArgumentParser:
                      epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--fault', required=True, choices=FAULTS, metavar='FAULT',
                         help=f'the fault to vary: {", ".join(FAULTS)}')
-    parser.add_argument('--values', nargs='+', type=_finite, default=[], metavar='V',
+    parser.add_argument('--values', nargs='+', type=finite_float, default=[], metavar='V',
                         help='fault values to fly')
-    parser.add_argument('--range', nargs=3, type=_finite, default=None,
+    parser.add_argument('--range', nargs=3, type=finite_float, default=None,
                         metavar=('MIN', 'MAX', 'COUNT'),
                         help='COUNT evenly spaced values from MIN to MAX (with --values: both)')
     parser.add_argument('--seeds', nargs='+', type=_seed, default=list(DEFAULT_SEEDS),
