@@ -44,7 +44,7 @@ def _field_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
         writer = csv.writer(handle)
         writer.writerow(['V_a [m/s]', 'V_g [m/s]', 'V_wf [m/s]', 'VW_ref [m/s]'])
         writer.writerows(zip(columns['V_a'], columns['V_g'], columns['V_wf'],
-                             columns['VW_ref']))
+                             columns['VW_ref'], strict=True))
     return path
 
 
@@ -133,15 +133,86 @@ def test_the_command_takes_the_definitions(sweep_bag: Path, tmp_path: Path) -> N
     assert bad.returncode == 2 and 'course' in bad.stderr
 
 
+def _resampled_line(dataset: Dataset, x_of, y_of) -> tuple[float, float]:
+    """The paper's line of a dataset, computed here with numpy's closed-form least squares:
+    (slope, intercept) of y on x per resampling, averaged over the resamplings."""
+    fits = [np.polyfit(x_of(s), y_of(s), 1) for s in map(dataset.resample, dataset.resamples)]
+    slope, intercept = np.mean(fits, axis=0)
+    return float(slope), float(intercept)
+
+
+def _richardson_line(dataset: Dataset) -> tuple[float, float]:
+    return _resampled_line(dataset, lambda s: s['V_wf'], lambda s: s['V_g'])
+
+
+def _signed_pct(value: float, reference: float) -> float:
+    return 100.0 * (value - reference) / reference
+
+
+def test_a_field_line_is_recovered_and_the_errors_are_against_it(sweep_bag: Path,
+                                                                  tmp_path: Path) -> None:
+    """Field samples on V_g = 0.3 V_wf + 12 with noise +-0.05 in pairs at each V_wf (so the
+    least-squares line is that line exactly): the field row is (0.3, 12) and J_edot's signed
+    errors are 100 (ESC - reference) / reference against 0.3 and 12."""
+    v_wf = np.repeat(np.linspace(-10.0, 10.0, 201), 2)
+    noise = np.tile([0.05, -0.05], 201)
+    n = len(v_wf)
+    field = _field_csv(tmp_path / 'line.csv', {
+        'V_wf': v_wf, 'V_g': 0.3 * v_wf + 12.0 + noise, 'V_a': np.full(n, 15.0) + noise,
+        'VW_ref': np.full(n, 8.0)})
+    out = tmp_path / 'cmp'
+    result = subprocess.run([*COMPARE, str(sweep_bag), '--field', str(field), '--out', str(out)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    with (out / 'table3.csv').open() as handle:
+        rows = {r['dataset']: {k: (v if k == 'dataset' else float(v)) for k, v in r.items()}
+                for r in csv.DictReader(handle)}
+    assert rows['field']['slope'] == pytest.approx(0.3, abs=1e-9)
+    assert rows['field']['intercept'] == pytest.approx(12.0, abs=1e-9)
+    assert rows['field']['mean_V_a'] == pytest.approx(15.0, abs=1e-9)
+    edot = next(d for d in sweep_datasets(sweep_bag) if d.name == 'J_edot')
+    slope, intercept = _richardson_line(edot)
+    assert rows['J_edot']['slope'] == pytest.approx(slope, rel=1e-9, abs=1e-12)
+    assert rows['J_edot']['intercept'] == pytest.approx(intercept, rel=1e-9)
+    assert rows['J_edot']['e_a_pct'] == pytest.approx(_signed_pct(slope, 0.3), rel=1e-6)
+    assert rows['J_edot']['e_b_pct'] == pytest.approx(_signed_pct(intercept, 12.0), rel=1e-6)
+    # the sign: below the reference is negative
+    assert np.sign(rows['J_edot']['e_b_pct']) == np.sign(intercept - 12.0) != 0
+
+
 def test_dataset_against_dataset(sweep_bag: Path, tmp_path: Path) -> None:
+    """J_edot against J_Wdot: each row's line is that dataset's own (fitted here with numpy),
+    the reference row has no error, and J_edot's errors are the signed percentages against the
+    J_Wdot line."""
     result = subprocess.run([*COMPARE, str(sweep_bag), '--reference-dataset', 'J_Wdot',
                              '--out', str(tmp_path / 'obj')],
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
-    assert 'J_edot' in result.stdout and 'J_Wdot' in result.stdout
+    with (tmp_path / 'obj' / 'table3.csv').open() as handle:
+        rows = {r['dataset']: r for r in csv.DictReader(handle)}
+    assert list(rows) == ['J_Wdot', 'J_edot']  # the reference first
+    datasets = {d.name: d for d in sweep_datasets(sweep_bag)}
+    ref_slope, ref_intercept = _richardson_line(datasets['J_Wdot'])
+    slope, intercept = _richardson_line(datasets['J_edot'])
+    assert float(rows['J_Wdot']['slope']) == pytest.approx(ref_slope, rel=1e-9, abs=1e-12)
+    assert float(rows['J_Wdot']['intercept']) == pytest.approx(ref_intercept, rel=1e-9)
+    assert float(rows['J_Wdot']['e_a_pct']) == float(rows['J_Wdot']['e_b_pct']) == 0.0
+    assert float(rows['J_edot']['slope']) == pytest.approx(slope, rel=1e-9, abs=1e-12)
+    assert float(rows['J_edot']['e_a_pct']) == pytest.approx(_signed_pct(slope, ref_slope),
+                                                             rel=1e-6)
+    assert float(rows['J_edot']['e_b_pct']) == pytest.approx(
+        _signed_pct(intercept, ref_intercept), rel=1e-6)
+    mean_va = np.mean([np.mean(datasets['J_edot'].resample(r)['V_a'])
+                       for r in datasets['J_edot'].resamples])
+    assert float(rows['J_edot']['mean_V_a']) == pytest.approx(mean_va, rel=1e-12)
+    assert float(rows['J_Wdot']['mean_V_a']) == pytest.approx(
+        np.mean(datasets['J_Wdot'].columns['V_a']), rel=1e-12)
 
 
 def test_pennycuick_style_with_published_lines(sweep_bag: Path, tmp_path: Path) -> None:
+    """A supplied line (slope -0.3, intercept 15, mean V_a 15.5 for WAN_b) is the reference of
+    every row: e_a% and e_b% are signed percentages against -0.3 and 15, the mean-airspeed
+    error is |mean V_a - 15.5|; each row's own line is V_a on V_g - V_a (fitted here)."""
     lines = tmp_path / 'lines.yaml'
     lines.write_text('- {dataset: WAN_b, slope: -0.3, intercept: 15.0, mean_V_a: 15.5, '
                      'source: test line}\n')
@@ -151,9 +222,22 @@ def test_pennycuick_style_with_published_lines(sweep_bag: Path, tmp_path: Path) 
     assert result.returncode == 0, result.stderr
     assert (tmp_path / 'p' / 'fig4.png').exists()
     with (tmp_path / 'p' / 'table4.csv').open() as handle:
-        rows = list(csv.DictReader(handle))
-    assert {r['dataset'] for r in rows} == {'J_edot', 'J_Wdot'}
-    assert all(np.isfinite(float(r['mean_V_a_error_mps'])) for r in rows)
+        rows = {r['dataset']: r for r in csv.DictReader(handle)}
+    assert set(rows) == {'J_edot', 'J_Wdot'}
+    datasets = {d.name: d for d in sweep_datasets(sweep_bag)}
+    for name, row in rows.items():
+        assert (row['species'], row['reference']) == ('WAN_b', 'test line')
+        assert (float(row['ref_slope']), float(row['ref_intercept'])) == (-0.3, 15.0)
+        mine = datasets[name].of_species('WAN_b')
+        slope, intercept = _resampled_line(mine, lambda s: s['V_g'] - s['V_a'],
+                                           lambda s: s['V_a'])
+        assert float(row['slope']) == pytest.approx(slope, rel=1e-9, abs=1e-12)
+        assert float(row['intercept']) == pytest.approx(intercept, rel=1e-9)
+        assert float(row['e_a_pct']) == pytest.approx(_signed_pct(slope, -0.3), rel=1e-6)
+        assert float(row['e_b_pct']) == pytest.approx(_signed_pct(intercept, 15.0), rel=1e-6)
+        mean_va = np.mean([np.mean(mine.resample(r)['V_a']) for r in mine.resamples])
+        assert float(row['mean_V_a_error_mps']) == pytest.approx(abs(mean_va - 15.5),
+                                                                 rel=1e-9)
 
 
 def test_a_bad_field_file_gets_one_line_naming_the_column(sweep_bag: Path,

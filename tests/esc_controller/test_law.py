@@ -70,12 +70,36 @@ def test_dither_pair_is_sin_then_cos() -> None:
     np.testing.assert_allclose(u22, [1.0, 0.0], atol=1e-15)
 
 
-def test_law_formula() -> None:
-    """u = J sqrt(w) a1 sin(wt) + sqrt(w) a2 cos(wt) at one hand-picked point."""
+@pytest.mark.parametrize(('omega_t', 'J', 'expected'), [
+    (0.0, -1.7, 6.0),                                  # sin 0 = 0, cos 0 = 1: 2 * 3
+    (math.pi / 2, -1.7, -1.7),                         # sin = 1, cos = 0: 2 * 0.5 * J
+    (math.pi, -1.7, -6.0),                             # cos = -1
+    (3 * math.pi / 2, -1.7, 1.7),                      # sin = -1: -J
+    (math.pi / 6, -1.7, -0.85 + 3 * math.sqrt(3)),     # sin = 1/2, cos = sqrt(3)/2
+    (math.pi / 6, 4.0, 2.0 + 3 * math.sqrt(3)),
+])
+def test_law_formula(omega_t: float, J: float, expected: float) -> None:
+    """With omega = 4 (sqrt(omega) = 2), a1 = 0.5, a2 = 3, eq. (8)-(9) reduce by hand to
+    u = J sin(wt) + 6 cos(wt); values at phases where sin and cos are known exactly."""
     gains = EscGains(omega_radps=4.0, a1=0.5, a2=3.0)
-    t, J = 0.3, -1.7
-    expected = J * 2.0 * 0.5 * math.sin(1.2) + 2.0 * 3.0 * math.cos(1.2)
-    assert float(lift_rate_command(t, J, gains)) == pytest.approx(expected, rel=1e-15)
+    assert float(lift_rate_command(omega_t / 4.0, J, gains)) == pytest.approx(
+        expected, rel=1e-14, abs=1e-14)
+
+
+@pytest.mark.parametrize(('a1', 'a2'), [(1.0, 1.0), (0.5, 1.0), (2.0, 0.25)])
+def test_averaged_climb_rate_is_a1_a2_on_a_quadratic_map(a1: float, a2: float) -> None:
+    """Lie-bracket averaging: dc/dt ~ (a1 a2 / 2) dJ/dc, which on J = -(c - c*)^2 is
+    -a1 a2 (c - c*): the period-mean distance to c* decays as exp(-a1 a2 t). The rate read from
+    periods 10 and 30 of an RK4 run is that hand value within 2%."""
+    gains = EscGains(omega_radps=OMEGA, a1=a1, a2=a2)
+    c = _integrate(lambda t, c: lift_rate_command(t, _concave(c), gains), [0.2, 1.4],
+                   periods=30)
+
+    def distance(period: int) -> FloatArray:
+        rows = c[(period - 1) * STEPS_PER_PERIOD: period * STEPS_PER_PERIOD]
+        return np.abs(np.mean(rows, axis=0) - C_STAR)
+    rate = np.log(distance(10) / distance(30)) / (20 * PERIOD_S)
+    np.testing.assert_allclose(rate, a1 * a2, rtol=0.02)
 
 
 def test_documented_pair_maximises_a_static_map() -> None:

@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from graph_helpers import GRAPH_COMMAND, finish, kill_session, start_graph, wait_for_steps
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
 from soaring_sim.bag_io import read_run
 
 pytestmark = pytest.mark.graph
@@ -22,24 +23,21 @@ LONG_CLIMB = ('dt_s=0.0002', 't_max_s=30.0')
 
 
 @pytest.mark.parametrize(('setting', 'reason'), [
-    ('species=DODO', "unknown species 'DODO'"),
-    ('m_kg=.nan', 'm_kg must be finite'),
-    ('m_kg=-3.0', 'm_kg must be >= 0'),
-    ('VW_ref_mps=.nan', 'VW_ref_mps must be finite'),
-    ('VW_ref_mps=-5.0', 'VW_ref_mps must be >= 0'),
-    ('z0_m=0.001', r'z0_m \(0.001\) must be above h0_m'),
-    ('z0_m=0.0005', r'z0_m \(0.0005\) must be above h0_m'),
-    ('dt_s=0.0', 'dt_s must be > 0'),
-    ('omega_radps=-1.0', 'omega_radps must be > 0'),
+    ('species=DODO', "unknown species 'DODO'"),           # a name
+    ('z0_m=0.001', r'z0_m \(0.001\) must be above h0_m'),  # a check across two fields
 ])
 def test_graph_command_refuses_bad_input_in_one_line(setting: str, reason: str,
                                                      tmp_path: Path) -> None:
+    """The README's promise: bad input is refused with exit code 2 and one line, before any
+    node starts. (Which values are bad is ClimbConfig's, tested in test_config.py; these are
+    two representatives, to show the refusal reaches the command.)"""
     result = subprocess.run([*GRAPH_COMMAND, '--out', str(tmp_path / 'run'), '--set', setting],
                             capture_output=True, text=True, timeout=10)
-    assert result.returncode != 0
+    assert result.returncode == EXIT_BAD_INPUT == 2, result.stderr
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, result.stderr
     assert re.search(reason, lines[0]), lines[0]
+    assert not (tmp_path / 'run' / 'bag').exists()
 
 
 @pytest.mark.parametrize(('module', 'parameter', 'named'), [
@@ -57,7 +55,7 @@ def test_node_refuses_bad_parameter_in_one_line(module: str, parameter: str, nam
                                                 ros_domain: int) -> None:
     result = subprocess.run([sys.executable, '-m', module, '--ros-args', '-p', parameter],
                             capture_output=True, text=True, timeout=10)
-    assert result.returncode == 2
+    assert result.returncode == EXIT_BAD_INPUT
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and 'bad parameter' in lines[0] and named in lines[0], result.stderr
 
@@ -74,7 +72,7 @@ def test_a_node_killed_mid_run_stops_the_graph_naming_it(victim: str, tmp_path: 
         code, _, stderr, waited_s = finish(proc, timeout_s=10)
     finally:
         kill_session(proc)
-    assert code != 0
+    assert code == EXIT_RUN_FAILED, stderr
     assert waited_s < 10
     assert f'node {victim} died' in stderr, stderr
     for name, pid in pids.items():
@@ -93,7 +91,7 @@ def test_ctrl_c_on_the_graph_command_leaves_a_readable_bag(tmp_path: Path,
         code, _, stderr, waited_s = finish(proc, timeout_s=10)
     finally:
         kill_session(proc)
-    assert code == 130, stderr
+    assert code == EXIT_INTERRUPTED, stderr
     assert waited_s < 10
     assert 'interrupted' in stderr
     record = read_run(out / 'bag')
@@ -133,7 +131,7 @@ def test_sigterm_to_the_graph_command_alone_stops_every_node(tmp_path: Path,
         code, _, stderr, waited_s = finish(proc, timeout_s=15)
     finally:
         kill_session(proc)
-    assert code == 130, stderr
+    assert code == EXIT_INTERRUPTED, stderr
     for name, pid in pids.items():
         assert not Path(f'/proc/{pid}').exists() or _is_zombie(pid), f'{name} still running'
     record = read_run(out / 'bag')

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import signal
 import subprocess
 import sys
 from collections import Counter
@@ -15,10 +17,10 @@ import yaml
 from mcap.reader import make_reader
 
 from conftest import claimed_domain
+from graph_helpers import finish, kill_session, start_graph, wait_for_steps
 from soaring_sim.bag_io import RUN_KEY, read_run
 from soaring_sim.climb import fly_climb
 from soaring_sim.config import ClimbConfig
-from soaring_sim.cpus import split_cpus
 from soaring_sim.derived import DERIVED_NAMES
 from soaring_sim.model import STATE_NAMES
 
@@ -110,7 +112,30 @@ def test_outputs_hold_summary_and_figure(graph_out: Path) -> None:
 
 
 def test_lockstep_loop_nodes_share_one_cpu_and_the_recorder_has_the_rest(
-        graph_out: Path) -> None:
+        graph_out: Path, tmp_path: Path, ros_domain: int) -> None:
+    """The affinity each node process has, read back from the OS while the graph runs: the
+    dynamics, sensor and ESC on one and the same CPU, the recorder on all the other CPUs this
+    process may use (with a single CPU nothing is pinned); the summary says the same."""
+    available = frozenset(os.sched_getaffinity(0))
+    out = tmp_path / 'run'
+    proc = start_graph(out, 'dt_s=0.0002', 't_max_s=30.0')
+    try:
+        pids = wait_for_steps(out)
+        affinity = {name: frozenset(os.sched_getaffinity(pid)) for name, pid in pids.items()}
+        os.killpg(proc.pid, signal.SIGINT)
+        finish(proc, timeout_s=10)
+    finally:
+        kill_session(proc)
+    assert set(affinity) == {'dynamics', 'wind_sensor', 'esc_controller', 'recorder'}
+    loop = {affinity[name] for name in ('dynamics', 'wind_sensor', 'esc_controller')}
     summary = json.loads((graph_out / 'summary.json').read_text())
-    placement = split_cpus()
-    assert summary['cpus'] == (placement.describe() if placement else 'not pinned')
+    if len(available) < 2:
+        assert loop == {available} and affinity['recorder'] == available
+        assert summary['cpus'] == 'not pinned'
+        return
+    (loop_cpus,) = loop
+    assert len(loop_cpus) == 1
+    assert affinity['recorder'] == available - loop_cpus
+    (cpu,) = loop_cpus
+    assert summary['cpus'] == (f'loop nodes on CPU {cpu}, recorder on CPU '
+                               f'{",".join(map(str, sorted(affinity["recorder"])))}')

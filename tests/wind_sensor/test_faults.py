@@ -30,17 +30,29 @@ def test_all_faults_off_is_identity_and_draws_nothing() -> None:
     assert SensorFaults().is_ideal and not SensorFaults(bias=0.1).is_ideal
 
 
-def test_bias_shifts_every_value() -> None:
-    np.testing.assert_array_equal(_series(bias=0.25), J_TRUE + 0.25)
+def test_bias_adds_the_offset() -> None:
+    """Hand values (all exact in binary): [1, -2.5, 0, 3.75] + 0.25."""
+    out = measure_series(np.array([1.0, -2.5, 0.0, 3.75]), SensorFaults(bias=0.25),
+                         np.random.default_rng(0))
+    assert out.tolist() == [1.25, -2.25, 0.25, 4.0]
 
 
 def test_quantisation_rounds_to_the_step() -> None:
-    step = 0.125
-    out = _series(quant_step=step)
-    np.testing.assert_array_equal(out, np.round(J_TRUE / step) * step)
-    assert np.all(np.abs(out - J_TRUE) <= step / 2)
+    """Step 1/8, by hand: 0.3 = 2.4 steps -> 0.25; 0.4 = 3.2 -> 0.375; -0.9 = -7.2 -> -0.875;
+    1/16 = half a step -> 0 and 3/16 = 1.5 steps -> 0.25 (halves to even); 1 stays."""
+    J = np.array([0.3, 0.4, -0.9, 0.0625, 0.1875, 1.0])
+    out = measure_series(J, SensorFaults(quant_step=0.125), np.random.default_rng(0))
+    assert out.tolist() == [0.25, 0.375, -0.875, 0.0, 0.25, 1.0]
     assert quantise(0.3, 0.25) == 0.25 and quantise(0.4, 0.25) == 0.5
     assert quantise(-0.9, 0.5) == -1.0
+    assert np.all(np.abs(_series(quant_step=0.125) - J_TRUE) <= 0.0625)
+
+
+def test_delay_by_hand() -> None:
+    """Two steps of delay: [1, 2, 3, 4, 5] is measured as [1, 1, 1, 2, 3]."""
+    out = measure_series(np.arange(1.0, 6.0), SensorFaults(delay_steps=2),
+                         np.random.default_rng(0))
+    assert out.tolist() == [1.0, 1.0, 1.0, 2.0, 3.0]
 
 
 @pytest.mark.parametrize('steps', [1, 3, 10])
@@ -50,15 +62,18 @@ def test_delay_shifts_by_n_steps_repeating_the_first_value(steps: int) -> None:
     np.testing.assert_array_equal(out[steps:], J_TRUE[:-steps])
 
 
-def test_dropout_rate_is_close_to_p_and_seeded() -> None:
-    """Over 20k steps the share of NaN is p within 4 standard errors; kept values unchanged."""
-    p, n = 0.2, 20_000
+@pytest.mark.parametrize('p', [0.05, 0.2, 0.5])
+def test_dropout_count_is_binomial_and_seeded(p: float) -> None:
+    """The number of NaN in n = 20,000 steps is Binomial(n, p): within 4 of its standard
+    deviations sqrt(n p (1 - p)) of n p (a bound a fair coin breaks with probability < 1e-4);
+    kept values are unchanged and the seed reproduces the pattern."""
+    n = 20_000
     J = np.full(n, 1.5)
     faults = SensorFaults(dropout_prob=p)
     out = measure_series(J, faults, np.random.default_rng(4))
     dropped = np.isnan(out)
-    assert abs(dropped.mean() - p) < 4.0 * math.sqrt(p * (1 - p) / n)
-    np.testing.assert_array_equal(out[~dropped], J[~dropped])
+    assert abs(int(dropped.sum()) - n * p) < 4.0 * math.sqrt(n * p * (1 - p))
+    assert np.all(out[~dropped] == 1.5)
     np.testing.assert_array_equal(measure_series(J, faults, np.random.default_rng(4)), out)
     assert not np.array_equal(np.isnan(measure_series(J, faults, np.random.default_rng(5))),
                               dropped)
@@ -80,18 +95,25 @@ def test_noise_is_seeded_and_matches_the_noise_model() -> None:
 
 
 def test_order_is_delay_bias_noise_quantise_dropout() -> None:
-    """All faults on: the documented order, with one normal then one uniform draw per step."""
-    faults = SensorFaults(noise_sigma=0.05, bias=0.3, delay_steps=2, dropout_prob=0.25,
-                          quant_step=0.1)
-    out = measure_series(J_TRUE, faults, np.random.default_rng(7))
-    rng = np.random.default_rng(7)
-    delayed = np.concatenate([[J_TRUE[0]] * 2, J_TRUE[:-2]])
-    expected = []
-    for J in delayed:
-        value = 0.1 * np.round((J + 0.3 + rng.normal(0.0, 0.05)) / 0.1)
-        expected.append(math.nan if rng.random() < 0.25 else value)
-    np.testing.assert_array_equal(out, expected)
-    assert np.isnan(out).any() and np.isfinite(out).any()
+    """Each order shows in a known answer. Bias before quantisation: 0 + 0.3 on a step of 1/4
+    is 0.25 (the other order would give 0.3). Noise before quantisation: every value kept is a
+    whole number of steps. Dropout last, after the delay: the lost steps are the same with and
+    without a delay (a delayed dropout would shift them)."""
+    J = np.zeros(8)
+    out = measure_series(J, SensorFaults(bias=0.3, quant_step=0.25), np.random.default_rng(0))
+    assert out.tolist() == [0.25] * 8
+    noisy = measure_series(J_TRUE, SensorFaults(noise_sigma=0.3, bias=0.3, quant_step=0.25),
+                           np.random.default_rng(1))
+    assert np.all(noisy * 4 == np.round(noisy * 4))
+    assert not np.array_equal(noisy, _series(bias=0.3, quant_step=0.25))  # noise moved some
+    lost = {d: np.isnan(measure_series(J_TRUE, SensorFaults(delay_steps=d, dropout_prob=0.3),
+                                       np.random.default_rng(7))) for d in (0, 5)}
+    assert lost[0].any() and np.array_equal(lost[0], lost[5])
+    delayed = measure_series(J_TRUE, SensorFaults(delay_steps=5, dropout_prob=0.3),
+                             np.random.default_rng(7))
+    kept = ~lost[5]
+    np.testing.assert_array_equal(delayed[kept], np.concatenate([[J_TRUE[0]] * 5,
+                                                                 J_TRUE[:-5]])[kept])
 
 
 def test_from_mapping_takes_the_fault_names_only() -> None:

@@ -15,9 +15,10 @@ from collections.abc import Callable, Sequence
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.subscription import Subscription
+
+from .private_apis import SubscriptionWaitSet, take
 
 
 def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool], *,
@@ -36,15 +37,12 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
     gc.freeze()
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
-    wait_set = _rclpy.WaitSet(len(hot), 0, 0, 0, 0, 0, node.context.handle)
+    wait_set = SubscriptionWaitSet(node.context, len(hot))
     next_housekeeping = time.monotonic()
     try:
         while rclpy.ok(context=node.context) and not done():
             timeout_ns = max(0, int((next_housekeeping - time.monotonic()) * 1e9))
-            wait_set.clear_entities()
-            for sub in hot:
-                wait_set.add_subscription(sub.handle)
-            wait_set.wait(timeout_ns)
+            wait_set.wait(hot, timeout_ns)
             if not rclpy.ok(context=node.context):
                 break
             if batch_s:
@@ -66,9 +64,5 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
 
 def drain(sub: Subscription) -> None:
     """Take and handle every message waiting on ``sub``."""
-    while True:
-        with sub.handle:
-            taken = sub.handle.take_message(sub.msg_type, sub.raw)
-        if taken is None:
-            return
-        sub.callback(taken[0])
+    while (msg := take(sub)) is not None:
+        sub.callback(msg)

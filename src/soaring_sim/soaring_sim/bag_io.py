@@ -29,12 +29,18 @@ from rosbags.interfaces import (
 )
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
-from rosbags.rosbag2.storage_mcap import McapWriter
 from rosbags.typesys import Stores, get_typestore
 
 from soaring_common.simtime import NS_PER_S, stamp_ns_of
 
 from .model import FloatArray
+from .rosbags_private import (
+    McapFileWriter,
+    custom_data,
+    flush_chunk,
+    require_writer_attributes,
+    written_bytes,
+)
 
 RUN_KEY = 'soaring.run'
 RUN_SIDECAR = 'soaring_run.json'
@@ -73,23 +79,12 @@ def reliable_qos(*, depth: int, transient_local: bool) -> Qos:
     )
 
 
-class _FileName:
-    """Stands in for the directory rosbags' McapWriter names its one file after
-    (``dir / f'{dir.name}.mcap'``), so that it writes the file given instead."""
-
-    def __init__(self, file: Path) -> None:
-        self.file, self.name = file, file.stem
-
-    def __truediv__(self, _: str) -> Path:
-        return self.file
-
-
-class _McapFile(McapWriter):
+class _McapFile(McapFileWriter):
     """rosbags' MCAP storage writer on a named file, remembering the schemas and channels it
     was given so that the next file of a split bag can start with them."""
 
     def __init__(self, file: Path, compression: CompressionMode) -> None:
-        super().__init__(_FileName(file), compression)  # type: ignore[arg-type]
+        super().__init__(file, compression)
         self.added: list[tuple[Any, str | None]] = []
         self.start_ns, self.end_ns, self.count = 0, 0, 0
 
@@ -117,7 +112,7 @@ class _McapFile(McapWriter):
 
     def size_bytes(self) -> int:
         """Bytes written so far, the pending chunk counted uncompressed."""
-        return self.bio.tell() + self.chunk.bio.tell()
+        return written_bytes(self)
 
 
 class SplitWriter(Writer):
@@ -132,6 +127,7 @@ class SplitWriter(Writer):
         self.max_bag_size_bytes = max_bag_size_bytes
         self.max_bag_duration_ns = max_bag_duration_ns
         self.closed_files: list[_McapFile] = []
+        require_writer_attributes(self)
 
     def open(self) -> None:
         try:
@@ -227,12 +223,8 @@ class BagRecorder:
     def flush_chunk(self) -> None:
         """Close the pending MCAP chunk and push it to the OS, so that a killed process loses
         only what came after (rosbags closes a chunk only at 1 MiB on its own)."""
-        storage = getattr(self._writer, 'storage', None) if self._writer is not None else None
-        chunk = getattr(storage, 'chunk', None)
-        if chunk is None or not chunk.msgs:
-            return
-        storage.close_chunk()
-        storage.bio.flush()
+        if self._writer is not None:
+            flush_chunk(self._writer)
 
     def close(self) -> None:
         """Finish the MCAP file and write metadata.yaml (safe to call twice)."""
@@ -314,9 +306,7 @@ def _rows(arrays: Any) -> FloatArray:
 
 
 def _run_from_reader(reader: AnyReader) -> dict[str, Any]:
-    storage = getattr(reader.readers[0], 'storage', None)
-    custom = getattr(getattr(storage, 'metadata', None), 'custom', None) or {}
-    text = custom.get(RUN_KEY) if isinstance(custom, dict) else None
+    text = custom_data(reader).get(RUN_KEY)
     if not text:
         return {}
     try:

@@ -51,7 +51,6 @@ from typing import Any
 import rclpy
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
@@ -66,6 +65,7 @@ from soaring_common.contract import (
     stamp_ns_of,
 )
 from soaring_common.params import EXIT_INTERRUPTED, EXIT_PEER_LOST, declare_all, fail
+from soaring_common.private_apis import SubscriptionWaitSet
 from soaring_common.signals import StopRequest, flush_publishers, init_with_stop_request
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
 from soaring_common.spin import drain, spin_until
@@ -355,7 +355,8 @@ def spin_realtime(node: DynamicsNode, stop: StopRequest) -> None:
     gc.freeze()
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
-    wait_set = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, node.context.handle)
+    hot = [node.command_sub]
+    wait_set = SubscriptionWaitSet(node.context, len(hot))
     due_s = time.monotonic() + HOUSEKEEPING_S
     try:
         while (rclpy.ok(context=node.context) and not node.done and node.error is None
@@ -372,9 +373,7 @@ def spin_realtime(node: DynamicsNode, stop: StopRequest) -> None:
                 due_s = time.monotonic() + HOUSEKEEPING_S
                 continue
             wake_s = min(node.wake_at(), due_s if now < due_s else latest)
-            wait_set.clear_entities()
-            wait_set.add_subscription(node.command_sub.handle)
-            wait_set.wait(max(0, int((wake_s - now) * 1e9)))
+            wait_set.wait(hot, max(0, int((wake_s - now) * 1e9)))
             drain(node.command_sub)
     finally:
         executor.remove_node(node)

@@ -30,6 +30,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
 from .bag_io import TYPESTORE, BagError, one_line, reliable_qos
+from .rosbags_private import custom_data
 
 SWEEP_KEY = 'soaring.sweep'
 CLIMB_TOPIC = '/sweep/climb'
@@ -212,9 +213,7 @@ class _Blocks:
 
 
 def _meta(reader: AnyReader) -> dict[str, Any]:
-    storage = getattr(reader.readers[0], 'storage', None)
-    custom = getattr(getattr(storage, 'metadata', None), 'custom', None) or {}
-    text = custom.get(SWEEP_KEY) if isinstance(custom, dict) else None
+    text = custom_data(reader).get(SWEEP_KEY)
     if not text:
         raise BagError(f'not a sweep bag: no custom_data {SWEEP_KEY!r}')
     return json.loads(text)

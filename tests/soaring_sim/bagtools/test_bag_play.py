@@ -315,7 +315,7 @@ def test_a_sample_refused_by_a_full_history_is_retried_not_dropped(
         def publish(self, data: bytes) -> None:
             if self.refusals:
                 self.refusals -= 1
-                raise play_module._rclpy.RCLError('Failed to publish: cannot publish data')
+                raise play_module.RCLError('Failed to publish: cannot publish data')
             self.published.append(data)
 
     class NoStop:

@@ -19,11 +19,11 @@ from pathlib import Path
 
 import rclpy
 from rclpy.duration import Duration
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
 from soaring_common.cli import OneLineParser
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
+from soaring_common.private_apis import RCLError
 from soaring_common.signals import init_with_stop_request
 
 from ..bag_io import BagError
@@ -145,7 +145,7 @@ def _publish(pub, data: bytes, stop) -> None:
         try:
             pub.publish(data)
             return
-        except _rclpy.RCLError:
+        except RCLError:
             if stop.requested:  # Ctrl-C: play stops at this message
                 return
             if time.monotonic() > deadline:
