@@ -9,13 +9,13 @@ Fig. 3 / Table 3 (Richardson) and Fig. 4 / Table 4 (Pennycuick).
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 from pathlib import Path
 from typing import Any
 
 from soaring_common.cli import OneLineParser
 from soaring_common.exit_codes import EXIT_BAD_INPUT
+from soaring_common.tables import markdown_table, write_csv_and_markdown
 from soaring_sim.bag_io import BagError
 from soaring_sim.sample_quantities import (
     DEFAULT_GROUND_SPEED,
@@ -135,21 +135,12 @@ def _reference(args: argparse.Namespace, datasets: list[Dataset]):
 
 
 def _write(rows: list[dict[str, Any]], stem: Path) -> None:
-    with stem.with_suffix('.csv').open('w', newline='') as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    stem.with_suffix('.md').write_text(_markdown(rows))
+    write_csv_and_markdown(rows, list(rows[0]), stem.with_suffix('.csv'),
+                           stem.with_suffix('.md'))
 
 
 def _markdown(rows: list[dict[str, Any]]) -> str:
-    columns = list(rows[0])
-
-    def cell(v: Any) -> str:
-        return f'{v:.4g}' if isinstance(v, float) else str(v)
-    lines = ['| ' + ' | '.join(columns) + ' |', '|' + '---|' * len(columns)]
-    lines += ['| ' + ' | '.join(cell(r[c]) for c in columns) + ' |' for r in rows]
-    return '\n'.join(lines) + '\n'
+    return markdown_table(rows, list(rows[0]))
 
 
 if __name__ == '__main__':

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import csv
 import sys
 from pathlib import Path
 from typing import Any
 
 from soaring_common.cli import OneLineParser
 from soaring_common.exit_codes import EXIT_BAD_INPUT
+from soaring_common.tables import markdown_table, write_csv_rows
 from soaring_common.topics import STATE_TOPIC
 from soaring_sim.bag_io import BagError, read_run
 from soaring_sim.summary import climb_summary_of
@@ -31,11 +31,7 @@ def run_row(bag: Path) -> dict[str, Any]:
 
 def write_markdown(rows: list[dict[str, Any]], stream: Any) -> None:
     """A GitHub-style table of ``rows``."""
-    stream.write('| ' + ' | '.join(COLUMNS) + ' |\n')
-    stream.write('|' + '---|' * len(COLUMNS) + '\n')
-    for row in rows:
-        cells = [f'{row[c]:.4g}' if isinstance(row[c], float) else str(row[c]) for c in COLUMNS]
-        stream.write('| ' + ' | '.join(cells) + ' |\n')
+    stream.write(markdown_table(rows, COLUMNS))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -49,9 +45,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f'run_table: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     if args.format == 'csv':
-        writer = csv.DictWriter(sys.stdout, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
+        write_csv_rows(rows, sys.stdout, COLUMNS)
     else:
         write_markdown(rows, sys.stdout)
     return 0

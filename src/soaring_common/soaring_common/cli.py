@@ -1,12 +1,14 @@
-"""What the project's commands share: an argument parser whose refusals are one line, and the
-argument types they check numbers with."""
+"""What the project's commands share: an argument parser whose refusals are one line, the
+argument types they check numbers with, and the parsing of their ``--set KEY=VALUE`` items."""
 
 from __future__ import annotations
 
 import argparse
 import math
 import sys
-from typing import NoReturn
+from typing import Any, NoReturn
+
+import yaml
 
 from .exit_codes import EXIT_BAD_INPUT
 
@@ -28,3 +30,14 @@ def finite_float(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f'{text!r} is not a finite number')
     return value
+
+
+def parse_assignments(items: list[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` items (values parsed as YAML scalars) as a dict; later items win."""
+    values: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition('=')
+        if not sep or not key.strip():
+            raise ValueError(f'--set expects KEY=VALUE, got {item!r}')
+        values[key.strip()] = yaml.safe_load(text)
+    return values

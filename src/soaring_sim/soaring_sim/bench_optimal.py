@@ -17,6 +17,7 @@ from soaring_common.cli import OneLineParser
 
 from .climb import fly_climb
 from .config import config_from_mapping
+from .optimal.ocp_args import add_ocp_arguments
 
 PAPER_GPOPS_S = (20.0, 30.0)
 
@@ -25,12 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = OneLineParser(prog='bench_optimal', description=__doc__.split('\n')[0],
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument('--repeats', type=int, default=3, help='solves per t_f_max')
-    parser.add_argument('--species', default='WAN', help='species')
-    parser.add_argument('--phi-deg', type=float, default=10.0, help='fixed roll angle')
-    parser.add_argument('--t-f-max-s', nargs='+', type=float, default=[1.0, 2.0, 6.0],
-                        metavar='S', help="final-time bounds (the ESC's t_f is always added)")
-    parser.add_argument('--intervals', type=int, default=argparse.SUPPRESS,
-                        help='Hermite-Simpson intervals (default: climb_ocp.N_INTERVALS, 60)')
+    add_ocp_arguments(parser)
     parser.add_argument('--target-s', type=float, default=2.0,
                         help='wall time per optimal trajectory to stay under')
     args = parser.parse_args(argv)

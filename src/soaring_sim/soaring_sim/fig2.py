@@ -7,7 +7,6 @@ them, checks them against the paper's published figures and runs the step-size s
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -15,12 +14,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from soaring_common import tables
 from soaring_common.contract import STATE_TOPIC
 
-from .bag_io import BagError, read_run
 from .climb import fly_climb
 from .config import ClimbConfig, validate
-from .graph import run_graph
+from .graph import run_graph_and_read
 from .model import FloatArray
 from .paper_reading import FIG2_PHI_DEG
 from .summary import climb_summary_of
@@ -92,13 +91,8 @@ def graph_flyer(out_dir: Path, timeout_s: float = 300.0) -> Callable[[ClimbConfi
 
     def fly(config: ClimbConfig) -> Fig2Run:
         run_dir = out_dir / f'{config.species}-{config.objective}-phi{config.phi_deg:g}'
-        run = run_graph(config, run_dir, timeout_s=timeout_s, progress=False)
-        if run.interrupted:
-            raise KeyboardInterrupt
-        states = read_run(run.bag).streams.get(STATE_TOPIC)
-        if states is None or len(states) < 2:
-            raise BagError(f'bag {run.bag} holds fewer than 2 states')
-        return Fig2Run(config=config, columns=states.columns(),
+        run, record = run_graph_and_read(config, run_dir, timeout_s=timeout_s, progress=False)
+        return Fig2Run(config=config, columns=record.streams[STATE_TOPIC].columns(),
                        end_reason=str(run.done.get('reason', 'unknown')))
 
     return fly
@@ -113,20 +107,12 @@ def fly_all(configs: Iterable[ClimbConfig], fly: Callable[[ClimbConfig], Fig2Run
 
 def write_table(rows: Sequence[dict[str, Any]], csv_path: Path, md_path: Path) -> None:
     """The study's table as CSV and as a Markdown table (4 significant figures)."""
-    with csv_path.open('w', newline='') as handle:
-        writer = csv.DictWriter(handle, fieldnames=TABLE_COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
-    md_path.write_text(markdown_table(rows))
+    tables.write_csv_and_markdown(rows, TABLE_COLUMNS, csv_path, md_path)
 
 
 def markdown_table(rows: Sequence[dict[str, Any]], columns: Sequence[str] = TABLE_COLUMNS) -> str:
     """A Markdown table of ``rows``; floats to 4 significant figures."""
-    def cell(value: Any) -> str:
-        return f'{value:.4g}' if isinstance(value, float) else str(value)
-    lines = ['| ' + ' | '.join(columns) + ' |', '|' + '---|' * len(columns)]
-    lines += ['| ' + ' | '.join(cell(row[c]) for c in columns) + ' |' for row in rows]
-    return '\n'.join(lines) + '\n'
+    return tables.markdown_table(rows, columns)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -15,7 +15,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from soaring_common.cli import OneLineParser
+from soaring_common.cli import OneLineParser, parse_assignments
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
@@ -36,7 +36,6 @@ from .fig2 import (
 )
 from .fig2_plot import plot_fig2
 from .graph import GraphError
-from .graph_cli import parse_assignments
 from .paper_reading import FIG2_STATES
 from .version import code_version
 

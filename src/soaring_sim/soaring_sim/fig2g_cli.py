@@ -12,12 +12,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from soaring_common.cli import OneLineParser, finite_float
+from soaring_common.cli import OneLineParser, finite_float, parse_assignments
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
 from soaring_common.signals import interrupt_on_signals
 
 from .config import ClimbConfig, config_from_mapping
-from .graph_cli import parse_assignments
+from .optimal.ocp_args import add_ocp_arguments
 from .optimal.readings import DEFAULT_READING, READINGS, T_F_MIN_S
 from .paper_reading import fig2_config
 from .version import code_version
@@ -58,12 +58,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help='output directory (figures, tables, report)')
     parser.add_argument('--reading', choices=[*READINGS, ALL_READINGS], default=ALL_READINGS,
                         help='which problem to solve (see above)')
-    parser.add_argument('--species', default='WAN', help='species of the t_f_max study')
-    parser.add_argument('--phi-deg', type=finite_float, default=10.0, help='fixed roll angle')
-    parser.add_argument('--t-f-max-s', nargs='+', type=_bound_s, default=[1.0, 2.0, 6.0],
-                        metavar='S', help="final-time bounds (the ESC's t_f is always added)")
-    parser.add_argument('--intervals', type=_intervals, default=argparse.SUPPRESS,
-                        help='Hermite-Simpson intervals (default: climb_ocp.N_INTERVALS, 60)')
+    add_ocp_arguments(parser, species_help='species of the t_f_max study', number=finite_float,
+                      bound_s=_bound_s, intervals=_intervals)
     parser.add_argument('--set', action='append', default=[], metavar='KEY=VALUE',
                         help='override a setting of the base config (repeatable)')
     parser.add_argument('--no-species', action='store_true',

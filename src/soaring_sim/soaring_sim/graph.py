@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
+from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC, STATE_TOPIC
 
 from .config import ClimbConfig
 from .cpus import CpuPlacement, split_cpus
@@ -211,6 +211,34 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
     done_lines = [ln for ln in sup.log_text('dynamics').splitlines() if ln.startswith(DONE_PREFIX)]
     done = json.loads(done_lines[-1][len(DONE_PREFIX):]) if done_lines else {}
     return GraphRun(bag=bag, exit_codes=sup.codes(), done=done, placement=placement)
+
+
+class GraphInterrupted(KeyboardInterrupt):
+    """A graph run was interrupted; ``args[0]`` is its (partial) bag."""
+
+
+def run_graph_and_read(config: ClimbConfig, out_dir: Path, *, measurements: bool = False,
+                       **run_options: Any) -> tuple[GraphRun, Any]:
+    """Fly ``config`` through the graph (``run_graph`` with ``run_options``) and read its bag
+    back: the run and its ``soaring_sim.bag_io.RunRecord``, which holds 2 or more states on
+    /bird/state (and, with ``measurements``, a /wind/measurement stream).
+
+    Raises GraphInterrupted (a KeyboardInterrupt) when the run was interrupted, and
+    soaring_sim.bag_io.BagError when the bag lacks those streams.
+    """
+    from .bag_io import BagError, read_run  # rosbags loads only once a run has been flown
+
+    run = run_graph(config, out_dir, **run_options)
+    if run.interrupted:
+        raise GraphInterrupted(run.bag)
+    record = read_run(run.bag)
+    states = record.streams.get(STATE_TOPIC)
+    if measurements:
+        if states is None or len(states) < 2 or record.streams.get(MEASUREMENT_TOPIC) is None:
+            raise BagError(f'bag {run.bag} holds fewer than 2 states or no measurements')
+    elif states is None or len(states) < 2:
+        raise BagError(f'bag {run.bag} holds fewer than 2 states')
+    return run, record
 
 
 def _supervise(sup: Supervisor, timeout_s: float) -> None:

@@ -15,14 +15,14 @@ from typing import Any
 
 import yaml
 
-from soaring_common.cli import OneLineParser
+from soaring_common.cli import OneLineParser, parse_assignments  # noqa: F401 (re-exported)
 from soaring_common.contract import STATE_TOPIC
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .climb import fly_climb
 from .config import ClimbConfig, config_from_mapping
-from .graph import GraphError, run_graph
+from .graph import GraphError, GraphInterrupted, run_graph_and_read
 from .paper_reading import FIG2_STATES
 from .summary import climb_summary_of, format_summary
 from .version import code_version
@@ -61,17 +61,6 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--timeout-s', type=float, default=600.0,
                         help='give up on a graph run after this wall time (default 600)')
     return parser
-
-
-def parse_assignments(items: list[str]) -> dict[str, Any]:
-    """``KEY=VALUE`` items (values parsed as YAML scalars) as a dict; later items win."""
-    values: dict[str, Any] = {}
-    for item in items:
-        key, sep, text = item.partition('=')
-        if not sep or not key.strip():
-            raise ValueError(f'--set expects KEY=VALUE, got {item!r}')
-        values[key.strip()] = yaml.safe_load(text)
-    return values
 
 
 def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
@@ -143,21 +132,12 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-class _Interrupted(Exception):
-    pass
+_Interrupted = GraphInterrupted
 
 
 def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bool = True):
-    from .bag_io import BagError, read_run
-
-    run = run_graph(config, out, timeout_s=timeout_s, pin_cpus=pin_cpus)
-    if run.interrupted:
-        raise _Interrupted(run.bag)
-    record = read_run(run.bag)
-    state = record.streams.get(STATE_TOPIC)
-    if state is None or len(state) < 2:
-        raise BagError(f'bag {run.bag} holds fewer than 2 states')
-    columns = state.columns()
+    run, record = run_graph_and_read(config, out, timeout_s=timeout_s, pin_cpus=pin_cpus)
+    columns = record.streams[STATE_TOPIC].columns()
     wall_s = float(run.done.get('wall_s', float('nan')))
     extra = {'mode': f"{run.done.get('mode', config.mode)} graph",
              'end_reason': run.done.get('reason'), 'bag': str(run.bag),

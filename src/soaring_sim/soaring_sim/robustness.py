@@ -4,7 +4,6 @@ plot delta_E against the fault value."""
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import math
 from collections import Counter
@@ -19,13 +18,13 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from soaring_common import tables  # noqa: E402
 from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC  # noqa: E402
 from wind_sensor.faults import FAULT_NAMES  # noqa: E402
 
-from .bag_io import BagError, read_run  # noqa: E402
 from .climb import fly_climb  # noqa: E402
 from .config import ClimbConfig, validate  # noqa: E402
-from .graph import run_graph  # noqa: E402
+from .graph import run_graph_and_read  # noqa: E402
 from .summary import climb_summary_of  # noqa: E402
 
 FAULTS = FAULT_NAMES
@@ -122,16 +121,10 @@ def graph_flyer(out_dir: Path, timeout_s: float = 300.0) -> Callable[[Case], Fli
     """A flyer sending each run through the ROS 2 graph, one bag per run under ``out_dir``."""
 
     def fly(case: Case) -> Flight:
-        run = run_graph(case.config, out_dir / case.label(), timeout_s=timeout_s,
-                        progress=False)
-        if run.interrupted:
-            raise KeyboardInterrupt
-        record = read_run(run.bag)
-        states = record.streams.get(STATE_TOPIC)
-        measured = record.streams.get(MEASUREMENT_TOPIC)
-        if states is None or len(states) < 2 or measured is None:
-            raise BagError(f'bag {run.bag} holds fewer than 2 states or no measurements')
-        return Flight(columns=states.columns(), J=measured.position[:, 0],
+        run, record = run_graph_and_read(case.config, out_dir / case.label(), measurements=True,
+                                         timeout_s=timeout_s, progress=False)
+        return Flight(columns=record.streams[STATE_TOPIC].columns(),
+                      J=record.streams[MEASUREMENT_TOPIC].position[:, 0],
                       end_reason=str(run.done.get('reason', 'unknown')))
 
     return fly
@@ -176,25 +169,14 @@ def summarise(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     return table
 
 
-def write_csv(rows: Sequence[dict[str, Any]], path: Path, columns: Sequence[str]) -> Path:
-    """``rows`` as CSV with a header of ``columns``."""
-    with path.open('w', newline='') as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(columns))
-        writer.writeheader()
-        writer.writerows(rows)
-    return path
+write_csv = tables.write_csv
+"""``rows`` as CSV with a header of ``columns`` (soaring_common.tables)."""
 
 
 def format_table(table: Sequence[dict[str, Any]], fault: str) -> str:
     """The per-value summary as a Markdown table (floats to 4 significant figures)."""
     header = [fault if c == 'value' else c for c in SUMMARY_COLUMNS]
-
-    def cell(value: Any) -> str:
-        return f'{value:.4g}' if isinstance(value, float) else str(value)
-
-    lines = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
-    lines += ['| ' + ' | '.join(cell(row[c]) for c in SUMMARY_COLUMNS) + ' |' for row in table]
-    return '\n'.join(lines) + '\n'
+    return tables.markdown_table(table, SUMMARY_COLUMNS, header)
 
 
 def fault_axis_label(fault: str, config: ClimbConfig) -> str:

@@ -22,14 +22,13 @@ from typing import Any
 
 from tqdm import tqdm
 
-from soaring_common.cli import OneLineParser, finite_float
+from soaring_common.cli import OneLineParser, finite_float, parse_assignments
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 
 from .bag_io import BagError
 from .config import ClimbConfig, config_from_mapping
 from .graph import GraphError
-from .graph_cli import parse_assignments
 from .robustness import (
     FAULTS,
     RUN_COLUMNS,

@@ -8,7 +8,6 @@ t_f_max = its own ESC t_f.
 
 from __future__ import annotations
 
-import csv
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -17,6 +16,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from soaring_common import tables
 
 from ..climb import Trajectory, fly_climb
 from ..config import ClimbConfig
@@ -146,24 +147,15 @@ def species_gaps(config_for: ConfigFor, species: Sequence[str] = SPECIES, *,
     return rows
 
 
-def markdown_table(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:
-    """A Markdown table of ``rows``, floats to 4 significant figures (as ``soaring_sim.fig2``'s,
-    which is not imported: it pulls in the ROS 2 graph)."""
-    def cell(value: Any) -> str:
-        return f'{value:.4g}' if isinstance(value, float) else str(value)
-    lines = ['| ' + ' | '.join(columns) + ' |', '|' + '---|' * len(columns)]
-    lines += ['| ' + ' | '.join(cell(row[c]) for c in columns) + ' |' for row in rows]
-    return '\n'.join(lines) + '\n'
+markdown_table = tables.markdown_table
+"""A Markdown table of ``rows``, floats to 4 significant figures (soaring_common.tables)."""
 
 
 def write_table(rows: Sequence[dict[str, Any]], columns: Sequence[str], csv_path: Path,
                 md_path: Path) -> None:
-    """``rows`` as CSV and as a Markdown table (4 significant figures)."""
-    with csv_path.open('w', newline='') as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(columns), extrasaction='ignore')
-        writer.writeheader()
-        writer.writerows(rows)
-    md_path.write_text(markdown_table(rows, columns))
+    """``rows`` as CSV (keys outside ``columns`` left out) and as a Markdown table (4
+    significant figures)."""
+    tables.write_csv_and_markdown(rows, columns, csv_path, md_path, extrasaction='ignore')
 
 
 def _line(optimum: ClimbOptimum) -> str:
