@@ -189,9 +189,10 @@ def _statistics(bag: Path) -> tuple[dict[str, int], dict[str, str], int]:
     return counts, types, min(first)
 
 
-class _RawListener:
+class _RawListener(_Listener):
     """Raw subscriptions to several topics here; notes (DDS source timestamp in ns, topic, bytes)
-    of every message, deep enough (KEEP_LAST 20,000) to lose nothing of a burst."""
+    of every message, deep enough (KEEP_LAST 20,000) to lose nothing of a burst (spin_until and
+    close as _Listener's)."""
 
     def __init__(self, topics: dict[str, type]) -> None:
         self.context = rclpy.Context()
@@ -208,16 +209,6 @@ class _RawListener:
         def note(data: bytes, info: dict[str, int]) -> None:
             self.received.append((info['source_timestamp'], topic, bytes(data)))
         return note
-
-    def spin_until(self, proc: subprocess.Popen[str], count: int, timeout_s: float) -> None:
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline and (len(self.received) < count
-                                               or proc.poll() is None):
-            self.executor.spin_once(timeout_sec=0.001)
-
-    def close(self) -> None:
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
 
 
 WBAG = FIXTURES / 'rosbag2' / 'wbag'
