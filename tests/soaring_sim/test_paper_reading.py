@@ -18,6 +18,7 @@ from soaring_sim.paper_reading import (
     READINGS,
     TABLE2_PENNYCUICK_STATES,
     fig2_config,
+    fig2_state,
     readings_markdown,
 )
 from soaring_sim.sweep_config import load_sweep_config
@@ -73,3 +74,8 @@ def test_fig2_config_starts_each_species_from_its_state(species: str) -> None:
     config = fig2_config(species, 'wdot', 20.0)
     assert (config.species, config.objective, config.phi_deg) == (species, 'wdot', 20.0)
     assert {k: getattr(config, k) for k in FIG2_STATES[species]} == FIG2_STATES[species]
+
+
+def test_fig2_state_follows_the_aliases_and_is_empty_elsewhere() -> None:
+    assert fig2_state('WAN_a') == fig2_state('WAN(a)') == FIG2_STATES['WAN']
+    assert fig2_state('WAN_b') == {} and fig2_state('no such bird') == {}

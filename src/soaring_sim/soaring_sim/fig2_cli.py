@@ -36,7 +36,7 @@ from .fig2 import (
 )
 from .fig2_plot import plot_fig2
 from .graph import GraphError
-from .paper_reading import FIG2_STATES
+from .paper_reading import fig2_state
 from .version import code_version
 
 EXIT_RUN_FAILED = 3
@@ -117,9 +117,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def species_states(species: list[str], overridden: set[str]) -> dict[str, dict[str, float]]:
-    """Each species' Fig. 2 grid state (paper_reading.FIG2_STATES), less what ``--set`` set."""
-    return {name: {k: v for k, v in FIG2_STATES[name].items() if k not in overridden}
-            for name in species if name in FIG2_STATES}
+    """Each species' Fig. 2 grid state (paper_reading.fig2_state), less what ``--set`` set."""
+    return {name: {k: v for k, v in fig2_state(name).items() if k not in overridden}
+            for name in species}
 
 
 def _tuning(config: ClimbConfig) -> dict[str, Any]:

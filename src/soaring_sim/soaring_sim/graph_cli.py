@@ -23,7 +23,7 @@ from soaring_common.signals import interrupt_on_signals
 from .climb import fly_climb
 from .config import ClimbConfig, config_from_mapping
 from .graph import GraphError, GraphInterrupted, run_graph_and_read
-from .paper_reading import FIG2_STATES
+from .paper_reading import fig2_state
 from .summary import climb_summary_of, format_summary
 from .version import code_version
 
@@ -65,7 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
     """Merge --params-file, then --set, then the named options (later wins), over the species'
-    Fig. 2 grid state (soaring_sim.paper_reading.FIG2_STATES) where one is named."""
+    Fig. 2 grid state (soaring_sim.paper_reading.fig2_state) where one is named."""
     values: dict[str, Any] = {}
     if args.params_file is not None:
         values |= _read_settings_file(args.params_file)
@@ -74,7 +74,7 @@ def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
                        ('phi_deg', args.phi_deg)):
         if value is not None:
             values[key] = value
-    return FIG2_STATES.get(str(values.get('species', 'WAN')), {}) | values
+    return fig2_state(str(values.get('species', 'WAN'))) | values
 
 
 def _read_settings_file(path: Path) -> dict[str, Any]:

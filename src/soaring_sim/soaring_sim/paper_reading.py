@@ -43,13 +43,22 @@ FIG2_STATES: dict[str, dict[str, float]] = {
 by ``./scripts/calibrate`` (the same for every roll angle and both objectives of a species)."""
 
 
+def fig2_state(species: str) -> dict[str, float]:
+    """The Fig. 2 grid state of ``species`` (any alias of it), or {} for a species Fig. 2 does
+    not fly or does not know (ClimbConfig refuses an unknown one by name)."""
+    from .species import get_airframe
+    try:
+        name = get_airframe(species).name
+    except ValueError:
+        return {}
+    return dict(FIG2_STATES.get('WAN' if name == 'WAN_a' else name, {}))
+
+
 def fig2_config(species: str, objective: str = 'edot', phi_deg: float = 10.0,
                 **overrides: Any) -> ClimbConfig:
     """The Fig. 2 climb of ``species`` (ClimbConfig defaults, that species' grid state)."""
-    from .species import get_airframe
-    key = 'WAN' if get_airframe(species).name == 'WAN_a' else species
     return ClimbConfig(species=species, objective=objective, phi_deg=float(phi_deg),
-                       **(FIG2_STATES.get(key, {}) | overrides))
+                       **(fig2_state(species) | overrides))
 
 
 @dataclass(frozen=True, kw_only=True)
