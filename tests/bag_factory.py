@@ -12,11 +12,11 @@ import numpy as np
 
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC, STATE_TOPIC
 from soaring_common.simtime import split_stamp
-from soaring_sim.bag_io import RUN_KEY, TYPESTORE, BagRecorder, reliable_qos
-from soaring_sim.climb import Trajectory, fly_climb
-from soaring_sim.config import ClimbConfig
-from soaring_sim.derived import PUBLISHED_NAMES
-from soaring_sim.recorder_node import run_metadata
+from soaring_sim.bags.run_bag import RUN_KEY, TYPESTORE, BagRecorder, reliable_qos
+from soaring_sim.core.climb import Trajectory, fly_climb
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.derived import PUBLISHED_NAMES
+from soaring_sim.nodes.recorder_node import run_metadata
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 

@@ -10,7 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-GRAPH_COMMAND = [sys.executable, '-m', 'soaring_sim.graph_cli']
+GRAPH_COMMAND = [sys.executable, '-m', 'soaring_sim.graph.command']
 
 
 def start_graph(out: Path, *settings: str) -> subprocess.Popen[str]:

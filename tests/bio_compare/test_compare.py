@@ -13,7 +13,7 @@ import pytest
 from bio_compare.datasets import Dataset, sweep_datasets
 from bio_compare.richardson import FIELD_VW_REF_BELOW_MPS, below_reference_wind
 from soaring_sim.sweep import run_sweep
-from soaring_sim.sweep_config import sweep_config_from_mapping
+from soaring_sim.sweep.config import sweep_config_from_mapping
 
 COMPARE = [sys.executable, '-m', 'bio_compare.compare_cli']
 SMALL = {

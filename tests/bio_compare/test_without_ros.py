@@ -11,9 +11,9 @@ from pathlib import Path
 import pytest
 
 from bag_factory import write_run_bag
-from soaring_sim.config import ClimbConfig
+from soaring_sim.core.config import ClimbConfig
 from soaring_sim.sweep import run_sweep
-from soaring_sim.sweep_config import sweep_config_from_mapping
+from soaring_sim.sweep.config import sweep_config_from_mapping
 
 NO_ROS = '''
 import importlib.abc
@@ -42,8 +42,8 @@ else:
 ANALYSIS_MODULES = ['bio_compare.compare_cli', 'bio_compare.run_table', 'bio_compare.datasets',
                     'bio_compare.field_data', 'bio_compare.metrics', 'bio_compare.richardson',
                     'bio_compare.pennycuick', 'bio_compare.plots', 'soaring_common.cli',
-                    'soaring_common.exit_codes', 'soaring_common.topics', 'soaring_sim.bag_io',
-                    'soaring_sim.sweep_bag']
+                    'soaring_common.exit_codes', 'soaring_common.topics',
+                    'soaring_sim.bags.run_bag', 'soaring_sim.sweep.bag']
 SMALL = {
     'name': 'tiny', 'species': ['WAN_b'], 'objectives': ['edot', 'wdot'],
     'axes': {'VW_ref_mps': {'min': 7, 'max': 11, 'step': 2},

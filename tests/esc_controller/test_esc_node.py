@@ -74,17 +74,18 @@ def test_nan_measurement_never_becomes_a_nan_command(ros_domain: int) -> None:
     assert '2 non-finite measurements were held' in output
 
 
-def test_documented_defaults_are_the_ones_in_force() -> None:
-    import re
-
-    from esc_controller import esc_node
-    from soaring_common.contract import LINK_DEPTH
-    doc = esc_node.__doc__
-    documented = dict(re.findall(r'``(\w+)`` [^\[]*\[([^\]]+)\]', doc))
-    assert float(documented['omega_radps']) == esc_node.DEFAULTS['omega_radps']
-    assert float(documented['a1']) == esc_node.DEFAULTS['a1']
-    assert float(documented['a2']) == esc_node.DEFAULTS['a2']
-    assert int(documented['qos_depth']) == LINK_DEPTH
+def test_help_lists_the_documented_defaults_and_ranges() -> None:
+    """``esc_node --help`` prints the README's defaults (typed here from the README: the one
+    tuning omega 10 rad/s, a1 0.05, a2 1; QoS depth 10,000) with each gain's range."""
+    result = subprocess.run([sys.executable, '-m', 'esc_controller.esc_node', '--help'],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    rows = {line.split('`')[1]: [cell.strip() for cell in line.split('|')[1:-1]]
+            for line in result.stdout.splitlines() if line.startswith('| `')}
+    assert rows['omega_radps'][1:4] == ['rad/s', '`10`', '> 0']
+    assert rows['a1'][2:4] == ['`0.05`', '> 0']
+    assert rows['a2'][2:4] == ['`1`', '> 0']
+    assert rows['qos_depth'][1:4] == ['messages', '`10000`', '>= 1']
 
 
 def test_remapped_best_effort_esc_answers_a_vehicle_of_its_own(ros_domain: int) -> None:

@@ -17,24 +17,24 @@ TALKER = str(FIXTURES / 'rosbag2' / 'talker')
 
 COMMANDS = [
     # (command as it names itself, module whose main() it runs, a bad command line)
-    ('soaring_graph', 'soaring_sim.graph_cli', ['--phi-deg', 'abc']),
-    ('fig2', 'soaring_sim.fig2_cli', ['--phi-deg', 'abc']),
-    ('fig2g', 'soaring_sim.fig2g_cli', ['--intervals', 'abc']),
-    ('calibrate_esc', 'soaring_sim.calibration_cli', ['--no-such-option']),
-    ('robustness', 'soaring_sim.robustness_cli', ['--seeds', 'x']),
-    ('sweep', 'soaring_sim.sweep_cli', ['--no-such-option']),
-    ('soaring_bag', 'soaring_sim.bagtools.cli', ['frobnicate']),
-    ('soaring_bag play', 'soaring_sim.bagtools.cli', ['play', TALKER, '--rate', 'abc']),
-    ('soaring_bag info', 'soaring_sim.bagtools.cli', ['info']),
-    ('soaring_bag recover', 'soaring_sim.bagtools.cli', ['recover']),
-    ('soaring_bag esc-loop', 'soaring_sim.bagtools.cli', ['esc-loop', TALKER, '--rate', 'x']),
-    ('soaring_bag play (module)', 'soaring_sim.bagtools.play', [TALKER, '--rate', 'x']),
+    ('soaring_graph', 'soaring_sim.graph.command', ['--phi-deg', 'abc']),
+    ('fig2', 'soaring_sim.studies.fig2.command', ['--phi-deg', 'abc']),
+    ('fig2g', 'soaring_sim.optimal.command', ['--intervals', 'abc']),
+    ('calibrate_esc', 'soaring_sim.studies.calibration.command', ['--no-such-option']),
+    ('robustness', 'soaring_sim.studies.robustness.command', ['--seeds', 'x']),
+    ('sweep', 'soaring_sim.sweep.command', ['--no-such-option']),
+    ('soaring_bag', 'soaring_sim.bags.command', ['frobnicate']),
+    ('soaring_bag play', 'soaring_sim.bags.command', ['play', TALKER, '--rate', 'abc']),
+    ('soaring_bag info', 'soaring_sim.bags.command', ['info']),
+    ('soaring_bag recover', 'soaring_sim.bags.command', ['recover']),
+    ('soaring_bag esc-loop', 'soaring_sim.bags.command', ['esc-loop', TALKER, '--rate', 'x']),
+    ('soaring_bag play (module)', 'soaring_sim.bags.play', [TALKER, '--rate', 'x']),
     ('run_table', 'bio_compare.run_table', ['--format', 'xml', 'some_bag']),
     ('compare', 'bio_compare.compare_cli', ['bag', '--style', 'foo', '--field', 'f.csv']),
-    ('bench_graph', 'soaring_sim.bench_graph', ['--repeats', 'x']),
-    ('bench_optimal', 'soaring_sim.bench_optimal', ['--repeats', 'x']),
-    ('bench_realtime', 'soaring_sim.bench_realtime', ['--rate-hz', 'x']),
-    ('bench_sweep', 'soaring_sim.bench_sweep', ['--climbs', 'x']),
+    ('bench_graph', 'soaring_sim.bench.graph', ['--repeats', 'x']),
+    ('bench_optimal', 'soaring_sim.bench.optimal', ['--repeats', 'x']),
+    ('bench_realtime', 'soaring_sim.bench.realtime', ['--rate-hz', 'x']),
+    ('bench_sweep', 'soaring_sim.bench.sweep', ['--climbs', 'x']),
 ]
 
 
@@ -53,9 +53,9 @@ def test_a_bad_option_is_refused_in_one_line_with_exit_2(
 
 
 @pytest.mark.parametrize('argv', [
-    ['-m', 'soaring_sim.fig2_cli', '--phi-deg', 'abc'],
+    ['-m', 'soaring_sim.studies.fig2.command', '--phi-deg', 'abc'],
     ['-m', 'bio_compare.compare_cli', 'bag', '--style', 'foo', '--field', 'f.csv'],
-    ['-m', 'soaring_sim.bagtools.cli', 'play', TALKER, '--rate', 'abc'],
+    ['-m', 'soaring_sim.bags.command', 'play', TALKER, '--rate', 'abc'],
 ], ids=['fig2', 'compare', 'soaring_bag play'])
 def test_the_installed_commands_refuse_in_one_line_too(argv: list[str]) -> None:
     result = subprocess.run([sys.executable, *argv], capture_output=True, text=True, timeout=60)

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from soaring_sim.graph import ros_environment
+from soaring_sim.graph.launcher import ros_environment
 
 pytestmark = pytest.mark.graph
 DISCOVERY_GROUP_HEX = '0100FFEF'

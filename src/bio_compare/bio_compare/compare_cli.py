@@ -16,8 +16,8 @@ from typing import Any
 from soaring_common.cli import OneLineParser
 from soaring_common.exit_codes import EXIT_BAD_INPUT
 from soaring_common.tables import markdown_table, write_csv_and_markdown
-from soaring_sim.bag_io import BagError
-from soaring_sim.sample_quantities import (
+from soaring_sim.bags.run_bag import BagError
+from soaring_sim.core.sample_quantities import (
     DEFAULT_GROUND_SPEED,
     DEFAULT_WIND_ALONG,
     GROUND_SPEEDS,

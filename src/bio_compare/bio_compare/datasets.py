@@ -8,13 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
-from soaring_sim.sample_quantities import (
+from soaring_sim.core.sample_quantities import (
     DEFAULT_GROUND_SPEED,
     DEFAULT_WIND_ALONG,
     ground_speed,
     wind_along_flight,
 )
-from soaring_sim.sweep_bag import read_sweep
+from soaring_sim.sweep.bag import read_sweep
 
 from .field_data import FieldSamples
 
@@ -51,7 +51,7 @@ def sweep_datasets(bag: Path, *, ground_speed_as: str = DEFAULT_GROUND_SPEED,
                    wind_along_as: str = DEFAULT_WIND_ALONG) -> list[Dataset]:
     """One dataset per objective of a sweep bag (its data points), with V_g and V_wf in m/s
     recomputed from the stored velocity, heading and reference wind by the definitions named
-    (soaring_sim.sample_quantities: ``'horizontal'`` or ``'3d'`` ground speed, wind along the
+    (soaring_sim.core.sample_quantities: ``'horizontal'`` or ``'3d'`` ground speed, wind along the
     ``'track'`` or the ``'heading'``; the defaults are Richardson et al.'s, as stored)."""
     record = read_sweep(bag)
     s = dict(record.samples)

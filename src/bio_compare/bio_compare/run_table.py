@@ -10,8 +10,8 @@ from soaring_common.cli import OneLineParser
 from soaring_common.exit_codes import EXIT_BAD_INPUT
 from soaring_common.tables import markdown_table, write_csv_rows
 from soaring_common.topics import STATE_TOPIC
-from soaring_sim.bag_io import BagError, read_run
-from soaring_sim.summary import climb_summary_of
+from soaring_sim.bags.run_bag import BagError, read_run
+from soaring_sim.core.summary import climb_summary_of
 
 COLUMNS = ('bag', 'species', 'objective', 'phi_deg', 't_f_s', 'delta_E_J', 'CL_min', 'CL_max',
            'n_max', 'steps', 'across_wind_m', 'upwind_m')

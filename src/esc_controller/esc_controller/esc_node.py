@@ -5,13 +5,8 @@ of the state measured) is answered at once by one command (JointState, name ``C_
 ``velocity[0]`` = dC_L/dt in 1/s, the measurement's stamp). The dither phase is taken from the
 stamp, so the same measurements always give the same commands.
 
-Parameters (defaults in brackets):
-- ``omega_radps`` dither angular frequency, rad/s [10]
-- ``a1`` gain of the J-weighted dither sin(omega t), 1/(units of J) [0.05]
-- ``a2`` amplitude of the plain dither cos(omega t), dimensionless [1]
-- ``qos_reliability`` 'reliable' | 'best_effort' ['reliable']
-- ``qos_durability`` 'transient_local' | 'volatile' ['transient_local']
-- ``qos_depth`` keep-last depth, >= 1 [10000]
+Parameters: ``esc_controller.law.GAIN_SETTINGS`` and the link QoS (``soaring_common.contract``);
+``esc_node --help`` lists them with units, ranges and defaults.
 
 Topics are remapped the usual way, e.g. against a vehicle that publishes its energy rate on
 ``/uav/edot``::
@@ -30,17 +25,12 @@ from sensor_msgs.msg import JointState
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
 from soaring_common.relay import RelayNode, run_relay
 
-from .law import DEFAULT_GAINS, EscGains, LiftRateController
+from .law import GAIN_SETTINGS, EscGains, LiftRateController
 from .messages import CommandWire, measured_value, measurement_time_s
 
 NODE_NAME = 'esc_controller'
-DEFAULTS = {'omega_radps': DEFAULT_GAINS.omega_radps, 'a1': DEFAULT_GAINS.a1,
-            'a2': DEFAULT_GAINS.a2}
-DOCS = {
-    'omega_radps': 'dither angular frequency, rad/s',
-    'a1': 'gain of the J-weighted dither sin(omega t)',
-    'a2': 'amplitude of the plain dither cos(omega t)',
-}
+SETTINGS = tuple(GAIN_SETTINGS.values())
+SUMMARY = 'answers each /sensor/measurement with one dC_L/dt command on /esc/command'
 
 
 class EscNode(RelayNode):
@@ -48,11 +38,8 @@ class EscNode(RelayNode):
 
     def __init__(self) -> None:
         super().__init__(NODE_NAME, input_topic=MEASUREMENT_TOPIC, output_topic=COMMAND_TOPIC,
-                         defaults=DEFAULTS, docs=DOCS)
-        try:
-            gains = EscGains(**{k: float(self.parameters[k]) for k in DEFAULTS})
-        except TypeError:
-            raise ValueError(f'ESC gains must be numbers, got {self.parameters}') from None
+                         settings=SETTINGS)
+        gains = EscGains(**{name: self.parameters[name] for name in GAIN_SETTINGS})
         self.law = LiftRateController(gains)
         self.wire = CommandWire()
 
@@ -67,7 +54,7 @@ class EscNode(RelayNode):
 
 
 def main(argv: list[str] | None = None) -> None:
-    run_relay(EscNode, NODE_NAME, argv)
+    run_relay(EscNode, NODE_NAME, SETTINGS, SUMMARY, argv)
 
 
 if __name__ == '__main__':

@@ -15,7 +15,20 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from soaring_common.settings import Setting
+
 FloatArray = NDArray[np.float64]
+
+
+GAIN_SETTINGS: dict[str, Setting] = {s.name: s for s in (
+    Setting(name='omega_radps', kind=float, default=10.0, unit='rad/s', low=0.0, low_open=True,
+            doc='dither angular frequency'),
+    Setting(name='a1', kind=float, default=0.05, unit='1/(units of J)', low=0.0, low_open=True,
+            doc='gain of the J-weighted dither sin(omega t)'),
+    Setting(name='a2', kind=float, default=1.0, low=0.0, low_open=True,
+            doc='amplitude of the plain dither cos(omega t)'),
+)}
+"""The ESC's tuning; the defaults are the one universal tuning (DEFAULT_GAINS)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -31,14 +44,14 @@ class EscGains:
     a2: float | FloatArray
 
     def __post_init__(self) -> None:
-        for name in ('omega_radps', 'a1', 'a2'):
+        for name in GAIN_SETTINGS:
             value = np.asarray(getattr(self, name), dtype=np.float64)
             if not (np.isfinite(value).all() and (value > 0.0).all()):
                 raise ValueError(f'ESC gain {name} must be a positive finite number, '
                                  f'got {getattr(self, name)!r}')
 
 
-DEFAULT_GAINS = EscGains(omega_radps=10.0, a1=0.05, a2=1.0)
+DEFAULT_GAINS = EscGains(**{name: s.default for name, s in GAIN_SETTINGS.items()})
 """The one universal tuning (README, "Reproducing Fig. 2"): the grid values ``calibrate_esc``
 picks against the paper's Fig. 2, used unchanged for every species, roll angle and objective."""
 

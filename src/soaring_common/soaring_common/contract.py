@@ -6,6 +6,7 @@ from __future__ import annotations
 from builtin_interfaces.msg import Time
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from .settings import Setting
 from .simtime import split_stamp, stamp_ns_of
 from .topics import (  # noqa: F401  (re-exported: the contract's names live in .topics)
     BODY_FRAME,
@@ -38,28 +39,26 @@ def time_msg(stamp_ns: int) -> Time:
 __all__ = ['stamp_ns_of', 'time_msg']
 
 
-LINK_QOS_DEFAULTS = {'qos_reliability': 'reliable', 'qos_durability': 'transient_local',
-                     'qos_depth': LINK_DEPTH}
-LINK_QOS_DOCS = {
-    'qos_reliability': "'reliable' or 'best_effort' (both the subscription and the publisher)",
-    'qos_durability': "'transient_local' or 'volatile'",
-    'qos_depth': 'history depth (keep last), an integer >= 1',
-}
+_RELIABILITIES = {'reliable': ReliabilityPolicy.RELIABLE,
+                  'best_effort': ReliabilityPolicy.BEST_EFFORT}
+_DURABILITIES = {'transient_local': DurabilityPolicy.TRANSIENT_LOCAL,
+                 'volatile': DurabilityPolicy.VOLATILE}
+LINK_QOS_SETTINGS: dict[str, Setting] = {s.name: s for s in (
+    Setting(name='qos_reliability', kind=str, default='reliable', choices=tuple(_RELIABILITIES),
+            doc='reliability of both the subscription and the publisher'),
+    Setting(name='qos_durability', kind=str, default='transient_local',
+            choices=tuple(_DURABILITIES), doc='durability of both topics'),
+    Setting(name='qos_depth', kind=int, default=LINK_DEPTH, unit='messages', low=1,
+            doc='history depth (keep last)'),
+)}
 
 
 def link_qos(reliability: str, durability: str, depth: int) -> QoSProfile:
     """A keep-last profile from parameter values; ValueError with one line when wrong."""
-    reliabilities = {'reliable': ReliabilityPolicy.RELIABLE,
-                     'best_effort': ReliabilityPolicy.BEST_EFFORT}
-    durabilities = {'transient_local': DurabilityPolicy.TRANSIENT_LOCAL,
-                    'volatile': DurabilityPolicy.VOLATILE}
-    if reliability not in reliabilities:
-        raise ValueError(f"qos_reliability must be 'reliable' or 'best_effort', "
-                         f'got {reliability!r}')
-    if durability not in durabilities:
-        raise ValueError(f"qos_durability must be 'transient_local' or 'volatile', "
-                         f'got {durability!r}')
-    if isinstance(depth, bool) or not isinstance(depth, int) or depth < 1:
-        raise ValueError(f'qos_depth must be an integer >= 1, got {depth!r}')
+    settings = LINK_QOS_SETTINGS
+    reliability = settings['qos_reliability'].check(reliability)
+    durability = settings['qos_durability'].check(durability)
+    depth = settings['qos_depth'].check(depth)
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
-                      reliability=reliabilities[reliability], durability=durabilities[durability])
+                      reliability=_RELIABILITIES[reliability],
+                      durability=_DURABILITIES[durability])

@@ -8,15 +8,15 @@ of both is set by the parameters ``qos_reliability``, ``qos_durability`` and ``q
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable, Mapping
-from typing import Any
+from collections.abc import Callable, Iterable
 
 import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from .contract import LINK_QOS_DEFAULTS, LINK_QOS_DOCS, link_qos
-from .params import EXIT_INTERRUPTED, declare_all, fail
+from .contract import LINK_QOS_SETTINGS, link_qos
+from .params import EXIT_INTERRUPTED, declare_settings, exit_on_help, fail
+from .settings import Setting
 from .signals import flush_publishers, init_with_stop_request
 from .spin import spin_until
 
@@ -25,10 +25,9 @@ class RelayNode(Node):
     """Answers every message of ``input_topic`` with ``respond(msg)`` on ``output_topic``."""
 
     def __init__(self, name: str, *, input_topic: str, output_topic: str,
-                 defaults: Mapping[str, Any], docs: Mapping[str, str]) -> None:
+                 settings: Iterable[Setting]) -> None:
         super().__init__(name)
-        self.parameters = declare_all(self, {**defaults, **LINK_QOS_DEFAULTS},
-                                      {**docs, **LINK_QOS_DOCS})
+        self.parameters = declare_settings(self, [*settings, *LINK_QOS_SETTINGS.values()])
         qos = link_qos(str(self.parameters['qos_reliability']),
                        str(self.parameters['qos_durability']), self.parameters['qos_depth'])
         self.pub = self.create_publisher(JointState, output_topic, qos)
@@ -54,10 +53,13 @@ class RelayNode(Node):
             self.done = True
 
 
-def run_relay(make_node: Callable[[], RelayNode], name: str,
-              argv: list[str] | None = None) -> None:
-    """Process main of a relay: refuse bad parameters, serve until upstream leaves or a signal."""
-    stop = init_with_stop_request(argv if argv is not None else sys.argv)
+def run_relay(make_node: Callable[[], RelayNode], name: str, settings: Iterable[Setting],
+              summary: str, argv: list[str] | None = None) -> None:
+    """Process main of a relay: ``--help`` lists ``settings``; refuse bad parameters, serve
+    until upstream leaves or a signal."""
+    argv = argv if argv is not None else sys.argv
+    exit_on_help(name, argv, [*settings, *LINK_QOS_SETTINGS.values()], summary)
+    stop = init_with_stop_request(argv)
     try:
         node = make_node()
     except (ValueError, TypeError) as exc:

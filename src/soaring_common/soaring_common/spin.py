@@ -1,15 +1,17 @@
-"""A low-latency spin loop for nodes on the lockstep critical path.
+"""The one low-latency spin loop of the project's nodes.
 
 rclpy's executors rebuild their wait set on every ``spin_once``, which costs about 180 us per
 message hop here (measured: 620 us against 260 us for a ping-pong round trip between two
 processes). This loop waits on the hot subscriptions with one persistent wait set and hands
 everything else (timers, parameter services, events) to a normal executor every
-``housekeeping_s``.
+``housekeeping_s``. A node with a clock of its own (the vehicle in real time) also gives a
+deadline to wake at and what to do then.
 """
 
 from __future__ import annotations
 
 import gc
+import math
 import time
 from collections.abc import Callable, Sequence
 
@@ -21,12 +23,28 @@ from rclpy.subscription import Subscription
 from .private_apis import SubscriptionWaitSet, take
 
 
+def _never() -> float:
+    return math.inf
+
+
+def _always() -> bool:
+    return True
+
+
 def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool], *,
-               housekeeping_s: float = 0.05, batch_s: float = 0.0) -> None:
+               housekeeping_s: float = 0.05, batch_s: float = 0.0,
+               deadline_s: Callable[[], float] = _never,
+               on_deadline: Callable[[float], None] | None = None,
+               housekeeping_now: Callable[[], bool] = _always) -> None:
     """Serve ``hot`` subscriptions with low latency until ``done()``.
 
     ``batch_s`` > 0 trades latency for fewer wake-ups: after a message arrives the loop waits
     that long and then takes everything queued (for a node off the critical path).
+
+    ``deadline_s()`` (monotonic s) is when ``on_deadline(now)`` is next due; the hot
+    subscriptions are drained first. Housekeeping is due every ``housekeeping_s`` and runs
+    when ``housekeeping_now()`` allows (a node keeps it out of a message's critical path that
+    way), or ``housekeeping_s`` late at the most.
 
     Raises ExternalShutdownException when ROS is shut down first (rclpy's SIGINT/SIGTERM
     handler does that), so callers treat a signal the same way however it arrived.
@@ -38,20 +56,28 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     wait_set = SubscriptionWaitSet(node.context, len(hot))
-    next_housekeeping = time.monotonic()
+    due_s = time.monotonic()
     try:
         while rclpy.ok(context=node.context) and not done():
-            timeout_ns = max(0, int((next_housekeeping - time.monotonic()) * 1e9))
-            wait_set.wait(hot, timeout_ns)
+            now = time.monotonic()
+            if now >= deadline_s():
+                for sub in hot:
+                    drain(sub)
+                on_deadline(now)
+                continue
+            latest_s = due_s + housekeeping_s
+            if now >= due_s and (housekeeping_now() or now >= latest_s):
+                executor.spin_once(timeout_sec=0.0)
+                due_s = time.monotonic() + housekeeping_s
+                continue
+            wake_s = min(deadline_s(), due_s if now < due_s else latest_s)
+            wait_set.wait(hot, max(0, int((wake_s - now) * 1e9)))
             if not rclpy.ok(context=node.context):
                 break
             if batch_s:
                 time.sleep(batch_s)
             for sub in hot:
                 drain(sub)
-            if time.monotonic() >= next_housekeeping and rclpy.ok(context=node.context):
-                executor.spin_once(timeout_sec=0.0)
-                next_housekeeping = time.monotonic() + housekeeping_s
     except Exception:
         if rclpy.ok(context=node.context):
             raise

@@ -64,13 +64,16 @@ def _numpy_dtype(field_type: str) -> str:
 
 
 def cdr_bytes(msg: Any) -> bytes:
-    """The CDR serialization of an rclpy message, as it crosses DDS (rclpy's own
+    """The CDR serialization of an rclpy or a rosbags message, as it crosses DDS (rclpy's own
     serialize_message may leave trailing bytes that strict readers such as rosbags refuse)."""
+    if hasattr(msg, '__msgtype__'):  # a rosbags message already
+        return bytes(TYPESTORE.serialize_cdr(msg, msg.__msgtype__))
     return bytes(TYPESTORE.serialize_cdr(to_rosbags(msg), type_name(msg)))
 
 
 class CdrTemplate:
-    """Serialized messages of one fixed layout: ``serialize(stamp_ns, values)`` -> bytes."""
+    """Serialized messages of one fixed layout: ``serialize(stamp_ns, values)`` -> bytes, and
+    many at once as rows of a uint8 array (``serialize_rows``, ``values_of_rows``)."""
 
     def __init__(self, build: MessageBuilder, n_values: int) -> None:
         rng = np.random.default_rng(20260214)
@@ -94,6 +97,36 @@ class CdrTemplate:
         for offset, first, packer in self.runs:
             packer.pack_into(buf, offset, *values[first:first + packer.size // 8])
         return bytes(buf)
+
+
+    def serialize_rows(self, stamps_ns: np.ndarray, values: np.ndarray) -> np.ndarray:
+        """One serialized message per stamp and row of ``values``: shape (n, message bytes)."""
+        stamps = np.asarray(stamps_ns, dtype=np.int64)
+        rows = np.tile(np.frombuffer(bytes(self.template), dtype=np.uint8), (len(stamps), 1))
+        at = self.stamp_offset
+        rows[:, at:at + 4].view('<i4')[:, 0] = stamps // 1_000_000_000
+        rows[:, at + 4:at + 8].view('<u4')[:, 0] = stamps % 1_000_000_000
+        values = np.asarray(values, dtype=np.float64)
+        for offset, first, packer in self.runs:
+            count = packer.size // 8
+            rows[:, offset:offset + 8 * count].view('<f8')[:] = values[:, first:first + count]
+        return rows
+
+    def values_of_rows(self, rows: np.ndarray) -> np.ndarray | None:
+        """The values of messages given as rows of bytes, shape (n, values); None unless every
+        row has this layout (all bytes but the stamp and the values equal the template's)."""
+        template = np.frombuffer(bytes(self.template), dtype=np.uint8)
+        if rows.ndim != 2 or rows.shape[1] != len(template):
+            return None
+        fixed = np.ones(len(template), dtype=bool)
+        fixed[self.stamp_offset:self.stamp_offset + 8] = False
+        for offset, _, packer in self.runs:
+            fixed[offset:offset + packer.size] = False
+        if not np.array_equal(rows[:, fixed], np.broadcast_to(template[fixed],
+                                                               (len(rows), fixed.sum()))):
+            return None
+        return np.hstack([np.ascontiguousarray(rows[:, offset:offset + packer.size]).view('<f8')
+                          for offset, _, packer in self.runs]).reshape(len(rows), -1)
 
 
 def _unique_offset(data: bytes, pattern: bytes, what: str) -> int:

@@ -17,7 +17,6 @@ is skipped, so with every fault at 0 the output is the input bit for bit and not
 from __future__ import annotations
 
 import math
-import numbers
 from collections import deque
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
@@ -25,51 +24,41 @@ from typing import Any
 
 import numpy as np
 
+from soaring_common.settings import Setting
+
 from .measurement import FloatArray, NoiseModel, measure
 
-FAULT_NAMES = ('noise_sigma', 'bias', 'delay_steps', 'dropout_prob', 'quant_step')
+FAULT_SETTINGS: dict[str, Setting] = {s.name: s for s in (
+    Setting(name='noise_sigma', kind=float, default=0.0, unit='units of J', low=0.0,
+            doc='standard deviation of additive white Gaussian noise'),
+    Setting(name='bias', kind=float, default=0.0, unit='units of J',
+            doc='constant offset added to J'),
+    Setting(name='delay_steps', kind=int, default=0, unit='steps', low=0,
+            doc='measurement delay, in steps of the dynamics'),
+    Setting(name='dropout_prob', kind=float, default=0.0, low=0.0, high=1.0, high_open=True,
+            doc='probability that a measurement is lost (published as NaN)'),
+    Setting(name='quant_step', kind=float, default=0.0, unit='units of J', low=0.0,
+            doc='quantisation step (0: none)'),
+)}
 """The fault settings, named as the ROS parameters and the ClimbConfig fields."""
-FAULT_DOCS = {
-    'noise_sigma': 'standard deviation of additive Gaussian noise, units of J (>= 0)',
-    'bias': 'constant offset added to J, units of J',
-    'delay_steps': 'measurement delay in steps of the dynamics (int >= 0)',
-    'dropout_prob': 'probability in [0, 1) that a measurement is lost (published as NaN)',
-    'quant_step': 'quantisation step, units of J (>= 0; 0: none)',
-}
-
-
-def _real(name: str, value: Any) -> float:
-    """``value`` as a finite float, or ValueError naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f'{name} must be a number, got {value!r}')
-    if not math.isfinite(value):
-        raise ValueError(f'{name} must be finite, got {value!r}')
-    return float(value)
+FAULT_NAMES = tuple(FAULT_SETTINGS)
+SEED_SETTING = Setting(name='seed', kind=int, default=0, low=0,
+                       doc='seed of the noise and dropout generator')
 
 
 @dataclass(frozen=True, kw_only=True)
 class SensorFaults:
     """The faults of one sensor (see the module docstring for units and order)."""
 
-    noise_sigma: float = 0.0
-    bias: float = 0.0
-    delay_steps: int = 0
-    dropout_prob: float = 0.0
-    quant_step: float = 0.0
+    noise_sigma: float = FAULT_SETTINGS['noise_sigma'].field()
+    bias: float = FAULT_SETTINGS['bias'].field()
+    delay_steps: int = FAULT_SETTINGS['delay_steps'].field()
+    dropout_prob: float = FAULT_SETTINGS['dropout_prob'].field()
+    quant_step: float = FAULT_SETTINGS['quant_step'].field()
 
     def __post_init__(self) -> None:
-        for name in ('noise_sigma', 'bias', 'dropout_prob', 'quant_step'):
-            object.__setattr__(self, name, _real(name, getattr(self, name)))
-        steps = self.delay_steps
-        if isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or steps < 0:
-            raise ValueError(f'delay_steps must be an integer >= 0, got {steps!r}')
-        object.__setattr__(self, 'delay_steps', int(steps))
-        if self.noise_sigma < 0.0:
-            raise ValueError(f'noise_sigma must be >= 0, got {self.noise_sigma!r}')
-        if not 0.0 <= self.dropout_prob < 1.0:
-            raise ValueError(f'dropout_prob must lie in [0, 1), got {self.dropout_prob!r}')
-        if self.quant_step < 0.0:
-            raise ValueError(f'quant_step must be >= 0, got {self.quant_step!r}')
+        for name, setting in FAULT_SETTINGS.items():
+            object.__setattr__(self, name, setting.check(getattr(self, name)))
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> SensorFaults:

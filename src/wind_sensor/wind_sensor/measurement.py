@@ -13,6 +13,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from soaring_common.settings import Setting
+
 FloatArray = NDArray[np.float64]
 Objective = Literal['edot', 'wdot']
 OBJECTIVES: tuple[Objective, ...] = ('edot', 'wdot')
@@ -20,13 +22,14 @@ SOURCE_QUANTITY: dict[str, str] = {'edot': 'edot', 'wdot': 'Wdot'}
 """Which quantity of the vehicle state each objective measures."""
 MEASUREMENT_NAMES: dict[str, str] = {'edot': 'J_edot', 'wdot': 'J_Wdot'}
 """Name of the measured value on /sensor/measurement for each objective."""
+OBJECTIVE_SETTING = Setting(name='objective', kind=str, default='edot', choices=OBJECTIVES,
+                            doc='what J is: edot (energy rate, m/s) or wdot (wind shear rate, '
+                                'm/s^2)')
 
 
 def check_objective(name: str) -> Objective:
     """Return ``name`` as an Objective or raise ValueError naming the choices."""
-    if name not in OBJECTIVES:
-        raise ValueError(f"unknown objective {name!r} (choose 'edot' or 'wdot')")
-    return name  # type: ignore[return-value]
+    return OBJECTIVE_SETTING.check(name)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -1,4 +1,4 @@
-"""The CasADi math namespace of ``soaring_sim.model``: the same equations on symbols."""
+"""The CasADi math namespace of ``soaring_sim.core.model``: the same equations on symbols."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from typing import Any
 
 import casadi as ca
 
-from ..model import MathNamespace
+from soaring_sim.core.model import MathNamespace
 
 
 def _stack_state(rows: Sequence[Any], like: Any) -> ca.SX | ca.MX:

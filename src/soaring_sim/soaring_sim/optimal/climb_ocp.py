@@ -1,9 +1,9 @@
 """The windward climb as an optimal control problem on the simulator's own model and wind.
 
-Dynamics: ``soaring_sim.model.state_derivative`` on CasADi symbols (state x, y, z, V_a, gamma,
+Dynamics: ``soaring_sim.core.model.state_derivative`` on CasADi symbols (state x, y, z, V_a, gamma,
 psi, phi, C_L; roll rate 0, control u = dC_L/dt). The problem, for one ``ClimbConfig``:
 
-- initial state: the ESC climb's, ``soaring_sim.climb.initial_state(config)`` (C_L0 included);
+- initial state: the ESC climb's, ``soaring_sim.core.climb.initial_state(config)`` (C_L0 included);
 - roll angle fixed at ``phi_deg`` (phi held by its bounds), C_L in ``CL_bounds`` (default the
   config's [CL_min, CL_max]; +-inf for none);
 - |dC_L/dt| <= ``CL_RATE_MAX_PER_S`` (10 /s: the ESC's dither peaks at 9.3 /s for WAN at 10 deg,
@@ -31,9 +31,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..climb import Trajectory, fly_climb, initial_state
-from ..config import ClimbConfig
-from ..model import (
+from soaring_sim.core.climb import Trajectory, fly_climb, initial_state
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.model import (
     CL,
     GAMMA,
     N_STATES,
@@ -48,9 +48,9 @@ from ..model import (
     state_derivative,
     total_energy_J,
 )
-from .casadi_math import CASADI_MATH
-from .collocation import Guess, Ocp, Solution, solve
-from .readings import ESC_WARM, T_F_MIN_S, Reading, get_reading
+from soaring_sim.optimal.casadi_math import CASADI_MATH
+from soaring_sim.optimal.collocation import Guess, Ocp, Solution, solve
+from soaring_sim.optimal.readings import ESC_WARM, T_F_MIN_S, Reading, get_reading
 
 CL_RATE_MAX_PER_S = 10.0
 CL_RATE_WEIGHT_JS = 1e-3

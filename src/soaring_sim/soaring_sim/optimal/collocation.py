@@ -9,7 +9,7 @@ separated Hermite-Simpson form); on each interval, with h = t_f / N,
 
 Path constraints hold at every node and midpoint; a running cost is integrated by Simpson's rule.
 Dynamics, path, boundary and cost functions receive CasADi column vectors (SX) and return
-CasADi expressions; any function written for ``soaring_sim.model``'s math namespace will do.
+CasADi expressions; any function written for ``soaring_sim.core.model``'s math namespace will do.
 """
 
 from __future__ import annotations

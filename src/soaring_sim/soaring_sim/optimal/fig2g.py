@@ -18,13 +18,12 @@ from typing import Any
 import numpy as np
 
 from soaring_common import tables
-
-from ..climb import Trajectory, fly_climb
-from ..config import ClimbConfig
-from ..model import FloatArray, total_energy_J
-from .climb_ocp import N_INTERVALS, ClimbOptimum, solve_climb
-from .readings import DEFAULT_READING
-from .replay import replay
+from soaring_sim.core.climb import Trajectory, fly_climb
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.model import FloatArray, total_energy_J
+from soaring_sim.optimal.climb_ocp import N_INTERVALS, ClimbOptimum, solve_climb
+from soaring_sim.optimal.readings import DEFAULT_READING
+from soaring_sim.optimal.replay import replay
 
 FIXED_T_F_MAX_S = (1.0, 2.0, 6.0)
 SPECIES = ('WAN', 'BBA', 'GHA')

@@ -13,8 +13,8 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .fig2g import Fig2gStudy  # noqa: E402
-from .readings import get_reading  # noqa: E402
+from soaring_sim.optimal.fig2g import Fig2gStudy  # noqa: E402
+from soaring_sim.optimal.readings import get_reading  # noqa: E402
 
 
 def plot_fig2g(study: Fig2gStudy, path: Path, reading: str | None = None) -> Path:

@@ -28,7 +28,7 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-from ..config import ClimbConfig
+from soaring_sim.core.config import ClimbConfig
 
 T_F_MIN_S = 0.05
 """The lower bound of a free final time (s)."""

@@ -1,7 +1,7 @@
 """Fly a collocation optimum open loop through the simulator's own step, as a check.
 
 The optimal dC_L/dt is the Hermite-Simpson control (quadratic through node, midpoint, node on
-each interval); each step of ``soaring_sim.climb.advance`` (RK4, command held, C_L limits)
+each interval); each step of ``soaring_sim.core.climb.advance`` (RK4, command held, C_L limits)
 holds its mean over the step (Simpson's rule), so C_L follows the collocation exactly and what
 differs is the discretisation of the rest of the state and the open-loop drift.
 """
@@ -13,10 +13,10 @@ import math
 
 import numpy as np
 
-from ..climb import Plant, advance
-from ..config import ClimbConfig
-from ..model import FloatArray
-from .collocation import Solution
+from soaring_sim.core.climb import Plant, advance
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.model import FloatArray
+from soaring_sim.optimal.collocation import Solution
 
 
 def control_at(solution: Solution, t_s: FloatArray | float, column: int = 0) -> FloatArray:

@@ -2,8 +2,9 @@
 
 The published problem of Zhao (2004, Optim. Control Appl. Meth. 25) as posed by Darby, Hager &
 Rao (2011, GPOPS, LGR pseudospectral) and by the yapss examples (clockwise loop), in US units
-(ft, s, slug). It is the benchmark's own model, not the albatross model of ``soaring_sim.model``:
-wind W = beta h along +x (out of the north), altitude h up, heading psi from +y toward +x:
+(ft, s, slug). It is the benchmark's own model, not the albatross model of
+``soaring_sim.core.model``: wind W = beta h along +x (out of the north), altitude h up,
+heading psi from +y toward +x:
 
     xdot = V cos(gamma) sin(psi) + W          ydot = V cos(gamma) cos(psi)      hdot = V sin(gamma)
     Vdot = -D/m - g sin(gamma) - Wdot cos(gamma) sin(psi)
@@ -25,7 +26,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .collocation import Guess, Ocp, Solution, solve
+from soaring_sim.optimal.collocation import Guess, Ocp, Solution, solve
 
 BETA_PUBLISHED_PER_S = 0.0635869566
 M_SLUG = 5.6

@@ -1,0 +1,1 @@
+"""Benchmarks that print figures: the graph, real time, the sweeps and the optimal baseline."""

@@ -1,0 +1,24 @@
+"""Morphology of the supplement's Table 1 (Pennycuick 1982 and Richardson et al. 2018)."""
+
+from __future__ import annotations
+
+from soaring_sim.core.model import Airframe
+
+SPECIES: dict[str, Airframe] = {
+    'WAN_a': Airframe(name='WAN_a', m_kg=8.73, S_m2=0.611, AR=15.0),
+    'BBA': Airframe(name='BBA', m_kg=3.79, S_m2=0.356, AR=13.1),
+    'GHA': Airframe(name='GHA', m_kg=3.79, S_m2=0.352, AR=13.5),
+    'WAN_b': Airframe(name='WAN_b', m_kg=12.0, S_m2=0.84, AR=12.56),
+}
+"""Keyed by the names used on the command line; WAN is an alias of WAN_a."""
+
+ALIASES = {'WAN': 'WAN_a', 'WAN(a)': 'WAN_a', 'WAN(b)': 'WAN_b'}
+
+
+def get_airframe(name: str) -> Airframe:
+    """Look a species up by name or alias; raise ValueError naming the known ones."""
+    key = ALIASES.get(name, name)
+    if key not in SPECIES:
+        known = ', '.join([*SPECIES, *ALIASES])
+        raise ValueError(f'unknown species {name!r} (known: {known})')
+    return SPECIES[key]

@@ -1,0 +1,176 @@
+"""``soaring_graph``: fly one windward climb through the ROS 2 graph, record it, and summarise it.
+
+Writes into --out: bag/ (rosbag2, MCAP), summary.json, climb.png, params.yaml and logs/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from soaring_common.cli import OneLineParser, parse_assignments  # noqa: F401 (re-exported)
+from soaring_common.contract import STATE_TOPIC
+from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
+from soaring_common.signals import interrupt_on_signals
+from soaring_sim.core.climb import fly_climb
+from soaring_sim.core.config import ClimbConfig, config_from_mapping
+from soaring_sim.core.paper_reading import fig2_state
+from soaring_sim.core.summary import climb_summary_of, format_summary
+from soaring_sim.core.version import code_version
+from soaring_sim.graph.launcher import GraphInterrupted, run_graph_and_read
+from soaring_sim.graph.supervisor import GraphError
+
+EXIT_GRAPH_FAILED = 3
+REALTIME_FIELDS = ('dt_s', 'rate_hz', 'missed_deadlines', 'stale_steps', 'commands_received',
+                   'lateness_ms_max', 'latency_ms_p50', 'latency_ms_p99', 'latency_ms_max')
+"""What a real-time run's dynamics node reports that summary.json passes on (see
+soaring_sim.nodes.realtime_clock); dt_s replaces the configured one, which real time ignores."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineParser(
+        prog='soaring_graph',
+        description='Fly one ESC windward climb through the ROS 2 graph (dynamics, sensor, ESC '
+                    'and recorder as separate processes, lockstep or, with --set mode=realtime, '
+                    'on the wall clock at rate_hz), record it to an MCAP rosbag2 bag and '
+                    'summarise it.',
+        epilog='Any setting of soaring_sim.core.config.ClimbConfig can be given with --set, e.g. '
+               '--set VW_ref_mps=8 --set dt_s=0.001. DDS discovery stays on loopback unless '
+               'ROS_AUTOMATIC_DISCOVERY_RANGE is set.')
+    parser.add_argument('--out', type=Path, default=None,
+                        help='output directory (default: runs/<species>-<objective>-<time>)')
+    parser.add_argument('--species', help='WAN (=WAN_a), WAN_a, BBA, GHA or WAN_b (default WAN)')
+    parser.add_argument('--objective', choices=('edot', 'wdot'), help='J measured (default edot)')
+    parser.add_argument('--phi-deg', type=float, help='fixed roll angle in deg (default 10)')
+    parser.add_argument('--set', dest='settings', action='append', default=[], metavar='KEY=VALUE',
+                        help='any other climb setting; repeatable')
+    parser.add_argument('--params-file', type=Path,
+                        help='YAML of settings: a flat mapping or a ROS parameters file')
+    parser.add_argument('--in-process', action='store_true',
+                        help='fly the same cores in this process instead of the graph (no bag)')
+    parser.add_argument('--no-pin', action='store_true',
+                        help='let the OS place the nodes (default in lockstep: dynamics, sensor '
+                             'and ESC on one CPU, the recorder on the others)')
+    parser.add_argument('--timeout-s', type=float, default=600.0,
+                        help='give up on a graph run after this wall time (default 600)')
+    return parser
+
+
+def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
+    """Merge --params-file, then --set, then the named options (later wins), over the species'
+    Fig. 2 grid state (soaring_sim.core.paper_reading.fig2_state) where one is named."""
+    values: dict[str, Any] = {}
+    if args.params_file is not None:
+        values |= _read_settings_file(args.params_file)
+    values |= parse_assignments(args.settings)
+    for key, value in (('species', args.species), ('objective', args.objective),
+                       ('phi_deg', args.phi_deg)):
+        if value is not None:
+            values[key] = value
+    return fig2_state(str(values.get('species', 'WAN'))) | values
+
+
+def _read_settings_file(path: Path) -> dict[str, Any]:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ValueError(f'cannot read {path}: {exc.strerror}') from None
+    except yaml.YAMLError as exc:
+        raise ValueError(f'{path} is not YAML: {str(exc).splitlines()[0]}') from None
+    if isinstance(data, dict) and len(data) == 1:
+        inner = next(iter(data.values()))
+        if isinstance(inner, dict) and 'ros__parameters' in inner:
+            data = inner['ros__parameters']
+    if not isinstance(data, dict):
+        raise ValueError(f'{path} must hold a mapping of settings')
+    return data
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    interrupt_on_signals()
+    try:
+        config = config_from_mapping(settings_from_args(args))
+    except ValueError as exc:
+        print(f'soaring_graph: {exc}', file=sys.stderr)
+        return EXIT_BAD_INPUT
+    # rosbags and matplotlib load only once the settings are known to be good, so that bad
+    # input is refused in well under a second, even on a loaded machine.
+    from soaring_sim.bags.run_bag import BagError
+
+    out = args.out or Path('runs') / (f'{config.species}-{config.objective}-'
+                                      f'{datetime.now():%Y%m%d-%H%M%S}')
+    if (out / 'bag').exists():
+        print(f'soaring_graph: {out / "bag"} already exists; choose another --out',
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        if args.in_process:
+            columns, wall_s, extra = _fly_in_process(config)
+        else:
+            columns, wall_s, extra = _fly_graph(config, out, args.timeout_s,
+                                                pin_cpus=not args.no_pin)
+    except GraphError as exc:
+        print(f'soaring_graph: graph failed: {exc}', file=sys.stderr)
+        return EXIT_GRAPH_FAILED
+    except BagError as exc:
+        print(f'soaring_graph: {exc}', file=sys.stderr)
+        return EXIT_GRAPH_FAILED
+    except _Interrupted as exc:
+        print(f'soaring_graph: interrupted; partial bag kept at {exc}', file=sys.stderr)
+        return EXIT_INTERRUPTED
+    summary = _write_outputs(config, out, columns, wall_s, extra)
+    print(f'{config.species} {config.objective} phi={config.phi_deg:g} deg -> {out}')
+    print(format_summary(summary))
+    return 0
+
+
+_Interrupted = GraphInterrupted
+
+
+def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bool = True):
+    run, record = run_graph_and_read(config, out, timeout_s=timeout_s, pin_cpus=pin_cpus)
+    columns = record.streams[STATE_TOPIC].columns()
+    wall_s = float(run.done.get('wall_s', float('nan')))
+    extra = {'mode': f"{run.done.get('mode', config.mode)} graph",
+             'end_reason': run.done.get('reason'), 'bag': str(run.bag),
+             'message_counts': record.counts,
+             'cpus': run.placement.describe() if run.placement else 'not pinned'}
+    if config.mode == 'realtime':
+        extra |= {key: run.done.get(key) for key in REALTIME_FIELDS}
+    return columns, wall_s, extra
+
+
+def _fly_in_process(config: ClimbConfig):
+    started = time.perf_counter()
+    trajectory = fly_climb(config)
+    wall_s = time.perf_counter() - started
+    return trajectory.columns(), wall_s, {'mode': 'in-process', 'end_reason': trajectory.end_reason}
+
+
+def _write_outputs(config: ClimbConfig, out: Path, c: dict[str, Any], wall_s: float,
+                   extra: dict[str, Any]) -> dict[str, Any]:
+    from soaring_sim.graph.climb_figure import plot_climb
+
+    out.mkdir(parents=True, exist_ok=True)
+    climb = climb_summary_of(c)
+    summary = {'species': config.species, 'objective': config.objective,
+               'phi_deg': config.phi_deg} | climb | {
+        'wall_s': wall_s, 'rtf': climb['t_f_s'] / wall_s if wall_s > 0 else float('nan'),
+        'dt_s': config.dt_s, 'code_version': code_version()} | extra
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+    plot_climb(out / 'climb.png',
+               title=f'{config.species}, J_{config.objective}, phi = {config.phi_deg:g} deg',
+               t_s=c['t'], x_m=c['x'], y_m=c['y'], z_m=c['z'], E_J=c['E'], C_L=c['C_L'])
+    return summary
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,275 @@
+"""The vehicle node: flies a Vehicle (soaring_sim.core.vehicle) and publishes /clock,
+/bird/state and /bird/odom, answering /esc/command.
+
+How it steps is its driver's job, chosen by the ``mode`` setting: lockstep
+(soaring_sim.nodes.lockstep_driver, the default: each step waits for the command answering the
+state) or real time (soaring_sim.nodes.realtime_driver: steps on the wall clock at
+``rate_hz``). Both serve their commands with the one spin loop of soaring_common.spin.
+
+``run_for_s`` (a parameter of this node only, default 0 = one climb) keeps the vehicle flying:
+a climb that ends before t = run_for_s is followed by a new lap, whose first state is the
+initial state again (the physics and its lap-local time restart; stamps keep counting); the run
+ends at the first state at or after run_for_s, with end reason ``run_for_s`` unless the climb
+ended there too. ``laps`` in the report counts the climbs begun. A controller silent for
+``command_timeout_s`` (also at start) ends the run (exit 3).
+
+At the end the node prints ``dynamics: done {json}`` (reason, steps, laps, t_f_s, wall_s, and in
+real time the driver's figures), which the launcher reads; when interrupted in real time it
+prints the same figures as ``dynamics: stopped {json}`` before its one-line reason.
+``dynamics_node --help`` lists the parameters.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import rclpy
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.publisher import Publisher
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from soaring_common.contract import (
+    CLOCK_TOPIC,
+    COMMAND_TOPIC,
+    LINK_QOS,
+    ODOM_TOPIC,
+    STATE_TOPIC,
+    stamp_ns_of,
+)
+from soaring_common.params import (
+    EXIT_INTERRUPTED,
+    EXIT_PEER_LOST,
+    declare_settings,
+    exit_on_help,
+    fail,
+)
+from soaring_common.settings import Setting
+from soaring_common.signals import flush_publishers, init_with_stop_request
+from soaring_common.simtime import stamp_seconds, step_stamp_ns
+from soaring_common.spin import spin_until
+from soaring_sim.core.config import CLIMB_SETTINGS, config_from_mapping
+from soaring_sim.core.vehicle import PointMassVehicle, Vehicle
+from soaring_sim.nodes.lockstep_driver import LockstepDriver
+from soaring_sim.nodes.messages import VehicleWire, command_from_msg
+from soaring_sim.nodes.realtime_clock import stepping_config
+from soaring_sim.nodes.realtime_driver import RealtimeDriver
+
+NODE_NAME = 'dynamics'
+SUMMARY = ('integrates the vehicle and publishes /clock, /bird/state and /bird/odom, one step '
+           'per /esc/command (lockstep) or on the wall clock (realtime)')
+PLANT_FIELDS = (
+    'species', 'm_kg', 'S_m2', 'AR', 'VW_ref_mps', 'z_ref_m', 'h0_m', 'z0_m', 'V0_mps',
+    'gamma0_deg', 'psi0_deg', 'phi_deg', 'CL0', 'CL_min', 'CL_max', 'dt_s', 't_max_s',
+    'V_min_mps', 'mode', 'rate_hz',
+)
+"""The climb settings the vehicle uses (soaring_sim.core.config.CLIMB_SETTINGS)."""
+NODE_SETTINGS: dict[str, Setting] = {s.name: s for s in (
+    Setting(name='required_state_subscribers', kind=int, default=1, low=0,
+            doc='subscribers of /bird/state to wait for before step 0'),
+    Setting(name='command_timeout_s', kind=float, default=10.0, unit='s', low=0.0,
+            low_open=True, doc='wall time without a command after which the run is abandoned'),
+    Setting(name='run_for_s', kind=float, default=0.0, unit='s', low=0.0,
+            doc='keep flying new laps of the climb until this simulated time; 0 = one climb'),
+)}
+SETTINGS = (*(CLIMB_SETTINGS[name] for name in PLANT_FIELDS), *NODE_SETTINGS.values())
+RUN_FOR_REASON = 'run_for_s'
+"""End reason of a run cut at run_for_s in the middle of a climb."""
+STOPPED_PREFIX = f'{NODE_NAME}: stopped '
+
+Outgoing = list[tuple[Publisher, Any]]
+
+
+@dataclass(frozen=True, kw_only=True)
+class NextState:
+    """State k+1, already taken by the vehicle, before it is published."""
+
+    reason: str | None
+    """Why the climb ends at this state, or None."""
+    new_lap: bool
+    """The initial state again, after a climb that ended before run_for_s."""
+
+
+class DynamicsNode(Node):
+    """Publishes the vehicle's state k and steps it on the commands its driver hands over."""
+
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME)
+        values = declare_settings(self, SETTINGS)
+        node_values = {name: values.pop(name) for name in NODE_SETTINGS}
+        self.required_subscribers = node_values['required_state_subscribers']
+        self.command_timeout_s = node_values['command_timeout_s']
+        self.config = stepping_config(config_from_mapping(values))
+        self.realtime = self.config.mode == 'realtime'
+        self.vehicle: Vehicle = PointMassVehicle(self.config)
+        run_for_s = node_values['run_for_s']
+        self.last_k = math.ceil(run_for_s / self.vehicle.dt_s - 1e-6) if run_for_s else None
+        """Index of the last state when run_for_s is set."""
+        self.k = 0
+        self.laps = 1
+        self.stamp_ns = 0
+        self.reason: str | None = None
+        self.done = False
+        self.error: str | None = None
+        self.started = False
+        self.first_command_at = math.nan
+        self.last_progress = time.monotonic()
+        self.wire = VehicleWire()
+        self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, LINK_QOS)
+        self.state_pub = self.create_publisher(JointState, STATE_TOPIC, LINK_QOS)
+        self.odom_pub = self.create_publisher(Odometry, ODOM_TOPIC, LINK_QOS)
+        self.command_sub = self.create_subscription(JointState, COMMAND_TOPIC, self.on_command,
+                                                    LINK_QOS)
+        self.driver = RealtimeDriver(self) if self.realtime else LockstepDriver(self)
+        self.create_timer(0.05, self.supervise)
+
+    def supervise(self) -> None:
+        """Start once the graph is connected; abandon the run if commands stop coming."""
+        now = time.monotonic()
+        if not self.started:
+            if (self.count_subscribers(self.state_pub.topic_name) >= self.required_subscribers
+                    and self.count_publishers(self.command_sub.topic_name) >= 1):
+                self.started = True
+                self.last_progress = now
+                self.publish_state()
+            elif now - self.last_progress > self.command_timeout_s:
+                self.error = 'no sensor/ESC found on /bird/state and /esc/command'
+            return
+        if now - self.last_progress > self.command_timeout_s:
+            esc_present = self.count_publishers(self.command_sub.topic_name) > 0
+            missing = 'sensor or ESC node silent' if esc_present else 'ESC node gone'
+            self.error = (f'no command for state {self.k} within {self.command_timeout_s:g} s '
+                          f'({missing})')
+
+    @property
+    def final(self) -> bool:
+        """The state last published ends the run."""
+        return self.reason is not None if self.last_k is None else self.k >= self.last_k
+
+    @property
+    def end_reason(self) -> str | None:
+        """Why the run ended: the climb's reason, or run_for_s when cut mid-climb."""
+        return self.reason if self.reason is not None or self.last_k is None else RUN_FOR_REASON
+
+    def outgoing(self, k: int) -> Iterator[tuple[Publisher, Any]]:
+        """The messages of the vehicle's present state as state k, /bird/state first: it is on
+        the critical path of the loop; clock and odometry are not (built lazily, so lockstep
+        publishes the state at once)."""
+        stamp_ns = step_stamp_ns(k, self.vehicle.dt_s)
+        state = self.vehicle.report()
+        yield self.state_pub, self.wire.state_bytes(stamp_ns, state.x, state.derived)
+        yield self.clock_pub, self.wire.clock_bytes(stamp_ns)
+        yield self.odom_pub, self.wire.odom_bytes(stamp_ns, state.x, state.ground_velocity_mps)
+
+    def publish_state(self, outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
+        """Publish state k (``outgoing``: its messages when already built)."""
+        self.stamp_ns = step_stamp_ns(self.k, self.vehicle.dt_s)
+        if self.realtime:
+            self.driver.published(self.stamp_ns)
+        self.send(outgoing if outgoing is not None else self.outgoing(self.k))
+
+    @staticmethod
+    def send(outgoing: Iterable[tuple[Publisher, Any]]) -> None:
+        """Publish messages in order."""
+        for pub, msg in outgoing:
+            pub.publish(msg)
+
+    def prepare_next(self, u_CL_per_s: float) -> NextState:
+        """Take the vehicle to state k+1: one step with the command held, or back to its
+        initial state for a new lap when the climb ended at state k."""
+        if self.reason is not None:
+            self.vehicle.reset()
+            return NextState(reason=None, new_lap=True)
+        return NextState(reason=self.vehicle.step(u_CL_per_s), new_lap=False)
+
+    def advance(self, nxt: NextState,
+                outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
+        """Make ``nxt`` state k+1 and publish it."""
+        self.laps += nxt.new_lap
+        self.reason = nxt.reason
+        self.k += 1
+        self.publish_state(outgoing)
+
+    def on_command(self, msg: JointState) -> None:
+        """Hand a command to the driver (lockstep answers only the state last published)."""
+        if not self.started or self.done:
+            return
+        stamp_ns = stamp_ns_of(msg.header.stamp)
+        now = time.monotonic()
+        if self.realtime or stamp_ns == self.stamp_ns:
+            self.last_progress = now
+            if math.isnan(self.first_command_at):
+                self.first_command_at = now
+        self.driver.on_command(stamp_ns, msg, now)
+
+    def finite_command(self, msg: JointState) -> float:
+        """dC_L/dt of a command, 0 (C_L held) when it is not finite."""
+        u = command_from_msg(msg)
+        if not math.isfinite(u):
+            self.get_logger().warning(f'non-finite command at step {self.k}; holding C_L')
+            u = 0.0
+        return u
+
+    def report(self) -> dict[str, Any]:
+        """Mode, step and laps, with the driver's figures."""
+        return {'mode': self.config.mode, 'dt_s': self.vehicle.dt_s,
+                'laps': self.laps} | self.driver.report()
+
+    def flush(self) -> None:
+        """Publish what is held back, then wait until every subscriber has acknowledged what
+        was published."""
+        if self.realtime:
+            self.driver.publish_trailing()
+        flush_publishers([self.clock_pub, self.state_pub, self.odom_pub])
+
+
+def main(argv: list[str] | None = None) -> None:
+    argv = argv if argv is not None else sys.argv
+    exit_on_help(NODE_NAME, argv, SETTINGS, SUMMARY)
+    stop = init_with_stop_request(argv)
+    try:
+        node = DynamicsNode()
+    except ValueError as exc:
+        fail(NODE_NAME, f'bad parameter: {exc}')
+    spin_until(node, [node.command_sub],
+               lambda: node.started or node.error is not None or stop.requested)
+    started = time.monotonic()
+    if node.started and not stop.requested:
+        print(f'{NODE_NAME}: graph connected; stepping', flush=True)
+        node.driver.run(stop)
+    if stop.requested:
+        if node.realtime and node.driver.schedule is not None:
+            print(f'{STOPPED_PREFIX}{json.dumps(node.report() | {"steps": node.k})}', flush=True)
+        print(f'{NODE_NAME}: interrupted at step {node.k}', file=sys.stderr, flush=True)
+        node.flush()
+        node.destroy_node()
+        rclpy.try_shutdown()
+        sys.exit(EXIT_INTERRUPTED)
+    if node.error is not None:
+        fail(NODE_NAME, node.error, EXIT_PEER_LOST)
+    finished = time.monotonic()
+    wall_s = finished - started
+    # Steps after the first: the first command also waits for the sensor-ESC link to be
+    # discovered, a start-up cost rather than a stepping one.
+    stepping_s = finished - node.first_command_at
+    node.flush()
+    t_f = stamp_seconds(node.stamp_ns)
+    reason = node.end_reason
+    node.get_logger().info(f'climb ended ({reason}) after {node.k} steps, t_f = {t_f:.3f} s')
+    done = {'reason': reason, 'steps': node.k, 't_f_s': t_f, 'wall_s': wall_s,
+            'first_step_s': wall_s - stepping_s,
+            'steady_steps_per_s': (node.k - 1) / stepping_s} | node.report()
+    print(f'{NODE_NAME}: done {json.dumps(done)}', flush=True)
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,1 @@
+"""Sensor faults (noise, bias, delay, dropout, quantisation) against the energy gained."""

@@ -1,0 +1,217 @@
+"""Robustness of the climb to one sensor fault: plan the runs (fault values x seeds), fly them
+(in this process or through the ROS 2 graph), tabulate every run, summarise per fault value and
+plot delta_E against the fault value."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections import Counter
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from soaring_common import tables  # noqa: E402
+from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC  # noqa: E402
+from soaring_sim.core.climb import fly_climb  # noqa: E402
+from soaring_sim.core.config import ClimbConfig, validate  # noqa: E402
+from soaring_sim.core.summary import climb_summary_of  # noqa: E402
+from soaring_sim.graph.launcher import run_graph_and_read  # noqa: E402
+from wind_sensor.faults import FAULT_NAMES  # noqa: E402
+
+FAULTS = FAULT_NAMES
+J_UNITS = {'edot': 'm/s', 'wdot': 'm/s^2'}
+RUN_COLUMNS = ('fault', 'value', 'seed', 'delta_E_J', 't_f_s', 'end_reason', 'n_max', 'CL_min',
+               'CL_max', 'steps', 'dropped', 'mode')
+SUMMARY_COLUMNS = ('value', 'runs', 'delta_E_mean_J', 'delta_E_std_J', 'delta_E_min_J',
+                   'delta_E_max_J', 't_f_mean_s', 'n_max', 'end_reasons')
+
+FaultValue = float | int
+
+
+@dataclass(frozen=True, kw_only=True)
+class Case:
+    """One run of the study: the fault value, the seed and the full settings."""
+
+    fault: str
+    value: FaultValue
+    seed: int
+    config: ClimbConfig
+
+    def label(self) -> str:
+        """A name for the run's directory."""
+        return f'{self.fault}-{self.value:g}-seed{self.seed}'
+
+
+@dataclass(frozen=True, kw_only=True)
+class Flight:
+    """What a flyer returns: the state columns, the measured J and why the climb ended."""
+
+    columns: dict[str, np.ndarray]
+    J: np.ndarray
+    end_reason: str
+
+
+def check_fault(fault: str) -> str:
+    """``fault`` if it is one of FAULTS, else ValueError naming the choices."""
+    if fault not in FAULTS:
+        raise ValueError(f'unknown fault {fault!r} (choose {", ".join(FAULTS)})')
+    return fault
+
+
+def fault_values(fault: str, values: Sequence[float] = (),
+                 span: tuple[float, float, int] | None = None) -> list[FaultValue]:
+    """The sorted distinct values of ``values`` and of ``span`` = (min, max, count), evenly
+    spaced; delay_steps values must be whole numbers (a span is rounded to whole steps)."""
+    check_fault(fault)
+    chosen = [float(v) for v in values]
+    if span is not None:
+        low, high, count = span
+        if count < 1:
+            raise ValueError(f'--range COUNT must be >= 1, got {count}')
+        if not low <= high:
+            raise ValueError(f'--range min ({low:g}) must not exceed max ({high:g})')
+        grid = np.linspace(low, high, count)
+        chosen += [float(v) for v in (np.round(grid) if fault == 'delay_steps' else grid)]
+    if not chosen:
+        raise ValueError('no fault values: give --values and/or --range')
+    bad = [v for v in chosen if not math.isfinite(v)]
+    if bad:
+        raise ValueError(f'{fault} values must be finite, got {bad[0]!r}')
+    if fault == 'delay_steps':
+        if any(v != round(v) for v in chosen):
+            raise ValueError(f'delay_steps values must be whole numbers, got '
+                             f'{next(v for v in chosen if v != round(v))!r}')
+        return sorted({int(v) for v in chosen})
+    return sorted(set(chosen))
+
+
+def plan(base: ClimbConfig, fault: str, values: Sequence[FaultValue],
+         seeds: Sequence[int]) -> list[Case]:
+    """Every (value, seed) pair, the rest as in ``base``; each config validated."""
+    check_fault(fault)
+    if not seeds:
+        raise ValueError('no seeds given')
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f'seeds repeat: {list(seeds)}')
+    cases = []
+    for value in values:
+        for seed in seeds:
+            config = validate(dataclasses.replace(base, **{fault: value, 'seed': seed}))
+            cases.append(Case(fault=fault, value=value, seed=seed, config=config))
+    return cases
+
+
+def fly_in_process(case: Case) -> Flight:
+    """One run through the in-process loop."""
+    trajectory = fly_climb(case.config)
+    return Flight(columns=trajectory.columns(), J=trajectory.J,
+                  end_reason=trajectory.end_reason)
+
+
+def graph_flyer(out_dir: Path, timeout_s: float = 300.0) -> Callable[[Case], Flight]:
+    """A flyer sending each run through the ROS 2 graph, one bag per run under ``out_dir``."""
+
+    def fly(case: Case) -> Flight:
+        run, record = run_graph_and_read(case.config, out_dir / case.label(), measurements=True,
+                                         timeout_s=timeout_s, progress=False)
+        return Flight(columns=record.streams[STATE_TOPIC].columns(),
+                      J=record.streams[MEASUREMENT_TOPIC].position[:, 0],
+                      end_reason=str(run.done.get('reason', 'unknown')))
+
+    return fly
+
+
+def run_row(case: Case, flight: Flight, mode: str) -> dict[str, Any]:
+    """The CSV row of one run."""
+    summary = climb_summary_of(flight.columns)
+    return {'fault': case.fault, 'value': case.value, 'seed': case.seed,
+            'delta_E_J': summary['delta_E_J'], 't_f_s': summary['t_f_s'],
+            'end_reason': flight.end_reason, 'n_max': summary['n_max'],
+            'CL_min': summary['CL_min'], 'CL_max': summary['CL_max'],
+            'steps': summary['steps'], 'dropped': int(np.count_nonzero(np.isnan(flight.J))),
+            'mode': mode}
+
+
+def fly_all(cases: Iterable[Case], fly: Callable[[Case], Flight], mode: str,
+            progress: Callable[[Iterable[Case]], Iterable[Case]] = iter) -> list[dict[str, Any]]:
+    """Fly every case in turn; one row each."""
+    return [run_row(case, fly(case), mode) for case in progress(cases)]
+
+
+def summarise(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per fault value: run count, delta_E mean, std (ddof 1), min, max, mean t_f, largest
+    n and end reasons. Statistics are over the finite delta_E only."""
+    table = []
+    for value in sorted({row['value'] for row in rows}):
+        mine = [row for row in rows if row['value'] == value]
+        gains = np.array([row['delta_E_J'] for row in mine], dtype=float)
+        gains = gains[np.isfinite(gains)]
+        ends = Counter(row['end_reason'] for row in mine)
+        table.append({
+            'value': value, 'runs': len(mine),
+            'delta_E_mean_J': float(np.mean(gains)) if gains.size else math.nan,
+            'delta_E_std_J': float(np.std(gains, ddof=1)) if gains.size > 1 else 0.0,
+            'delta_E_min_J': float(np.min(gains)) if gains.size else math.nan,
+            'delta_E_max_J': float(np.max(gains)) if gains.size else math.nan,
+            't_f_mean_s': float(np.mean([row['t_f_s'] for row in mine])),
+            'n_max': float(np.max([row['n_max'] for row in mine])),
+            'end_reasons': ' '.join(f'{name}:{count}' for name, count in sorted(ends.items())),
+        })
+    return table
+
+
+write_csv = tables.write_csv
+"""``rows`` as CSV with a header of ``columns`` (soaring_common.tables)."""
+
+
+def format_table(table: Sequence[dict[str, Any]], fault: str) -> str:
+    """The per-value summary as a Markdown table (floats to 4 significant figures)."""
+    header = [fault if c == 'value' else c for c in SUMMARY_COLUMNS]
+    return tables.markdown_table(table, SUMMARY_COLUMNS, header)
+
+
+def fault_axis_label(fault: str, config: ClimbConfig) -> str:
+    """The x-axis label of ``fault`` with its unit."""
+    unit = J_UNITS.get(config.objective, 'units of J')
+    return {
+        'noise_sigma': f'noise_sigma ({unit})',
+        'bias': f'bias ({unit})',
+        'delay_steps': f'delay_steps (steps of {config.dt_s * 1e3:g} ms)',
+        'dropout_prob': 'dropout_prob',
+        'quant_step': f'quant_step ({unit})',
+    }[fault]
+
+
+def plot_robustness(rows: Sequence[dict[str, Any]], path: Path, *, fault: str,
+                    config: ClimbConfig, mode: str) -> Path:
+    """delta_E against the fault value: each seed a dot, the mean a line with std error bars,
+    the min-max spread a band."""
+    table = summarise(rows)
+    x = np.array([row['value'] for row in table], dtype=float)
+    mean = np.array([row['delta_E_mean_J'] for row in table])
+    fig, ax = plt.subplots(figsize=(7.0, 4.5), constrained_layout=True)
+    ax.fill_between(x, [row['delta_E_min_J'] for row in table],
+                    [row['delta_E_max_J'] for row in table], color='tab:blue', alpha=0.18,
+                    label='min-max over seeds')
+    ax.errorbar(x, mean, yerr=[row['delta_E_std_J'] for row in table], color='tab:blue',
+                marker='o', capsize=4, label='mean +- std')
+    ax.scatter([row['value'] for row in rows], [row['delta_E_J'] for row in rows], s=14,
+               color='black', alpha=0.6, zorder=3, label='one seed')
+    seeds = len({row['seed'] for row in rows})
+    ax.set_xlabel(fault_axis_label(fault, config))
+    ax.set_ylabel(r'$\Delta E$ (J)')
+    ax.set_title(f'{config.species}, J_{config.objective}, phi = {config.phi_deg:g} deg: '
+                 f'energy gain against {fault} ({seeds} seeds, {mode})', fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

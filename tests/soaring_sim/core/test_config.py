@@ -1,0 +1,77 @@
+"""ClimbConfig checks: every bad value is refused with a ValueError naming the field."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import pytest
+
+from soaring_sim.core.config import ClimbConfig, config_from_mapping, validate
+
+
+def _via_validate(values: dict[str, Any]) -> ClimbConfig:
+    """Build the dataclass directly and validate it."""
+    return validate(ClimbConfig(**values))
+
+
+Builder = Callable[[dict[str, Any]], ClimbConfig]
+BUILDERS: list[Builder] = [_via_validate, config_from_mapping]
+BUILDER_IDS = ['validate', 'config_from_mapping']
+
+BAD_VALUES: list[tuple[dict[str, Any], str]] = [
+    ({'species': 'Dodo'}, r"^unknown species 'Dodo' \(known: WAN_a, BBA, GHA, WAN_b"),
+    ({'m_kg': math.nan}, r'^m_kg must be finite'),
+    ({'m_kg': -1.0}, r'^m_kg must be >= 0'),
+    ({'VW_ref_mps': math.nan}, r'^VW_ref_mps must be finite'),
+    ({'VW_ref_mps': -2.0}, r'^VW_ref_mps must be >= 0'),
+    ({'z0_m': 1e-3}, r'^z0_m \(0\.001\) must be above h0_m'),
+    ({'z0_m': 5e-4}, r'^z0_m \(0\.0005\) must be above h0_m'),
+    ({'dt_s': 0.0}, r'^dt_s must be > 0'),
+    ({'dt_s': -0.005}, r'^dt_s must be > 0'),
+    ({'omega_radps': 0.0}, r'^omega_radps must be > 0'),
+    ({'omega_radps': -20.0}, r'^omega_radps must be > 0'),
+    ({'seed': 1.5}, r'^seed must be'),
+]
+
+
+@pytest.mark.parametrize('build', BUILDERS, ids=BUILDER_IDS)
+@pytest.mark.parametrize(
+    ('values', 'match'),
+    BAD_VALUES,
+    ids=[next(iter(v)) + '=' + repr(v[next(iter(v))]) for v, _ in BAD_VALUES],
+)
+def test_bad_value_is_refused_by_name(build: Builder, values: dict[str, Any], match: str) -> None:
+    """Both entry points refuse the value with a one-line reason naming the field."""
+    with pytest.raises(ValueError, match=match) as info:
+        build(values)
+    assert '\n' not in str(info.value)
+
+
+def test_unknown_key_is_refused_by_name() -> None:
+    """A mapping with a setting ClimbConfig does not have is refused, naming the key."""
+    with pytest.raises(ValueError, match=r'^unknown setting\(s\): wingspan_m$'):
+        config_from_mapping({'wingspan_m': 3.0, 'phi_deg': 15.0})
+
+
+def test_defaults_validate() -> None:
+    """The defaults are a valid climb, through both entry points."""
+    assert validate(ClimbConfig()) == ClimbConfig()
+    assert config_from_mapping({}) == ClimbConfig()
+    assert config_from_mapping(ClimbConfig().as_dict()) == ClimbConfig()
+
+
+def test_int_for_float_field_is_accepted_as_float() -> None:
+    """phi_deg=20 (an int, as a YAML or CLI value may arrive) is taken as 20.0."""
+    config = config_from_mapping({'phi_deg': 20})
+    assert config.phi_deg == 20.0
+    assert isinstance(config.phi_deg, float)
+    assert validate(ClimbConfig(phi_deg=20)).phi_deg == 20
+
+
+def test_mapping_values_are_coerced_to_field_types() -> None:
+    """Strings from a command line become the field's type; an integral int seed is kept."""
+    config = config_from_mapping({'dt_s': '0.01', 'seed': 3, 'species': 'BBA'})
+    assert (config.dt_s, config.seed, config.species) == (0.01, 3, 'BBA')
+    assert config.airframe().m_kg == 3.79

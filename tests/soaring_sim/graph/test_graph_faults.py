@@ -1,0 +1,141 @@
+"""The graph under faults: bad input, a node that dies mid-run, Ctrl-C. Each ends within 10 s
+with a one-line reason, and the bag still reads back."""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from graph_helpers import GRAPH_COMMAND, finish, kill_session, start_graph, wait_for_steps
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
+from soaring_sim.bags.run_bag import read_run
+
+pytestmark = pytest.mark.graph
+LONG_CLIMB = ('dt_s=0.0002', 't_max_s=30.0')
+"""About 10,000 steps: long enough to still be flying when the fault is injected."""
+
+
+@pytest.mark.parametrize(('setting', 'reason'), [
+    ('species=DODO', "unknown species 'DODO'"),           # a name
+    ('z0_m=0.001', r'z0_m \(0.001\) must be above h0_m'),  # a check across two fields
+])
+def test_graph_command_refuses_bad_input_in_one_line(setting: str, reason: str,
+                                                     tmp_path: Path) -> None:
+    """The README's promise: bad input is refused with exit code 2 and one line, before any
+    node starts. (Which values are bad is ClimbConfig's, tested in test_config.py; these are
+    two representatives, to show the refusal reaches the command.)"""
+    result = subprocess.run([*GRAPH_COMMAND, '--out', str(tmp_path / 'run'), '--set', setting],
+                            capture_output=True, text=True, timeout=10)
+    assert result.returncode == EXIT_BAD_INPUT == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert re.search(reason, lines[0]), lines[0]
+    assert not (tmp_path / 'run' / 'bag').exists()
+
+
+@pytest.mark.parametrize(('module', 'parameter', 'named'), [
+    ('soaring_sim.nodes.dynamics_node', 'species:=DODO', 'DODO'),
+    ('soaring_sim.nodes.dynamics_node', 'm_kg:=.nan', 'm_kg'),
+    ('soaring_sim.nodes.dynamics_node', 'VW_ref_mps:=-1.0', 'VW_ref_mps'),
+    ('soaring_sim.nodes.dynamics_node', 'z0_m:=0.0005', 'z0_m'),
+    ('soaring_sim.nodes.dynamics_node', 'dt_s:=0.0', 'dt_s'),
+    ('wind_sensor.sensor_node', 'objective:=lift', 'lift'),
+    ('wind_sensor.sensor_node', 'noise_sigma:=-1.0', 'sigma'),
+    ('esc_controller.esc_node', 'omega_radps:=0.0', 'omega_radps'),
+    ('esc_controller.esc_node', 'a1:=.nan', 'a1'),
+])
+def test_node_refuses_bad_parameter_in_one_line(module: str, parameter: str, named: str,
+                                                ros_domain: int) -> None:
+    result = subprocess.run([sys.executable, '-m', module, '--ros-args', '-p', parameter],
+                            capture_output=True, text=True, timeout=10)
+    assert result.returncode == EXIT_BAD_INPUT
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and 'bad parameter' in lines[0] and named in lines[0], result.stderr
+
+
+@pytest.mark.parametrize('victim', ['esc_controller', 'wind_sensor', 'dynamics'])
+def test_a_node_killed_mid_run_stops_the_graph_naming_it(victim: str, tmp_path: Path,
+                                                         ros_domain: int) -> None:
+    out = tmp_path / 'run'
+    proc = start_graph(out, *LONG_CLIMB)
+    try:
+        pids = wait_for_steps(out)
+        assert proc.poll() is None, 'graph ended before the fault'
+        os.kill(pids[victim], signal.SIGKILL)
+        code, _, stderr, waited_s = finish(proc, timeout_s=10)
+    finally:
+        kill_session(proc)
+    assert code == EXIT_RUN_FAILED, stderr
+    assert waited_s < 10
+    assert f'node {victim} died' in stderr, stderr
+    for name, pid in pids.items():
+        assert not Path(f'/proc/{pid}').exists() or _is_zombie(pid), f'{name} still running'
+    record = read_run(out / 'bag')
+    assert len(record.streams['/bird/state']) > 100
+
+
+def test_ctrl_c_on_the_graph_command_leaves_a_readable_bag(tmp_path: Path,
+                                                           ros_domain: int) -> None:
+    out = tmp_path / 'run'
+    proc = start_graph(out, *LONG_CLIMB)
+    try:
+        wait_for_steps(out)
+        os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
+        code, _, stderr, waited_s = finish(proc, timeout_s=10)
+    finally:
+        kill_session(proc)
+    assert code == EXIT_INTERRUPTED, stderr
+    assert waited_s < 10
+    assert 'interrupted' in stderr
+    record = read_run(out / 'bag')
+    states = record.streams['/bird/state']
+    assert len(states) > 100
+    # The lockstep loop has at most one step in flight; the recorder takes all the rest.
+    for topic in ('/sensor/measurement', '/esc/command', '/clock'):
+        assert record.counts[topic] >= len(states) - 1, (topic, record.counts)
+
+
+def _is_zombie(pid: int) -> bool:
+    try:
+        return Path(f'/proc/{pid}/stat').read_text().split()[2] == 'Z'
+    except OSError:
+        return True
+
+
+def test_time_is_measured_against_a_deadline() -> None:
+    """The fault tests above rely on finish() timing out rather than hanging."""
+    proc = subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(30)'],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    started = time.monotonic()
+    with pytest.raises(AssertionError, match='still running'):
+        finish(proc, timeout_s=0.5)
+    assert time.monotonic() - started < 5
+    assert proc.poll() is not None
+
+
+def test_sigterm_to_the_graph_command_alone_stops_every_node(tmp_path: Path,
+                                                             ros_domain: int) -> None:
+    out = tmp_path / 'run'
+    proc = start_graph(out, *LONG_CLIMB)
+    try:
+        pids = wait_for_steps(out)
+        os.kill(proc.pid, signal.SIGTERM)  # the launcher only, as a service manager would
+        code, _, stderr, waited_s = finish(proc, timeout_s=15)
+    finally:
+        kill_session(proc)
+    assert code == EXIT_INTERRUPTED, stderr
+    for name, pid in pids.items():
+        assert not Path(f'/proc/{pid}').exists() or _is_zombie(pid), f'{name} still running'
+    record = read_run(out / 'bag')
+    states = record.streams['/bird/state']
+    assert len(states) > 100
+    for topic in ('/sensor/measurement', '/esc/command', '/clock'):
+        assert record.counts[topic] >= len(states) - 1, (topic, record.counts)

@@ -1,0 +1,92 @@
+"""The calibration: the Fig. 2 misfit, the staged search on the batch engine, sensitivity."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.paper_reading import FIG2_STATES, fig2_config
+from soaring_sim.studies.calibration.search import ROLL_SETS, Grids, search, widest_met
+from soaring_sim.studies.calibration.study import fig2_errors, fig2_misfit, fig2_rows, sensitivity
+
+PAPER = {'WAN': (58.0, 107.0), 'BBA': (34.0, 50.0), 'GHA': (35.0, 51.0)}
+"""Fig. 2 caption, typed from the paper."""
+
+
+def _rows(scale: float, t_f_s: float = 3.26) -> list[dict[str, object]]:
+    """Rows whose gains span each species' published range times ``scale``."""
+    rows = []
+    for species, (lo, hi) in PAPER.items():
+        for objective in ('edot', 'wdot'):
+            for phi, gain in ((0.0, hi), (10.0, (lo + hi) / 2), (20.0, lo)):
+                rows.append({'species': species, 'objective': objective, 'phi_deg': phi,
+                             't_f_s': t_f_s, 'delta_E_J': gain * scale, 'CL_min': 0.5,
+                             'CL_max': 1.4, 'n_max': 2.0, 'across_wind_m': phi,
+                             'upwind_m': 30.0, 'end_reason': 'climb_end'})
+    return rows
+
+
+def test_misfit_is_below_the_met_threshold_only_when_every_target_is_met() -> None:
+    assert max(fig2_errors(_rows(1.0))) <= 1.0
+    assert fig2_misfit(_rows(1.0)) < 1.1
+    assert fig2_misfit(_rows(1.3)) > 1.1          # every gain 30% high: range target missed
+    assert fig2_misfit(_rows(1.0, t_f_s=2.0)) > 1.1  # WAN climb 39% short
+    # 20% high at both ends: each range end is off by 0.2 / 0.15 tolerances
+    assert math.isclose(max(fig2_errors(_rows(1.2))), 0.2 / 0.15)
+
+
+def test_the_search_scores_as_flying_each_candidate_alone_does() -> None:
+    """Two tunings x two grid states, searched on the batch engine; the pick's errors over the
+    0-20 deg roll set must be those of its climbs flown one at a time with fly_climb and scored
+    by fig2_errors (a second route to the same answer), and each species' state the better of
+    the two by that route."""
+    fields = ('VW_ref_mps', 'z0_m', 'V0_mps', 'CL0')
+    defaults = ClimbConfig()
+    grids = Grids(gains=np.array([[defaults.omega_radps, a1, defaults.a2]
+                                  for a1 in (defaults.a1, defaults.a1 * 2)]),
+                  states=np.array([[FIG2_STATES[s][k] for k in fields] for s in ('WAN', 'BBA')]))
+    result = search(fig2_config('WAN'), grids, workers=1)
+    picks = result.best_per_set['0-20/5']
+    assert picks, 'the calibrated set-up must survive its own search'
+    pick = picks[0]
+    roll = ROLL_SETS['0-20/5']
+    base = dataclasses.replace(fig2_config('WAN'), **pick.gains)
+
+    def worst(species: str, state: dict[str, float]) -> float:
+        rows = [r for r in fig2_rows(base, phi_deg=roll, states={species: state})
+                if r['species'] == species]
+        if any(r['end_reason'] != 'climb_end' or not 0.0 < r['CL_min'] <= r['CL_max'] < 1.5
+               for r in rows):
+            return math.inf
+        return max(fig2_errors(rows))
+
+    for species in ('WAN', 'BBA', 'GHA'):
+        alone = {tuple(s): worst(species, dict(zip(fields, map(float, s), strict=True)))
+                 for s in grids.states}
+        chosen = tuple(pick.states[species][k] for k in fields)
+        assert alone[chosen] == min(alone.values())
+    by_hand = max(worst(n, pick.states[n]) for n in ('WAN', 'BBA', 'GHA'))
+    assert math.isclose(pick.worst, by_hand, rel_tol=1e-9)
+
+
+def test_widest_met_takes_the_largest_bank_that_meets_every_target() -> None:
+    from soaring_sim.studies.calibration.search import Pick, SearchResult
+
+    def pick(roll: str, worst: float) -> Pick:
+        return Pick(roll_set=roll, gains={}, states={}, errors=[worst])
+    result = SearchResult(best_per_set={'0-20/5': [pick('0-20/5', 0.5)],
+                                        '0-30/10': [pick('0-30/10', 0.9)],
+                                        '0-40/10': [pick('0-40/10', 1.5)]},
+                          best_shared_per_set={}, flown_per_stage={})
+    assert widest_met(result).roll_set == '0-30/10'
+
+
+def test_sensitivity_flies_each_value_for_each_species_and_objective() -> None:
+    base = dataclasses.replace(fig2_config('BBA'), dt_s=0.01)
+    gains = sensitivity(base, 'a2', [0.05, 0.2], species=['BBA'],
+                        states={'BBA': FIG2_STATES['BBA']})
+    assert set(gains) == {('BBA', 'edot'), ('BBA', 'wdot')}
+    assert all(len(series) == 2 and all(g > 0 for g in series) for series in gains.values())

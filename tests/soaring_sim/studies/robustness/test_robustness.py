@@ -1,0 +1,115 @@
+"""The robustness command in process: a tiny sweep writes its rows, summary and figure; bad
+input is refused in one line with exit code 2."""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from soaring_sim.core.climb import fly_climb
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.studies.robustness.command import main
+from soaring_sim.studies.robustness.study import RUN_COLUMNS, fault_values, summarise
+
+SHORT = ('--set', 't_max_s=0.5', '--set', 'dt_s=0.0025')
+"""200 steps per run: enough to see a fault, quick to fly."""
+
+
+def test_tiny_sweep_writes_every_run_the_summary_and_the_figure(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / 'sweep'
+    code = main(['--fault', 'noise_sigma', '--values', '0', '0.2', '--seeds', '4', '5',
+                 '--in-process', *SHORT, '--out', str(out)])
+    assert code == 0
+    with (out / 'runs.csv').open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert tuple(rows[0]) == RUN_COLUMNS
+    assert [(float(r['value']), int(r['seed'])) for r in rows] == [
+        (0.0, 4), (0.0, 5), (0.2, 4), (0.2, 5)]
+    assert {r['fault'] for r in rows} == {'noise_sigma'}
+    assert {r['mode'] for r in rows} == {'in-process'}
+    reference = fly_climb(ClimbConfig(noise_sigma=0.2, seed=5, t_max_s=0.5,
+                                      dt_s=0.0025)).column('E')
+    assert float(rows[3]['delta_E_J']) == reference[-1] - reference[0]
+    assert rows[0]['delta_E_J'] == rows[1]['delta_E_J'] != rows[2]['delta_E_J']
+    assert all(r['end_reason'] == 'time_limit' and int(r['steps']) == 200 for r in rows)
+    with (out / 'summary.csv').open() as handle:
+        assert [float(r['value']) for r in csv.DictReader(handle)] == [0.0, 0.2]
+    png = (out / 'robustness.png').read_bytes()
+    assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 10_000
+    printed = capsys.readouterr().out
+    assert '| noise_sigma | runs | delta_E_mean_J' in printed
+    assert '| 0.2 | 2 |' in printed
+
+
+def test_dropout_rows_count_the_dropped_measurements(tmp_path: Path) -> None:
+    out = tmp_path / 'dropout'
+    assert main(['--fault', 'dropout_prob', '--range', '0', '0.4', '2', '--seeds', '0',
+                 '--in-process', *SHORT, '--out', str(out)]) == 0
+    with (out / 'runs.csv').open() as handle:
+        dropped = {float(r['value']): int(r['dropped']) for r in csv.DictReader(handle)}
+    assert dropped[0.0] == 0
+    assert 0.3 * 201 < dropped[0.4] < 0.5 * 201
+
+
+def test_fault_values_merge_a_range_and_explicit_values() -> None:
+    assert fault_values('bias', [0.5, -0.1], (0.0, 1.0, 3)) == [-0.1, 0.0, 0.5, 1.0]
+    assert fault_values('delay_steps', [2], (0, 9, 4)) == [0, 2, 3, 6, 9]
+    assert all(isinstance(v, int) for v in fault_values('delay_steps', [1.0]))
+
+
+def test_summary_statistics_per_value() -> None:
+    rows = [{'value': 0.1, 'seed': s, 'delta_E_J': g, 't_f_s': 2.0, 'n_max': 1.5,
+             'end_reason': 'climb_end'} for s, g in enumerate([1.0, 2.0, 6.0])]
+    (row,) = summarise(rows)
+    assert (row['runs'], row['delta_E_mean_J'], row['delta_E_min_J'], row['delta_E_max_J']) == (
+        3, 3.0, 1.0, 6.0)
+    assert row['delta_E_std_J'] == pytest.approx(float(np.std([1.0, 2.0, 6.0], ddof=1)))
+    assert row['end_reasons'] == 'climb_end:3'
+    assert math.isnan(summarise([rows[0] | {'delta_E_J': math.nan}])[0]['delta_E_mean_J'])
+
+
+@pytest.mark.parametrize(('args', 'reason'), [
+    (['--fault', 'wind', '--values', '1'], r"invalid choice: 'wind'"),
+    (['--fault', 'bias'], r'no fault values: give --values and/or --range'),
+    (['--fault', 'bias', '--values', 'nan'], r"'nan' is not a finite number"),
+    (['--fault', 'bias', '--values', 'x'], r"'x' is not a number"),
+    (['--fault', 'dropout_prob', '--values', '0.5', '1.0'], r'dropout_prob must lie in \[0, 1\)'),
+    (['--fault', 'noise_sigma', '--values', '-0.1'], r'noise_sigma must be >= 0'),
+    (['--fault', 'delay_steps', '--values', '1.5'], r'delay_steps values must be whole numbers'),
+    (['--fault', 'bias', '--values', '1', '--seeds', '-1'], r"'-1' must be >= 0"),
+    (['--fault', 'bias', '--values', '1', '--seeds', '2', '2'], r'seeds repeat'),
+    (['--fault', 'bias', '--values', '1', '--set', 'bias=2'], r'--set bias conflicts'),
+    (['--fault', 'bias', '--values', '1', '--set', 'species=DODO'], r"unknown species 'DODO'"),
+    (['--fault', 'bias', '--range', '0', '1', '0'], r'--range COUNT must be >= 1'),
+    (['--fault', 'bias', '--range', '1', '0', '3'], r'--range min \(1\) must not exceed max'),
+])
+def test_bad_input_is_refused_in_one_line(args: list[str], reason: str, tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    argv = [*args, '--in-process', '--out', str(tmp_path / 'never')]
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own refusals
+        code = exc.code
+    assert code == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('robustness: '), lines
+    assert re.search(reason, lines[0]), lines[0]
+    assert not (tmp_path / 'never').exists()
+
+
+def test_the_command_line_refuses_without_a_traceback(tmp_path: Path) -> None:
+    result = subprocess.run([sys.executable, '-m', 'soaring_sim.studies.robustness.command',
+                             '--fault', 'quant_step', '--values', 'inf', '--in-process'],
+                            capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert result.returncode == 2
+    assert result.stderr.strip() == ("robustness: argument --values: 'inf' is not a finite "
+                                     'number (see --help)')
+    assert not (tmp_path / 'runs').exists()

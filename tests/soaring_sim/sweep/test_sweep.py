@@ -1,0 +1,252 @@
+"""The sweep engine: grid points match the in-process loop, the bag holds what the chunks hold,
+and neither Dask, the chunking nor an interruption changes the result."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+from soaring_sim.core.batch import fly_batch
+from soaring_sim.core.climb import END_REASONS, fly_climb
+from soaring_sim.sweep import (
+    SweepError,
+    chunk_path,
+    dask_client,
+    missing_chunks,
+    plan_chunks,
+    read_chunk,
+    read_sweep,
+    run_sweep,
+)
+from soaring_sim.sweep.bag import CLIMB_FIELDS, SAMPLE_FIELDS, SWEEP_KEY
+from soaring_sim.sweep.config import SweepConfig, load_sweep_config, sweep_config_from_mapping
+from soaring_sim.sweep.step_study import grid_points, point_config
+
+CONFIGS = Path(__file__).resolve().parents[3] / 'configs'
+TINY: dict[str, Any] = {
+    'name': 'tiny', 'species': ['BBA', 'WAN_a'], 'objectives': ['edot', 'wdot'],
+    'axes': {'VW_ref_mps': {'min': 4, 'max': 12, 'step': 4},
+             'z0_m': {'min': 0.5, 'max': 2.5, 'step': 1.0},
+             'psi0_deg': {'min': 45, 'max': 135, 'step': 45},
+             'CL0': {'min': 0.5, 'max': 1.0, 'step': 0.25}},
+    'fixed': {'z_ref_m': 31.5, 'h0_m': 1.0e-3, 'dt_s': 0.01, 'V0_mps': 16.0},
+    'selection': {'n_max_below': 2.0, 'VW_ref_below_mps': 10.0,
+                  'sample_filter': 'airspeed_floor',
+                  'airspeed_floor_mps': {'BBA': 18.0, 'WAN': 8.98}},  # BBA: above V0
+    'samples': {'resamples': 3, 'seed': 5, 'every_steps': 1},
+    'chunk_size': 40,
+}
+
+
+@pytest.fixture(scope='module')
+def tiny() -> SweepConfig:
+    return sweep_config_from_mapping(TINY)
+
+
+@pytest.fixture(scope='module')
+def reference(tiny: SweepConfig, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The tiny sweep flown uninterrupted in this process: its bag."""
+    out = tmp_path_factory.mktemp('reference')
+    outcome = run_sweep(tiny, out, progress=False)
+    assert outcome.bag is not None
+    return outcome.bag
+
+
+def _assert_same_bag(a: Path, b: Path) -> None:
+    ra, rb = read_sweep(a), read_sweep(b)
+    for table in ('climbs', 'samples'):
+        left, right = getattr(ra, table), getattr(rb, table)
+        assert left.keys() == right.keys()
+        for name in left:
+            np.testing.assert_array_equal(left[name], right[name], err_msg=f'{table}.{name}')
+    assert ra.meta['counts'] == rb.meta['counts']
+
+
+@pytest.mark.parametrize('name', ['pennycuick', 'richardson'])
+def test_random_grid_points_match_the_loop_flown_one_at_a_time(name: str) -> None:
+    config = load_sweep_config(CONFIGS / f'{name}.yaml')
+    configs = [point_config(config, g, c) for g, c in grid_points(config, 10, seed=11)]
+    for objective in config.objectives:
+        group = [c for c in configs if c.objective == objective]
+        batch = fly_batch(group)
+        for i, c in enumerate(group):
+            alone = fly_climb(c)
+            E = alone.column('E')
+            assert batch.delta_E_J[i] == pytest.approx(E[-1] - E[0], rel=1e-9, abs=1e-9)
+            assert batch.end_reasons()[i] == alone.end_reason
+
+
+def test_the_bag_holds_every_climb_and_the_samples_of_the_kept_ones(
+        tiny: SweepConfig, reference: Path) -> None:
+    record = read_sweep(reference)
+    climbs, samples, meta = record.climbs, record.samples, record.meta
+    assert list(climbs) == list(CLIMB_FIELDS) and list(samples) == list(SAMPLE_FIELDS)
+    np.testing.assert_array_equal(climbs['climb_id'], np.arange(tiny.simulations()))
+    chunks = plan_chunks(tiny)
+    arrays = [read_chunk(chunk_path(reference.parent, tiny, c), tiny, c) for c in chunks]
+    np.testing.assert_array_equal(climbs['delta_E_J'],
+                                  np.concatenate([a['delta_E_J'] for a in arrays]))
+    assert meta['species'] == ['BBA', 'WAN_a'] and meta['objectives'] == ['edot', 'wdot']
+    assert meta['end_reasons'] == list(END_REASONS) and meta['config'] == tiny.as_dict()
+    assert set(record.species()) == {'BBA', 'WAN_a'}
+    complete = climbs['end_code'] == END_REASONS.index('climb_end') + 1
+    kept = ((climbs['delta_E_J'] > 0) & complete & (climbs['n_max'] < 2.0)
+            & (climbs['VW_ref_mps'] < 10.0))
+    floor = np.where(climbs['species'] == 0, 18.0, 8.98)
+    counts = meta['counts']
+    total = counts['total']
+    assert total['net_gain'] == int((climbs['delta_E_J'] > 0).sum())
+    assert total['complete'] == int(((climbs['delta_E_J'] > 0) & complete).sum())
+    assert total['VW_ref<10'] == int(kept.sum())
+    assert total['n_max<2'] > total['VW_ref<10']
+    assert counts['BBA edot']['sampled'] == 0 < counts['WAN_a edot']['sampled']
+    assert total['sampled'] < total['VW_ref<10']
+    assert len(samples['climb_id']) == total['points'] <= total['sampled'] * 3
+    assert len(set(samples['climb_id'])) == total['sampled']
+    assert total['complete/filter_then_draw sampled'] >= total['sampled']  # drawn among passing
+    assert total['complete/filter_then_draw points'] == 3 * total[
+        'complete/filter_then_draw sampled']
+    assert set(samples['climb_id']) <= set(climbs['climb_id'][kept])
+    assert np.all(samples['V_a'] >= floor[samples['climb_id']])
+    assert np.all(samples['t_s'] <= climbs['t_f_s'][samples['climb_id']])
+    assert set(samples['resample']) == {0, 1, 2}
+    for name in SAMPLE_FIELDS:
+        assert not np.isnan(samples[name]).any(), name
+    np.testing.assert_allclose(samples['V_g'], np.hypot(samples['xdot'], samples['ydot']))
+
+
+def test_dask_gives_the_same_bag_as_this_process(tiny: SweepConfig, reference: Path,
+                                                 tmp_path: Path) -> None:
+    with dask_client(workers=2) as client:
+        outcome = run_sweep(tiny, tmp_path, client=client, progress=False)
+    assert outcome.bag is not None and len(outcome.flown) == len(plan_chunks(tiny)) > 4
+    _assert_same_bag(reference, outcome.bag)
+
+
+def test_an_interrupted_sweep_resumes_to_the_same_bag(tiny: SweepConfig, reference: Path,
+                                                      tmp_path: Path) -> None:
+    first = run_sweep(tiny, tmp_path, max_chunks=3, progress=False)
+    assert first.bag is None and len(first.flown) == 3
+    left = missing_chunks(tmp_path, tiny, plan_chunks(tiny))
+    assert len(left) == len(plan_chunks(tiny)) - 3
+    second = run_sweep(tiny, tmp_path, progress=False)
+    assert len(second.flown) == len(left) and second.bag is not None
+    _assert_same_bag(reference, second.bag)
+    chunk_path(tmp_path, tiny, plan_chunks(tiny)[5]).unlink()  # a chunk lost: flown again
+    third = run_sweep(tiny, tmp_path, progress=False)
+    assert third.flown == [plan_chunks(tiny)[5]]
+    _assert_same_bag(reference, third.bag)
+
+
+def test_other_chunk_sizes_and_limits_give_the_same_climbs(tiny: SweepConfig, reference: Path,
+                                                           tmp_path: Path) -> None:
+    coarse = dataclasses.replace(tiny, chunk_size=81)
+    _assert_same_bag(reference, run_sweep(coarse, tmp_path / 'coarse', progress=False).bag)
+    limited = run_sweep(tiny, tmp_path / 'limited', limit=50, progress=False)
+    part = read_sweep(limited.bag).climbs
+    full = read_sweep(reference).climbs
+    assert len(part['climb_id']) == 4 * 50
+    rows = np.searchsorted(full['climb_id'], part['climb_id'])
+    np.testing.assert_array_equal(part['delta_E_J'], full['delta_E_J'][rows])
+    assert read_sweep(limited.bag).meta['limit'] == 50
+
+
+def test_a_directory_of_another_config_is_refused(tiny: SweepConfig, tmp_path: Path) -> None:
+    run_sweep(tiny, tmp_path, max_chunks=1, progress=False)
+    other = dataclasses.replace(tiny, sample_seed=6)
+    with pytest.raises(SweepError, match=r'holds chunks of another sweep config'):
+        run_sweep(other, tmp_path, progress=False)
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, '-m', 'soaring_sim.sweep.command', *args],
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_the_command_sweeps_and_prints_counts(tmp_path: Path) -> None:
+    config = tmp_path / 'tiny.yaml'
+    config.write_text(yaml.safe_dump(TINY))
+    done = _cli(str(config), '--out', str(tmp_path / 'out'), '--no-dask', '--limit', '20')
+    assert done.returncode == 0, done.stderr
+    assert '81 combinations per species-objective' in done.stdout
+    assert '10,691 net-energy-gaining DS maneuvers' in done.stdout and 'sampled' in done.stdout
+    assert 'every reading' in done.stdout and '* complete/draw_then_filter' in done.stdout
+    summary = json.loads((tmp_path / 'out' / 'summary.json').read_text())
+    assert summary['counts']['total']['simulated'] == 80
+    assert SWEEP_KEY in (tmp_path / 'out' / 'bag' / 'metadata.yaml').read_text()
+    other = tmp_path / 'other.yaml'
+    other.write_text(yaml.safe_dump(TINY | {'name': 'other', 'species': ['WAN_a']}))
+    both = _cli(str(other), '--out', str(tmp_path / 'other'), '--no-dask', '--limit', '20',
+                '--with-sweep', str(tmp_path / 'out'))
+    assert both.returncode == 0, both.stderr
+    assert 'both sweeps together (other + tiny)' in both.stdout
+    refused = _cli(str(other), '--out', str(tmp_path / 'other'), '--no-dask', '--limit', '20',
+                   '--with-sweep', str(tmp_path / 'absent'))
+    assert refused.returncode == 2 and 'no ' in refused.stderr and 'summary.json' in \
+        refused.stderr
+
+
+@pytest.mark.parametrize(('content', 'match'), [
+    (None, 'no such config file'),
+    ('species: [BBA\n', 'bad YAML'),
+    (yaml.safe_dump(TINY | {'species': ['DODO']}), "unknown species 'DODO'"),
+    (yaml.safe_dump(TINY | {'axes': {'CL0': {'min': 1, 'max': 0.5, 'step': 0.25}}}),
+     'axis CL0 is empty'),
+    (yaml.safe_dump(TINY | {'axes': {'CL0': {'min': 0.5, 'max': 1, 'step': -0.25}}}),
+     'step must be > 0'),
+])
+def test_the_command_refuses_bad_input_in_one_line(tmp_path: Path, content: str | None,
+                                                   match: str) -> None:
+    config = tmp_path / 'config.yaml'
+    if content is not None:
+        config.write_text(content)
+    done = _cli(str(config), '--out', str(tmp_path / 'out'), '--no-dask')
+    assert done.returncode == 2
+    assert match in done.stderr and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert 'Traceback' not in done.stderr
+
+
+def test_ctrl_c_stops_the_cluster_and_keeps_the_finished_chunks(tmp_path: Path) -> None:
+    out = tmp_path / 'out'
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'soaring_sim.sweep.command', str(CONFIGS / 'richardson.yaml'),
+         '--out', str(out), '--limit', '16000', '--workers', '2'],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not list((out / 'chunks').glob('*.npz')) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole group
+        _, stderr = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130, stderr
+    assert 'interrupted' in stderr and 'Traceback' not in stderr
+    assert len(stderr.strip().splitlines()) == 1, stderr
+    kept = list((out / 'chunks').glob('*.npz'))
+    assert 1 <= len(kept) < 8 and not (out / 'bag').exists()
+    deadline = time.monotonic() + 15  # no worker outlives the command (once reaped)
+    while _group_alive(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not _group_alive(proc.pid)
+
+
+def _group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True
