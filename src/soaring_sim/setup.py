@@ -30,5 +30,7 @@ setup(
         'calibrate_esc = soaring_sim.studies.calibration.command:main',
         'robustness = soaring_sim.studies.robustness.command:main',
         'sweep = soaring_sim.sweep.command:main',
+        'compare_vehicles = soaring_sim.jsbsim.command:main',
     ]},
+    extras_require={'jsbsim': ['jsbsim']},  # the six-degree-of-freedom vehicle (optional)
 )

@@ -13,6 +13,7 @@ from .topics import (  # noqa: F401  (re-exported: the contract's names live in 
     CLOCK_TOPIC,
     COMMAND_NAME,
     COMMAND_TOPIC,
+    INNER_LOOP_TOPIC,
     MEASUREMENT_TOPIC,
     ODOM_TOPIC,
     STATE_TOPIC,

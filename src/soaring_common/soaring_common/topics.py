@@ -14,6 +14,9 @@ STATE_TOPIC = '/bird/state'
 ODOM_TOPIC = '/bird/odom'
 MEASUREMENT_TOPIC = '/sensor/measurement'
 COMMAND_TOPIC = '/esc/command'
+INNER_LOOP_TOPIC = '/bird/inner_loop'
+"""A vehicle with inner loops (the JSBSim glider): JointState of their values in ``position``,
+named by the vehicle (C_L target and flown, angle of attack, surfaces), one per state."""
 COMMAND_NAME = 'C_L'
 """/esc/command is a JointState with name [C_L] and velocity [dC_L/dt in 1/s]."""
 WORLD_FRAME = 'world'

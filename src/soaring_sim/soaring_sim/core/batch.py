@@ -162,6 +162,8 @@ def shared_settings(configs: Sequence[ClimbConfig]) -> ClimbConfig:
                 raise ValueError(f'climbs of one batch must share {name}')
     if any(getattr(first, name) for name in FAULT_NAMES):
         raise ValueError('the batch engine flies an ideal sensor; set the sensor faults to 0')
+    if any(config.vehicle != 'point_mass' for config in configs):
+        raise ValueError('the batch engine flies the point-mass model; set vehicle=point_mass')
     return first
 
 

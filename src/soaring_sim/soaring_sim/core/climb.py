@@ -11,7 +11,7 @@ The final state is also measured and answered, so every stream has one message p
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -166,6 +166,8 @@ class Trajectory:
     J: FloatArray
     u_CL_per_s: FloatArray
     end_reason: str
+    inner_loop: dict[str, FloatArray] = field(default_factory=dict)
+    """A vehicle's inner loops, one value per state, by name (empty for the point mass)."""
 
     def column(self, name: str) -> FloatArray:
         """A derived quantity by name."""
@@ -197,7 +199,8 @@ class Controller:
 
 
 def fly_climb(config: ClimbConfig) -> Trajectory:
-    """Fly one climb of the point-mass bird in this process with the same cores as the graph."""
-    from soaring_sim.core.vehicle import PointMassVehicle, fly_vehicle  # built on this module
+    """Fly one climb of the configured vehicle in this process with the same cores as the
+    graph."""
+    from soaring_sim.core.vehicle import fly_vehicle, make_vehicle  # built on this module
 
-    return fly_vehicle(PointMassVehicle(config), Controller(config))
+    return fly_vehicle(make_vehicle(config), Controller(config))

@@ -13,7 +13,7 @@ from typing import Any
 from esc_controller.law import GAIN_SETTINGS
 from soaring_common.settings import Setting, check_mapping
 from soaring_sim.core.model import Airframe, LogWind
-from soaring_sim.core.species import ALIASES, SPECIES, get_airframe
+from soaring_sim.core.species import AIRCRAFT, ALIASES, SPECIES, VEHICLES, get_airframe
 from wind_sensor.faults import FAULT_SETTINGS, SEED_SETTING
 from wind_sensor.measurement import OBJECTIVE_SETTING
 
@@ -38,8 +38,10 @@ def _angle(name: str, default: float, doc: str) -> Setting:
 
 
 CLIMB_SETTINGS: dict[str, Setting] = {s.name: s for s in (
-    Setting(name='species', kind=str, default='WAN', choices=(*SPECIES, *ALIASES),
-            doc='bird or vehicle (supplement Table 1; WAN = WAN_a)'),
+    Setting(name='species', kind=str, default='WAN', choices=(*SPECIES, *AIRCRAFT, *ALIASES),
+            doc='bird (supplement Table 1; WAN = WAN_a) or aircraft: the point-mass airframe'),
+    Setting(name='vehicle', kind=str, default='point_mass', choices=VEHICLES,
+            doc='what flies the climb: the point-mass model or a JSBSim aircraft'),
     _override('m_kg', 'kg', 'mass'),
     _override('S_m2', 'm^2', 'wing area'),
     _override('AR', '', 'aspect ratio'),
@@ -89,6 +91,7 @@ class ClimbConfig:
     """
 
     species: str = _field('species')
+    vehicle: str = _field('vehicle')
     m_kg: float = _field('m_kg')
     S_m2: float = _field('S_m2')
     AR: float = _field('AR')

@@ -11,14 +11,24 @@ SPECIES: dict[str, Airframe] = {
     'WAN_b': Airframe(name='WAN_b', m_kg=12.0, S_m2=0.84, AR=12.56),
 }
 """Keyed by the names used on the command line; WAN is an alias of WAN_a."""
+AIRCRAFT: dict[str, Airframe] = {
+    # JSBSim's minisgs model glider: mass, area and span^2/area from its XML, C_D0 and e fitted
+    # to its trimmed polar (soaring_sim.jsbsim.airframes.identify_minisgs_like, tested there).
+    'minisgs': Airframe(name='minisgs', m_kg=5.0213, S_m2=3.9233, AR=1.5155, CD0=0.002171,
+                        oswald_e=3.689),
+}
+"""Point-mass entries of the JSBSim aircraft, so a climb can be flown by both vehicles."""
+VEHICLES = ('point_mass', *(f'jsbsim:{name}' for name in AIRCRAFT))
+"""What flies a climb: the point-mass model, or a JSBSim aircraft (soaring_sim.jsbsim)."""
 
 ALIASES = {'WAN': 'WAN_a', 'WAN(a)': 'WAN_a', 'WAN(b)': 'WAN_b'}
 
 
 def get_airframe(name: str) -> Airframe:
-    """Look a species up by name or alias; raise ValueError naming the known ones."""
+    """Look a species (or aircraft) up by name or alias; raise ValueError naming the known ones."""
     key = ALIASES.get(name, name)
-    if key not in SPECIES:
-        known = ', '.join([*SPECIES, *ALIASES])
+    table = SPECIES | AIRCRAFT
+    if key not in table:
+        known = ', '.join([*table, *ALIASES])
         raise ValueError(f'unknown species {name!r} (known: {known})')
-    return SPECIES[key]
+    return table[key]

@@ -3,7 +3,10 @@
 The dynamics node (soaring_sim.nodes) and the in-process loop drive any ``Vehicle`` the same
 way: publish ``report()`` as state k, take the command answering it, ``step(u)`` to state k+1.
 ``PointMassVehicle`` is the paper's point-mass model (soaring_sim.core.climb); a six-degree-of-
-freedom aircraft implements the same protocol.
+freedom JSBSim aircraft (soaring_sim.jsbsim) implements the same protocol; ``make_vehicle``
+builds the one a config names. A vehicle with inner loops also names them
+(``inner_loop_names``) and reports their values (``inner_loop_values()``); the node publishes
+them on /bird/inner_loop.
 """
 
 from __future__ import annotations
@@ -49,6 +52,16 @@ class Vehicle(Protocol):
         (soaring_sim.core.climb.END_REASONS) or None."""
 
 
+def make_vehicle(config: ClimbConfig) -> Vehicle:
+    """The vehicle ``config.vehicle`` names, at the climb's initial state (ValueError with one
+    line when it cannot be built, e.g. JSBSim missing)."""
+    if config.vehicle == 'point_mass':
+        return PointMassVehicle(config)
+    from soaring_sim.jsbsim.vehicle import JSBSimVehicle  # JSBSim loads only when flown
+
+    return JSBSimVehicle(config, aircraft=config.vehicle.removeprefix('jsbsim:'))
+
+
 class PointMassVehicle:
     """The paper's point-mass bird: RK4 on soaring_sim.core.model, stepped on Python floats."""
 
@@ -82,20 +95,27 @@ class PointMassVehicle:
 
 def fly_vehicle(vehicle: Vehicle, controller: Controller) -> Trajectory:
     """Fly one climb of ``vehicle`` in this process, step for step as the lockstep graph does
-    (soaring_sim.core.climb): state k, its measurement and command, then step k."""
+    (soaring_sim.core.climb): state k, its measurement and command, then step k. A vehicle's
+    inner loops are logged at every state (``Trajectory.inner_loop``)."""
+    names = getattr(vehicle, 'inner_loop_names', ())
     ts, xs, ds, Js, us = [], [], [], [], []
+    inner: list[list[float]] = []
     k = 0
     reason: str | None = None
     while True:
         t = step_time_s(k, vehicle.dt_s)
         state = vehicle.report()
+        if names:
+            inner.append(list(vehicle.inner_loop_values().values()))
         J, u = controller.respond(t, state.derived)
         ts.append(t), xs.append(state.x), ds.append(state.derived), Js.append(J), us.append(u)
         if reason is not None:
             break
         reason = vehicle.step(u)
         k += 1
+    columns = np.array(inner).T if names else []
     return Trajectory(
         t_s=np.array(ts), x=np.array(xs), derived=np.array(ds), J=np.array(Js),
         u_CL_per_s=np.array(us), end_reason=reason,
+        inner_loop={name: column for name, column in zip(names, columns, strict=True)},
     )

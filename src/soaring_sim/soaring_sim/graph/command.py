@@ -15,17 +15,20 @@ from typing import Any
 
 import yaml
 
-from soaring_common.cli import OneLineParser, parse_assignments  # noqa: F401 (re-exported)
+from soaring_common.cli import OneLineParser, parse_assignments
 from soaring_common.contract import STATE_TOPIC
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.core.paper_reading import fig2_state
+from soaring_sim.core.species import VEHICLES
 from soaring_sim.core.summary import climb_summary_of, format_summary
+from soaring_sim.core.vehicle import make_vehicle
 from soaring_sim.core.version import code_version
 from soaring_sim.graph.launcher import GraphInterrupted, run_graph_and_read
 from soaring_sim.graph.supervisor import GraphError
+from soaring_sim.jsbsim.climb_setup import climb_setup
 
 EXIT_GRAPH_FAILED = 3
 REALTIME_FIELDS = ('dt_s', 'rate_hz', 'missed_deadlines', 'stale_steps', 'commands_received',
@@ -47,6 +50,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--out', type=Path, default=None,
                         help='output directory (default: runs/<species>-<objective>-<time>)')
     parser.add_argument('--species', help='WAN (=WAN_a), WAN_a, BBA, GHA or WAN_b (default WAN)')
+    parser.add_argument('--vehicle', choices=VEHICLES,
+                        help='what flies the climb (default point_mass); a JSBSim aircraft starts '
+                             'from its own climb set-up (soaring_sim.jsbsim.climb_setup)')
     parser.add_argument('--objective', choices=('edot', 'wdot'), help='J measured (default edot)')
     parser.add_argument('--phi-deg', type=float, help='fixed roll angle in deg (default 10)')
     parser.add_argument('--set', dest='settings', action='append', default=[], metavar='KEY=VALUE',
@@ -64,16 +70,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
-    """Merge --params-file, then --set, then the named options (later wins), over the species'
+    """Merge --params-file, then --set, then the named options (later wins), over the starting
+    point: a JSBSim vehicle's climb set-up (soaring_sim.jsbsim.climb_setup), else the species'
     Fig. 2 grid state (soaring_sim.core.paper_reading.fig2_state) where one is named."""
     values: dict[str, Any] = {}
     if args.params_file is not None:
         values |= _read_settings_file(args.params_file)
     values |= parse_assignments(args.settings)
-    for key, value in (('species', args.species), ('objective', args.objective),
-                       ('phi_deg', args.phi_deg)):
+    for key, value in (('species', args.species), ('vehicle', args.vehicle),
+                       ('objective', args.objective), ('phi_deg', args.phi_deg)):
         if value is not None:
             values[key] = value
+    vehicle = str(values.get('vehicle', 'point_mass'))
+    if vehicle != 'point_mass':
+        return climb_setup(vehicle) | values
     return fig2_state(str(values.get('species', 'WAN'))) | values
 
 
@@ -98,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     interrupt_on_signals()
     try:
         config = config_from_mapping(settings_from_args(args))
+        make_vehicle(config)  # a vehicle that cannot be built (JSBSim missing) is refused here
     except ValueError as exc:
         print(f'soaring_graph: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -105,8 +116,8 @@ def main(argv: list[str] | None = None) -> int:
     # input is refused in well under a second, even on a loaded machine.
     from soaring_sim.bags.run_bag import BagError
 
-    out = args.out or Path('runs') / (f'{config.species}-{config.objective}-'
-                                      f'{datetime.now():%Y%m%d-%H%M%S}')
+    name = config.species if config.vehicle == 'point_mass' else config.vehicle.replace(':', '-')
+    out = args.out or Path('runs') / f'{name}-{config.objective}-{datetime.now():%Y%m%d-%H%M%S}'
     if (out / 'bag').exists():
         print(f'soaring_graph: {out / "bag"} already exists; choose another --out',
               file=sys.stderr)
@@ -127,7 +138,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f'soaring_graph: interrupted; partial bag kept at {exc}', file=sys.stderr)
         return EXIT_INTERRUPTED
     summary = _write_outputs(config, out, columns, wall_s, extra)
-    print(f'{config.species} {config.objective} phi={config.phi_deg:g} deg -> {out}')
+    print(f'{config.species} ({config.vehicle}) {config.objective} phi={config.phi_deg:g} deg '
+          f'-> {out}')
     print(format_summary(summary))
     return 0
 
@@ -161,13 +173,15 @@ def _write_outputs(config: ClimbConfig, out: Path, c: dict[str, Any], wall_s: fl
 
     out.mkdir(parents=True, exist_ok=True)
     climb = climb_summary_of(c)
-    summary = {'species': config.species, 'objective': config.objective,
+    summary = {'species': config.species, 'vehicle': config.vehicle,
+               'objective': config.objective,
                'phi_deg': config.phi_deg} | climb | {
         'wall_s': wall_s, 'rtf': climb['t_f_s'] / wall_s if wall_s > 0 else float('nan'),
         'dt_s': config.dt_s, 'code_version': code_version()} | extra
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     plot_climb(out / 'climb.png',
-               title=f'{config.species}, J_{config.objective}, phi = {config.phi_deg:g} deg',
+               title=f'{config.species} ({config.vehicle}), J_{config.objective}, '
+                     f'phi = {config.phi_deg:g} deg',
                t_s=c['t'], x_m=c['x'], y_m=c['y'], z_m=c['z'], E_J=c['E'], C_L=c['C_L'])
     return summary
 

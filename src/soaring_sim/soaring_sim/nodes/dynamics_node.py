@@ -1,5 +1,6 @@
-"""The vehicle node: flies a Vehicle (soaring_sim.core.vehicle) and publishes /clock,
-/bird/state and /bird/odom, answering /esc/command.
+"""The vehicle node: flies a Vehicle (soaring_sim.core.vehicle: the point-mass bird or a JSBSim
+aircraft, setting ``vehicle``) and publishes /clock, /bird/state and /bird/odom (and
+/bird/inner_loop for a vehicle with inner loops), answering /esc/command.
 
 How it steps is its driver's job, chosen by the ``mode`` setting: lockstep
 (soaring_sim.nodes.lockstep_driver, the default: each step waits for the command answering the
@@ -39,6 +40,7 @@ from sensor_msgs.msg import JointState
 from soaring_common.contract import (
     CLOCK_TOPIC,
     COMMAND_TOPIC,
+    INNER_LOOP_TOPIC,
     LINK_QOS,
     ODOM_TOPIC,
     STATE_TOPIC,
@@ -56,9 +58,9 @@ from soaring_common.signals import flush_publishers, init_with_stop_request
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
 from soaring_common.spin import spin_until
 from soaring_sim.core.config import CLIMB_SETTINGS, config_from_mapping
-from soaring_sim.core.vehicle import PointMassVehicle, Vehicle
+from soaring_sim.core.vehicle import Vehicle, make_vehicle
 from soaring_sim.nodes.lockstep_driver import LockstepDriver
-from soaring_sim.nodes.messages import VehicleWire, command_from_msg
+from soaring_sim.nodes.messages import ValuesWire, VehicleWire, command_from_msg
 from soaring_sim.nodes.realtime_clock import stepping_config
 from soaring_sim.nodes.realtime_driver import RealtimeDriver
 
@@ -66,7 +68,7 @@ NODE_NAME = 'dynamics'
 SUMMARY = ('integrates the vehicle and publishes /clock, /bird/state and /bird/odom, one step '
            'per /esc/command (lockstep) or on the wall clock (realtime)')
 PLANT_FIELDS = (
-    'species', 'm_kg', 'S_m2', 'AR', 'VW_ref_mps', 'z_ref_m', 'h0_m', 'z0_m', 'V0_mps',
+    'species', 'vehicle', 'm_kg', 'S_m2', 'AR', 'VW_ref_mps', 'z_ref_m', 'h0_m', 'z0_m', 'V0_mps',
     'gamma0_deg', 'psi0_deg', 'phi_deg', 'CL0', 'CL_min', 'CL_max', 'dt_s', 't_max_s',
     'V_min_mps', 'mode', 'rate_hz',
 )
@@ -108,7 +110,7 @@ class DynamicsNode(Node):
         self.command_timeout_s = node_values['command_timeout_s']
         self.config = stepping_config(config_from_mapping(values))
         self.realtime = self.config.mode == 'realtime'
-        self.vehicle: Vehicle = PointMassVehicle(self.config)
+        self.vehicle: Vehicle = make_vehicle(self.config)
         run_for_s = node_values['run_for_s']
         self.last_k = math.ceil(run_for_s / self.vehicle.dt_s - 1e-6) if run_for_s else None
         """Index of the last state when run_for_s is set."""
@@ -125,6 +127,10 @@ class DynamicsNode(Node):
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, LINK_QOS)
         self.state_pub = self.create_publisher(JointState, STATE_TOPIC, LINK_QOS)
         self.odom_pub = self.create_publisher(Odometry, ODOM_TOPIC, LINK_QOS)
+        names = getattr(self.vehicle, 'inner_loop_names', ())
+        self.inner_pub = (self.create_publisher(JointState, INNER_LOOP_TOPIC, LINK_QOS)
+                          if names else None)
+        self.inner_wire = ValuesWire(names) if names else None
         self.command_sub = self.create_subscription(JointState, COMMAND_TOPIC, self.on_command,
                                                     LINK_QOS)
         self.driver = RealtimeDriver(self) if self.realtime else LockstepDriver(self)
@@ -167,6 +173,9 @@ class DynamicsNode(Node):
         yield self.state_pub, self.wire.state_bytes(stamp_ns, state.x, state.derived)
         yield self.clock_pub, self.wire.clock_bytes(stamp_ns)
         yield self.odom_pub, self.wire.odom_bytes(stamp_ns, state.x, state.ground_velocity_mps)
+        if self.inner_pub is not None:
+            yield self.inner_pub, self.inner_wire.values_bytes(
+                stamp_ns, self.vehicle.inner_loop_values().values())
 
     def publish_state(self, outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
         """Publish state k (``outgoing``: its messages when already built)."""
@@ -227,7 +236,8 @@ class DynamicsNode(Node):
         was published."""
         if self.realtime:
             self.driver.publish_trailing()
-        flush_publishers([self.clock_pub, self.state_pub, self.odom_pub])
+        flush_publishers([p for p in (self.clock_pub, self.state_pub, self.odom_pub,
+                                      self.inner_pub) if p is not None])
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -118,6 +118,28 @@ class VehicleWire:
         return self.odom.serialize(stamp_ns, odom_values(x, ground_velocity_mps))
 
 
+def values_msg(stamp_ns: int, names: Sequence[str], values: Sequence[float]) -> JointState:
+    """Named values in ``position`` (/bird/inner_loop), stamped with the state's time."""
+    msg = JointState()
+    msg.header.stamp = time_msg(stamp_ns)
+    msg.header.frame_id = WORLD_FRAME
+    msg.name = list(names)
+    msg.position = [float(v) for v in values]
+    return msg
+
+
+class ValuesWire:
+    """``values_msg`` of fixed names, serialized from a template."""
+
+    def __init__(self, names: Sequence[str]) -> None:
+        self.names = tuple(names)
+        self.template = CdrTemplate(lambda stamp_ns, v: values_msg(stamp_ns, self.names, v),
+                                    len(self.names))
+
+    def values_bytes(self, stamp_ns: int, values: Sequence[float]) -> bytes:
+        return self.template.serialize(stamp_ns, [float(v) for v in values])
+
+
 def command_from_msg(msg: JointState) -> float:
     """dC_L/dt from an /esc/command message (name C_L, velocity); NaN if absent."""
     try:

@@ -25,6 +25,7 @@ from sensor_msgs.msg import JointState
 from soaring_common.contract import (
     CLOCK_TOPIC,
     COMMAND_TOPIC,
+    INNER_LOOP_TOPIC,
     LINK_DEPTH,
     LINK_QOS,
     MEASUREMENT_TOPIC,
@@ -102,7 +103,8 @@ def run_metadata(config: ClimbConfig) -> dict[str, object]:
 
 
 class RecorderNode(Node):
-    """Writes every message of TOPICS to the bag at ``bag_path``."""
+    """Writes every message of TOPICS (and /bird/inner_loop for a JSBSim vehicle) to the bag at
+    ``bag_path``."""
 
     def __init__(self, stop: StopRequest) -> None:
         super().__init__(NODE_NAME)
@@ -118,7 +120,10 @@ class RecorderNode(Node):
         except BagError as exc:
             raise ValueError(str(exc)) from None
         self.subs = []
-        for topic, (msg_type, type_name) in TOPICS.items():
+        self.topics = dict(TOPICS)
+        if config.vehicle != 'point_mass':  # its inner loops are part of the run
+            self.topics[INNER_LOOP_TOPIC] = (JointState, 'sensor_msgs/msg/JointState')
+        for topic, (msg_type, type_name) in self.topics.items():
             self.bag.add_topic(topic, type_name, qos)
             self.subs.append(self.create_subscription(
                 msg_type, topic, self._writer_for(topic), LINK_QOS, raw=True))
@@ -138,7 +143,7 @@ class RecorderNode(Node):
 
     def watch_publishers(self) -> None:
         """Report each topic's first publisher; close once all are gone and all is quiet."""
-        counts = {topic: self.count_publishers(topic) for topic in TOPICS}
+        counts = {topic: self.count_publishers(topic) for topic in self.topics}
         for topic, count in counts.items():
             if count and topic not in self.announced:
                 self.announced.add(topic)
