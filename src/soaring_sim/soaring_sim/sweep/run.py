@@ -94,8 +94,11 @@ def dask_client(*, scheduler: str | None = None, workers: int | None = None) -> 
     spawn_env = {k: v for k, v in dask.config.get('distributed.nanny.pre-spawn-environ',
                                                   {}).items() if k != 'MALLOC_TRIM_THRESHOLD_'}
     with dask.config.set({'distributed.nanny.pre-spawn-environ': spawn_env}):
+        # No dashboard; the scheduler's own HTTP server (always started) on a free loopback
+        # port rather than 8787, so that runs side by side neither collide nor warn.
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                processes=True, dashboard_address=None,
+                               scheduler_kwargs={'dashboard_address': '127.0.0.1:0'},
                                silence_logs=logging.CRITICAL, worker_dashboard_address=None)
     client = Client(cluster)
     try:
