@@ -32,5 +32,7 @@ setup(
         'sweep = soaring_sim.sweep.command:main',
         'compare_vehicles = soaring_sim.jsbsim.command:main',
     ]},
-    extras_require={'jsbsim': ['jsbsim']},  # the six-degree-of-freedom vehicle (optional)
+    # Optional: the six-degree-of-freedom vehicle, and the compiled batch engine (without it
+    # the sweeps fly on the numpy engine).
+    extras_require={'jsbsim': ['jsbsim'], 'compiled': ['numba']},
 )

@@ -23,6 +23,7 @@ from soaring_sim.core.batch import (
     wind_along_flight_mps,
 )
 from soaring_sim.core.climb import Plant, fly_climb
+from soaring_sim.core.compiled import fly_batch_with
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import DERIVED_NAMES
 from soaring_sim.core.model import GAMMA, PSI, VA, LogWind, Z
@@ -33,8 +34,9 @@ CONFIGS = [dataclasses.replace(BASE, species=s, phi_deg=phi, psi0_deg=psi, VW_re
                                    ('GHA', -30.0, 120.0, 6.0), ('WAN_b', 10.0, 45.0, 10.0)]]
 
 
-def test_each_climb_of_a_batch_is_the_climb_flown_alone() -> None:
-    batch = fly_batch(CONFIGS)
+@pytest.mark.parametrize('engine', ['numpy', 'compiled'])
+def test_each_climb_of_a_batch_is_the_climb_flown_alone(engine: str) -> None:
+    batch = fly_batch_with(engine, CONFIGS)
     for i, config in enumerate(CONFIGS):
         alone = fly_climb(config)
         E = alone.column('E')

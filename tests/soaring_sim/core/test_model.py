@@ -112,7 +112,7 @@ def test_energy_rate_matches_numerical_derivative_of_specific_energy() -> None:
     dt = 1e-3
     x = _state(z_m=3.0, va_mps=16.0, gamma_deg=15.0, psi_deg=90.0, phi_deg=10.0, cl=0.8)
 
-    def rhs(xs: FloatArray) -> FloatArray:
+    def rhs(xs: FloatArray, held: None) -> FloatArray:
         return state_derivative(xs, 0.0, 0.0, WAN_A, PENNYCUICK_WIND)
 
     states = [x]

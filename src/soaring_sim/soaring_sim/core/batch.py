@@ -37,6 +37,7 @@ from soaring_sim.core.model import (
     Y,
     Z,
     ground_velocity_mps,
+    ground_velocity_rows,
 )
 from soaring_sim.core.sample_quantities import horizontal_ground_speed_mps, wind_along_track_mps
 from wind_sensor.faults import FAULT_NAMES
@@ -95,7 +96,7 @@ def all_instants(x: FloatArray, derived: FloatArray, plant: Plant,
 def upwind_instants(x: FloatArray, derived: FloatArray, plant: Plant,
                     floor: FloatArray) -> np.ndarray:
     """The Richardson selection: heading within (0, 180) deg and moving upwind (dy/dt > 0)."""
-    ydot = ground_velocity_mps(x, plant.wind)[Y]
+    ydot = ground_velocity_rows(x, plant.wind)[Y]
     psi = np.mod(x[PSI], 2.0 * np.pi)
     return (psi > 0.0) & (psi < np.pi) & (ydot > 0.0)
 
@@ -331,14 +332,22 @@ _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
 _MIX2 = np.uint64(0x94D049BB133111EB)
 
 
+_SHIFT30, _SHIFT27, _SHIFT31, _ONE = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(1)
+
+
 def instant_keys(seed: int, climb_ids: np.ndarray, step: int, resamples: int) -> np.ndarray:
     """Counter-based uniform keys (splitmix64) of shape (len(climb_ids), resamples), all > 0."""
     with np.errstate(over='ignore'):
-        base = (np.uint64(seed) * _MIX1 + np.asarray(climb_ids, np.uint64)[:, None] * _GOLDEN
-                + np.uint64(step) * _MIX2
-                + np.arange(1, resamples + 1, dtype=np.uint64)[None, :] * _GOLDEN * _MIX1)
-        z = base
-        z = (z ^ (z >> np.uint64(30))) * _MIX1
-        z = (z ^ (z >> np.uint64(27))) * _MIX2
-        z = z ^ (z >> np.uint64(31))
-    return z | np.uint64(1)
+        return instant_key(np.uint64(seed), np.asarray(climb_ids, np.uint64)[:, None],
+                           np.uint64(step), np.arange(1, resamples + 1, dtype=np.uint64)[None, :])
+
+
+def instant_key(seed: np.uint64, climb_id: np.ndarray, step: np.uint64,
+                resample: np.ndarray) -> np.ndarray:
+    """The splitmix64 key of (seed, climb id, step, resample >= 1), > 0: uint64 scalars or
+    broadcasting arrays (wrapping arithmetic; the compiled engine calls it on scalars)."""
+    z = seed * _MIX1 + climb_id * _GOLDEN + step * _MIX2 + resample * _GOLDEN * _MIX1
+    z = (z ^ (z >> _SHIFT30)) * _MIX1
+    z = (z ^ (z >> _SHIFT27)) * _MIX2
+    z = z ^ (z >> _SHIFT31)
+    return z | _ONE

@@ -98,39 +98,48 @@ def advance(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> Floa
     """
     u_CL = limited_lift_rate(x, u_CL_per_s, plant)
     if np.ndim(x) == 1:
-        u_one = float(u_CL)
+        u_CL = float(u_CL)
 
-        def rhs(xs: FloatArray) -> FloatArray:  # NaN where math raises: the climb diverges
-            return on_one_state(state_derivative, xs, N_STATES, 0.0, u_one, plant.airframe,
+        def rhs(xs: FloatArray, u: float) -> FloatArray:  # NaN where math raises: diverged
+            return on_one_state(state_derivative, xs, N_STATES, 0.0, u, plant.airframe,
                                 plant.wind)
     else:
-        def rhs(xs: FloatArray) -> FloatArray:
-            return state_derivative(xs, 0.0, u_CL, plant.airframe, plant.wind)
+        def rhs(xs: FloatArray, u: FloatArray) -> FloatArray:
+            return state_derivative(xs, 0.0, u, plant.airframe, plant.wind)
 
-    x_next = rk4_step(rhs, x, plant.dt_s)
+    x_next = rk4_step(rhs, x, plant.dt_s, u_CL)
     x_next[CL] = np.minimum(np.maximum(x_next[CL], plant.CL_min), plant.CL_max)  # np.clip, faster
     return x_next
 
 
-def end_checks(x_prev: FloatArray, x: FloatArray, t_s: float,
-               plant: Plant) -> tuple[tuple[str, Any], ...]:
-    """(reason, hit) for each end of a climb at ``x`` (reached from ``x_prev``), lowest
-    precedence first: time limit, climb end, stall, ground strike, diverged. A hit is a bool for
+END_CHECKS = ('time_limit', 'climb_end', 'stall', 'ground_strike', 'diverged')
+"""The ends ``end_checks`` tests, in its order: lowest precedence first."""
+
+
+def end_checks(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> tuple[Any, ...]:
+    """Whether the climb ends at ``x`` (reached from ``x_prev``) for each reason of END_CHECKS,
+    in that order (time limit, climb end, stall, ground strike, diverged). A hit is a bool for
     one state ``(8,)`` and a boolean array for a batch ``(8, N)``."""
     return (
-        ('time_limit', t_s >= plant.t_max_s - 1e-9 * plant.dt_s),
-        ('climb_end', (x_prev[GAMMA] > 0.0) & (x[GAMMA] <= 0.0)),
-        ('stall', x[VA] <= plant.V_min_mps),
-        ('ground_strike', x[Z] <= plant.wind.h0_m),
-        ('diverged', ~np.isfinite(x).all(axis=0)),
+        t_s >= plant.t_max_s - 1e-9 * plant.dt_s,
+        (x_prev[GAMMA] > 0.0) & (x[GAMMA] <= 0.0),
+        x[VA] <= plant.V_min_mps,
+        x[Z] <= plant.wind.h0_m,
+        ~all_finite(x),
     )
+
+
+def all_finite(x: FloatArray) -> Any:
+    """Whether every component of each state is finite: a bool for one state (8,), a boolean
+    array for a batch (8, N) (the compiled engine has its own for its one state)."""
+    return np.isfinite(x).all(axis=0)
 
 
 def end_codes(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> np.ndarray:
     """Why each climb ends at ``x`` (reached from ``x_prev``): 1 + index in END_REASONS, or 0
     to go on; the checks of ``end_checks``, later ones taking precedence."""
     codes = np.zeros(np.shape(x)[1:], dtype=np.int8)
-    for name, hit in end_checks(x_prev, x, t_s, plant):
+    for name, hit in zip(END_CHECKS, end_checks(x_prev, x, t_s, plant), strict=True):
         codes = np.where(hit, END_REASONS.index(name) + 1, codes).astype(np.int8)
     return codes
 
@@ -138,7 +147,8 @@ def end_codes(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> np
 def end_reason(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> str | None:
     """Why the climb ends at state ``x`` (reached from ``x_prev``), or None to go on: the
     ``end_checks`` hit of highest precedence."""
-    for name, hit in reversed(end_checks(x_prev, x, t_s, plant)):
+    for name, hit in reversed(tuple(zip(END_CHECKS, end_checks(x_prev, x, t_s, plant),
+                                        strict=True))):
         if hit:
             return name
     return None

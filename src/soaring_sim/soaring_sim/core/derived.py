@@ -27,16 +27,17 @@ PUBLISHED_NAMES: tuple[str, ...] = STATE_NAMES + DERIVED_NAMES
 
 
 def derived_rows(x: FloatArray, airframe: Airframe, wind: LogWind,
-                 xp: MathNamespace = NUMPY_MATH) -> list[FloatArray]:
-    """The quantities in DERIVED_NAMES order, in the math namespace ``xp``."""
-    return [
+                 xp: MathNamespace = NUMPY_MATH) -> tuple[FloatArray, ...]:
+    """The quantities in DERIVED_NAMES order, in the math namespace ``xp`` (a tuple: the
+    compiled engine types it)."""
+    return (
         total_energy_J(x, airframe),
         energy_rate_mps(x, airframe, wind, xp=xp),
         wind_rate_mps2(x, wind, xp),
         load_factor(x, airframe),
         ground_speed_mps(x, wind, xp),
         wind.speed_mps(x[Z], xp),
-    ]
+    )
 
 
 def derived_quantities(x: FloatArray, airframe: Airframe, wind: LogWind) -> FloatArray:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -113,14 +113,15 @@ class LogWind:
     VW_ref_mps: float
     z_ref_m: float
     h0_m: float
+    shear_scale_mps: Any = field(init=False, repr=False, compare=False)
+    """VW_ref / ln(z_ref/h0), the wind gained per e-fold of height (per climb when the
+    settings are arrays of a batch; else a Python float, so that SCALAR_MATH stays on floats);
+    worked out once here, not in every wind speed and rate."""
 
-    @property
-    def shear_scale_mps(self) -> float:
-        """VW_ref / ln(z_ref/h0), the wind gained per e-fold of height (per climb when the
-        settings are arrays of a batch; else a Python float, so that SCALAR_MATH stays on
-        floats)."""
+    def __post_init__(self) -> None:
         scale = self.VW_ref_mps / np.log(self.z_ref_m / self.h0_m)
-        return float(scale) if np.ndim(scale) == 0 else scale
+        object.__setattr__(self, 'shear_scale_mps',
+                           float(scale) if np.ndim(scale) == 0 else scale)
 
     def speed_mps(self, z_m: FloatArray | float, xp: MathNamespace = NUMPY_MATH) -> FloatArray:
         """Wind speed W at height z (z is clipped to h0, below which the log law is void)."""
@@ -155,27 +156,28 @@ def state_derivative(
     u_CL_per_s: FloatArray | float,
     airframe: Airframe,
     wind: LogWind,
-    *,
     g_mps2: float = G_MPS2,
     rho_kgpm3: float = RHO_KGPM3,
     xp: MathNamespace = NUMPY_MATH,
 ) -> FloatArray:
-    """Right-hand side xdot = f(x) + b1 u1 + b2 u2 of eq. (1)-(2), in the math namespace ``xp``."""
+    """Right-hand side xdot = f(x) + b1 u1 + b2 u2 of eq. (1)-(2), in the math namespace ``xp``
+    (pass g, rho and xp by keyword; numba cannot bind keyword-only arguments)."""
     va, gamma, psi, phi = x[VA], x[GAMMA], x[PSI], x[PHI]
     m = airframe.m_kg
     lift, drag = lift_drag_N(x, airframe, rho_kgpm3)
     wdot = wind_rate_mps2(x, wind, xp)
     cos_g, sin_g = xp.cos(gamma), xp.sin(gamma)
     cos_p, sin_p = xp.cos(psi), xp.sin(psi)
-    rows = [None] * N_STATES
-    rows[X] = va * cos_g * cos_p
-    rows[Y] = va * cos_g * sin_p - wind.speed_mps(x[Z], xp)
-    rows[Z] = va * sin_g
-    rows[VA] = (-drag - m * g_mps2 * sin_g + m * wdot * cos_g * sin_p) / m
-    rows[GAMMA] = (lift * xp.cos(phi) - m * g_mps2 * cos_g - m * wdot * sin_g * sin_p) / (m * va)
-    rows[PSI] = (lift * xp.sin(phi) + m * wdot * cos_p) / (m * va * cos_g)
-    rows[PHI] = u_phi_radps
-    rows[CL] = u_CL_per_s
+    rows = (  # in STATE_NAMES order (a tuple: the compiled engine types it)
+        va * cos_g * cos_p,  # x
+        va * cos_g * sin_p - wind.speed_mps(x[Z], xp),  # y
+        va * sin_g,  # z
+        (-drag - m * g_mps2 * sin_g + m * wdot * cos_g * sin_p) / m,  # V_a
+        (lift * xp.cos(phi) - m * g_mps2 * cos_g - m * wdot * sin_g * sin_p) / (m * va),  # gamma
+        (lift * xp.sin(phi) + m * wdot * cos_p) / (m * va * cos_g),  # psi
+        u_phi_radps,  # phi
+        u_CL_per_s,  # C_L
+    )
     return xp.stack_state(rows, x)
 
 

@@ -25,6 +25,7 @@ from soaring_sim.core.batch import (
     fly_batch,
     upwind_instants,
 )
+from soaring_sim.core.compiled import fly_batch_compiled, resolve_engine
 from soaring_sim.core.version import code_version
 from soaring_sim.sweep.config import SweepConfig
 
@@ -72,16 +73,26 @@ def climb_ids(config: SweepConfig, chunk: Chunk) -> np.ndarray:
     return np.arange(offset + chunk.start, offset + chunk.stop, dtype=np.int64)
 
 
-def fly_chunk(config: SweepConfig, chunk: Chunk) -> dict[str, np.ndarray]:
-    """Fly one chunk with the batch engine; the arrays a chunk file holds."""
+DEFAULT_ENGINE = 'compiled'
+"""The batch engine chunks fly on: 'compiled' (soaring_sim.core.compiled, numba; numpy where
+numba is missing) or 'numpy' (soaring_sim.core.batch, the reference); the results are equal."""
+
+
+def fly_chunk(config: SweepConfig, chunk: Chunk,
+              engine: str = DEFAULT_ENGINE) -> dict[str, np.ndarray]:
+    """Fly one chunk with the batch ``engine`` on one thread; the arrays a chunk file holds."""
     species, _ = config.groups()[chunk.group]
     ids = climb_ids(config, chunk)
     spec = SampleSpec(resamples=config.resamples, seed=config.sample_seed,
                       every_steps=config.every_steps, keep=FILTERS[config.selection.sample_filter],
                       order=config.sample_order)
-    result = fly_batch(config.climb_configs(chunk.group, chunk.start, chunk.stop),
-                       climb_ids=ids, samples=spec,
-                       sample_floor_mps=np.full(len(ids), config.floor_mps(species)))
+    configs = config.climb_configs(chunk.group, chunk.start, chunk.stop)
+    floor = np.full(len(ids), config.floor_mps(species))
+    if resolve_engine(engine) == 'compiled':
+        result = fly_batch_compiled(configs, climb_ids=ids, samples=spec,
+                                    sample_floor_mps=floor, threads=1)
+    else:
+        result = fly_batch(configs, climb_ids=ids, samples=spec, sample_floor_mps=floor)
     out = {'climb_id': ids} | {name: getattr(result, name) for name in CLIMB_ARRAYS[1:]}
     out['drawn_passing'] = result.drawn_passing
     return out | {f'sample_{name}': result.samples[name] for name in SAMPLE_FIELDS}

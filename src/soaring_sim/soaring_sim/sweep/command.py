@@ -28,7 +28,9 @@ from soaring_common.cli import OneLineParser, whole_number
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError, error_line, one_line
+from soaring_sim.core.compiled import ENGINES, resolve_engine
 from soaring_sim.core.version import code_version
+from soaring_sim.sweep.chunks import DEFAULT_ENGINE
 from soaring_sim.sweep.config import SweepConfig, count_lines, load_sweep_config
 from soaring_sim.sweep.run import (
     SweepError,
@@ -77,6 +79,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--workers', type=whole_number(1), default=None, metavar='N',
                         help=f'worker processes of the local cluster (default: cores, here '
                              f'{os.cpu_count()})')
+    parser.add_argument('--engine', choices=ENGINES, default=DEFAULT_ENGINE,
+                        help='batch engine: compiled (numba, the default; numpy where numba '
+                             'is missing) or numpy (the reference); the results are equal')
     parser.add_argument('--limit', type=whole_number(1), default=None, metavar='N',
                         help='only the first N combinations of each species-objective, '
                              'for a quick look')
@@ -122,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with _client(args, bool(todo)) as client:
             outcome = run_sweep(config, out, limit=args.limit, client=client,
-                                max_chunks=args.max_chunks)
+                                max_chunks=args.max_chunks, engine=args.engine)
     except KeyboardInterrupt:
         left = len(missing_chunks(out, config, chunks))
         print(f'{PROG}: interrupted; {len(chunks) - left} of {len(chunks)} chunks are kept in '
@@ -205,6 +210,7 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
     summary = {'config': config.as_dict(), 'grid': count_lines(config), 'limit': args.limit,
                'counts': outcome.counts, 'messages': messages, 'fly_s': outcome.fly_s,
                'climbs_flown': flown, 'bag_s': outcome.bag_s, 'wall_s': wall_s,
+               'engine': resolve_engine(args.engine),
                'code_version': code_version()}
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     return 0

@@ -19,9 +19,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from soaring_sim.core.compiled import resolve_engine, warm_up
 from soaring_sim.sweep.assembly import write_bag
 from soaring_sim.sweep.bag import read_sweep
 from soaring_sim.sweep.chunks import (
+    DEFAULT_ENGINE,
     Chunk,
     SweepError,
     chunk_path,
@@ -45,18 +47,23 @@ Progress = Callable[[Chunk], None]
 
 
 def run_chunks(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk], *,
-               client: Any = None, done: Progress | None = None) -> None:
-    """Fly and write ``chunks``: here one after another, or on ``client`` (a
-    dask.distributed Client). Ctrl-C stops them; the files written so far stay."""
+               client: Any = None, done: Progress | None = None,
+               engine: str = DEFAULT_ENGINE) -> None:
+    """Fly and write ``chunks`` on the batch ``engine``: here one after another, or on
+    ``client`` (a dask.distributed Client). Ctrl-C stops them; the files written so far
+    stay."""
     report = done or (lambda _: None)
     if client is None:
         for chunk in chunks:
-            write_chunk(chunk_path(out_dir, config, chunk), fly_chunk(config, chunk))
+            write_chunk(chunk_path(out_dir, config, chunk), fly_chunk(config, chunk, engine))
             report(chunk)
         return
     from dask.distributed import as_completed
 
-    futures = {client.submit(fly_chunk, config, c, key=_task_key(config, c)): c for c in chunks}
+    if resolve_engine(engine) == 'compiled':  # compile (or load) here once: the workers then
+        warm_up()  # load numba's cache instead of each compiling the kernel at once
+    futures = {client.submit(fly_chunk, config, c, engine, key=_task_key(config, c)): c
+               for c in chunks}
     try:
         for future in as_completed(futures):
             chunk = futures[future]
@@ -141,9 +148,10 @@ class SweepOutcome:
 
 def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
               client: Any = None, max_chunks: int | None = None,
-              progress: bool = True) -> SweepOutcome:
-    """Fly the chunks ``out_dir`` lacks (at most ``max_chunks`` this run), then, once all are
-    there, write ``out_dir/bag``. ``client``: a dask.distributed Client, or None for here."""
+              progress: bool = True, engine: str = DEFAULT_ENGINE) -> SweepOutcome:
+    """Fly the chunks ``out_dir`` lacks (at most ``max_chunks`` this run) on the batch
+    ``engine``, then, once all are there, write ``out_dir/bag``. ``client``: a
+    dask.distributed Client, or None for here."""
     prepare_dir(out_dir, config)
     chunks = plan_chunks(config, limit)
     todo = missing_chunks(out_dir, config, chunks)
@@ -159,7 +167,7 @@ def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
             tick(chunk)
 
     try:
-        run_chunks(config, out_dir, todo, client=client, done=done)
+        run_chunks(config, out_dir, todo, client=client, done=done, engine=engine)
     finally:
         if bar is not None:
             bar.close()
