@@ -9,6 +9,7 @@ species-major. A bad config is refused with a one-line ValueError naming the fau
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import itertools
 import math
@@ -163,7 +164,14 @@ class SweepConfig:
         columns = self.axis_values(np.arange(start, stop))
         names = list(columns)
         rows = zip(*(columns[n].tolist() for n in names))
-        return [dataclasses.replace(base, **dict(zip(names, row))) for row in rows]
+        configs = []
+        for row in rows:
+            # A copy with the axis values written in: dataclasses.replace re-runs __init__ per
+            # climb, a third of a chunk's time on the compiled engine; the values are the same.
+            config = copy.copy(base)
+            config.__dict__.update(zip(names, row, strict=True))
+            configs.append(config)
+        return configs
 
     def floor_mps(self, species: str) -> float:
         """The species' airspeed floor (0 unless the filter is 'airspeed_floor')."""
