@@ -10,7 +10,6 @@ species-major. A bad config is refused with a one-line ValueError naming the fau
 from __future__ import annotations
 
 import copy
-import dataclasses
 import itertools
 import math
 from collections.abc import Mapping
