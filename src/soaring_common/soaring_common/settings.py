@@ -69,21 +69,24 @@ class Setting:
 
     def _typed(self, value: Any, where: str) -> Any:
         kind = self.kind
-        wrong = f'{where} must {self.requirement() if kind is int else "be " + _KIND_WORDS[kind]}'
         if kind is not str and isinstance(value, str):  # text from a command line or YAML
             try:
                 value = {'true': True, 'false': False}[value.lower()] if kind is bool \
                     else kind(value)
             except (KeyError, ValueError):
-                raise ValueError(f'{wrong}, got {value!r}') from None
+                raise self._wrong_type(value, where) from None
         if not isinstance(value, bool):
             if kind is float and isinstance(value, numbers.Real):
                 value = float(value)  # 20 for 20.0, as ROS parameters and YAML give it
             elif kind is int and isinstance(value, numbers.Integral):
                 value = int(value)  # numpy integers
         if (kind is not bool and isinstance(value, bool)) or not isinstance(value, kind):
-            raise ValueError(f'{wrong}, got {value!r}')
+            raise self._wrong_type(value, where)
         return value
+
+    def _wrong_type(self, value: Any, where: str) -> ValueError:
+        need = self.requirement() if self.kind is int else 'be ' + _KIND_WORDS[self.kind]
+        return ValueError(f'{where} must {need}, got {value!r}')
 
     def _in_range(self, value: Any) -> bool:
         if self.low is not None and (value <= self.low if self.low_open else value < self.low):
