@@ -84,8 +84,15 @@ def initial_state(config: ClimbConfig) -> FloatArray:
 
 def limited_lift_rate(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> FloatArray:
     """The commanded dC_L/dt, zeroed where C_L sits on a limit and the command pushes past it."""
+    return lift_rate_within_limits(x[CL], u_CL_per_s, plant)
+
+
+def lift_rate_within_limits(C_L: FloatArray | float, u_CL_per_s: FloatArray | float,
+                            plant: Plant) -> FloatArray:
+    """dC_L/dt zeroed where ``C_L`` sits on a limit of ``plant`` and the command pushes past it
+    (the point mass's C_L, or a JSBSim aircraft's C_L target)."""
     u = np.asarray(u_CL_per_s, dtype=np.float64)
-    blocked = ((x[CL] >= plant.CL_max) & (u > 0.0)) | ((x[CL] <= plant.CL_min) & (u < 0.0))
+    blocked = ((C_L >= plant.CL_max) & (u > 0.0)) | ((C_L <= plant.CL_min) & (u < 0.0))
     return np.where(blocked, 0.0, u)
 
 

@@ -192,10 +192,16 @@ def energy_rate_mps(
 ) -> FloatArray:
     """edot = -D V_a/(m g) + V_a Wdot cos(gamma) sin(psi)/g, eq. (7), in m/s."""
     _, drag = lift_drag_N(x, airframe)
-    wdot = wind_rate_mps2(x, wind, xp)
+    return energy_rate_of_mps(x, drag, airframe.m_kg, wind_rate_mps2(x, wind, xp), g_mps2, xp)
+
+
+def energy_rate_of_mps(x: FloatArray, drag_N: FloatArray, m_kg: FloatArray, wdot_mps2: FloatArray,
+                       g_mps2: float = G_MPS2, xp: MathNamespace = NUMPY_MATH) -> FloatArray:
+    """edot of eq. (7) for a body of mass ``m_kg`` meeting drag ``drag_N`` and the wind rate
+    ``wdot_mps2``: the model's own drag above, or a six-degree-of-freedom vehicle's."""
     return (
-        -drag * x[VA] / (airframe.m_kg * g_mps2)
-        + x[VA] * wdot * xp.cos(x[GAMMA]) * xp.sin(x[PSI]) / g_mps2
+        -drag_N * x[VA] / (m_kg * g_mps2)
+        + x[VA] * wdot_mps2 * xp.cos(x[GAMMA]) * xp.sin(x[PSI]) / g_mps2
     )
 
 

@@ -18,9 +18,19 @@ from typing import Any
 
 import numpy as np
 
-from soaring_sim.core.climb import Plant, end_reason, initial_state
+from soaring_sim.core.climb import Plant, end_reason, initial_state, lift_rate_within_limits
 from soaring_sim.core.config import ClimbConfig, validate
-from soaring_sim.core.model import CL, G_MPS2, PHI, RHO_KGPM3, FloatArray, Z
+from soaring_sim.core.model import (
+    CL,
+    G_MPS2,
+    PHI,
+    RHO_KGPM3,
+    SCALAR_MATH,
+    FloatArray,
+    Z,
+    energy_rate_of_mps,
+    specific_energy_m,
+)
 from soaring_sim.core.vehicle import VehicleReport
 from soaring_sim.jsbsim import aircraft as ac
 from soaring_sim.jsbsim.inner_loops import (
@@ -89,14 +99,14 @@ class JSBSimVehicle:
 
     def report(self) -> VehicleReport:
         x = self._x
-        V_a, gamma, psi, z = x[3], x[4], x[5], x[Z]
+        z = x[Z]
         vg = ac.ground_velocity_enu(self.fdm)
         lift, drag = ac.lift_drag_N(self.fdm)
         m, g = self.m_kg, G_MPS2
         wdot = float(self.wind.rate_mps2(z, vg[2]))
         derived = np.array([
-            m * g * (z + V_a * V_a / (2.0 * g)),
-            -drag * V_a / (m * g) + V_a * wdot * math.cos(gamma) * math.sin(psi) / g,
+            m * g * specific_energy_m(x),
+            energy_rate_of_mps(x.tolist(), drag, m, wdot, xp=SCALAR_MATH),
             wdot,
             lift / (m * g),
             math.sqrt(vg[0] * vg[0] + vg[1] * vg[1] + vg[2] * vg[2]),
@@ -106,9 +116,7 @@ class JSBSimVehicle:
 
     def step(self, u_CL_per_s: float) -> str | None:
         fdm, cfg = self.fdm, self.config
-        u = float(u_CL_per_s)
-        if (self.CL_target >= cfg.CL_max and u > 0.0) or (self.CL_target <= cfg.CL_min and u < 0.0):
-            u = 0.0
+        u = float(lift_rate_within_limits(self.CL_target, u_CL_per_s, self.plant))
         self._set_surfaces(u)
         fdm.run()
         self.CL_target = min(cfg.CL_max, max(cfg.CL_min, self.CL_target + u * self.dt_s))
