@@ -180,8 +180,7 @@ class DynamicsNode(Node):
     def publish_state(self, outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
         """Publish state k (``outgoing``: its messages when already built)."""
         self.stamp_ns = step_stamp_ns(self.k, self.vehicle.dt_s)
-        if self.realtime:
-            self.driver.published(self.stamp_ns)
+        self.driver.published(self.stamp_ns)
         self.send(outgoing if outgoing is not None else self.outgoing(self.k))
 
     @staticmethod
@@ -234,8 +233,7 @@ class DynamicsNode(Node):
     def flush(self) -> None:
         """Publish what is held back, then wait until every subscriber has acknowledged what
         was published."""
-        if self.realtime:
-            self.driver.publish_trailing()
+        self.driver.publish_trailing()
         flush_publishers([p for p in (self.clock_pub, self.state_pub, self.odom_pub,
                                       self.inner_pub) if p is not None])
 
@@ -255,7 +253,7 @@ def main(argv: list[str] | None = None) -> None:
         print(f'{NODE_NAME}: graph connected; stepping', flush=True)
         node.driver.run(stop)
     if stop.requested:
-        if node.realtime and node.driver.schedule is not None:
+        if node.driver.report():  # real time, once its clock has started
             print(f'{STOPPED_PREFIX}{json.dumps(node.report() | {"steps": node.k})}', flush=True)
         print(f'{NODE_NAME}: interrupted at step {node.k}', file=sys.stderr, flush=True)
         node.flush()

@@ -39,6 +39,12 @@ class LockstepDriver:
         spin_until(node, [node.command_sub],
                    lambda: node.done or node.error is not None or stop.requested)
 
+    def published(self, stamp_ns: int) -> None:
+        """Nothing to time: lockstep waits for every command."""
+
+    def publish_trailing(self) -> None:
+        """Nothing is held back: each state's messages go out together."""
+
     def report(self) -> dict[str, object]:
         """Nothing beyond the node's own figures."""
         return {}
