@@ -62,6 +62,15 @@ def make_vehicle(config: ClimbConfig) -> Vehicle:
     return JSBSimVehicle(config, aircraft=config.vehicle.removeprefix('jsbsim:'))
 
 
+def check_vehicle(config: ClimbConfig) -> None:
+    """Refuse, with one line, a vehicle that cannot be built here (JSBSim missing, no such
+    aircraft) without building it."""
+    if config.vehicle != 'point_mass':
+        from soaring_sim.jsbsim.aircraft import aircraft_xml
+
+        aircraft_xml(config.vehicle.removeprefix('jsbsim:'))
+
+
 class PointMassVehicle:
     """The paper's point-mass bird: RK4 on soaring_sim.core.model, stepped on Python floats."""
 

@@ -24,7 +24,7 @@ from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.core.paper_reading import fig2_state
 from soaring_sim.core.species import VEHICLES
 from soaring_sim.core.summary import climb_summary_of, format_summary
-from soaring_sim.core.vehicle import make_vehicle
+from soaring_sim.core.vehicle import check_vehicle
 from soaring_sim.core.version import code_version
 from soaring_sim.graph.launcher import GraphInterrupted, run_graph_and_read
 from soaring_sim.graph.supervisor import GraphError
@@ -108,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     interrupt_on_signals()
     try:
         config = config_from_mapping(settings_from_args(args))
-        make_vehicle(config)  # a vehicle that cannot be built (JSBSim missing) is refused here
+        check_vehicle(config)  # JSBSim missing or no such aircraft: refused before any node
     except ValueError as exc:
         print(f'soaring_graph: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
