@@ -27,6 +27,7 @@ from soaring_sim.sweep.bag import read_sweep
 from soaring_sim.sweep.config import load_sweep_config, sweep_config_from_mapping
 from soaring_sim.sweep.run import run_sweep
 from soaring_sim.sweep.step_study import grid_points, point_config
+from sweep_helpers import TINY_SWEEP
 
 pytestmark = pytest.mark.skipif(compiled.engine_problem() is not None,
                                 reason=str(compiled.engine_problem()))
@@ -111,19 +112,7 @@ def test_an_unknown_engine_or_filter_is_refused() -> None:
             keep=lambda x, d, plant, floor: x[0] > 0))
 
 
-TINY = {
-    'name': 'tiny-engines', 'species': ['BBA', 'WAN_a'], 'objectives': ['edot', 'wdot'],
-    'axes': {'VW_ref_mps': {'min': 4, 'max': 12, 'step': 4},
-             'z0_m': {'min': 0.5, 'max': 2.5, 'step': 1.0},
-             'psi0_deg': {'min': 45, 'max': 135, 'step': 45},
-             'CL0': {'min': 0.5, 'max': 1.0, 'step': 0.25}},
-    'fixed': {'z_ref_m': 31.5, 'h0_m': 1.0e-3, 'dt_s': 0.01, 'V0_mps': 16.0},
-    'selection': {'n_max_below': 2.0, 'VW_ref_below_mps': 10.0,
-                  'sample_filter': 'airspeed_floor',
-                  'airspeed_floor_mps': {'BBA': 18.0, 'WAN': 8.98}},
-    'samples': {'resamples': 3, 'seed': 5, 'every_steps': 1},
-    'chunk_size': 40,
-}
+TINY = TINY_SWEEP | {'name': 'tiny-engines'}
 
 
 def test_a_tiny_sweep_gives_the_same_bag_on_both_engines(tmp_path: Path) -> None:

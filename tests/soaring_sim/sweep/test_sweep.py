@@ -11,7 +11,6 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -32,21 +31,9 @@ from soaring_sim.sweep import (
 from soaring_sim.sweep.bag import CLIMB_FIELDS, SAMPLE_FIELDS, SWEEP_KEY
 from soaring_sim.sweep.config import SweepConfig, load_sweep_config, sweep_config_from_mapping
 from soaring_sim.sweep.step_study import grid_points, point_config
+from sweep_helpers import TINY_SWEEP as TINY
 
 CONFIGS = Path(__file__).resolve().parents[3] / 'configs'
-TINY: dict[str, Any] = {
-    'name': 'tiny', 'species': ['BBA', 'WAN_a'], 'objectives': ['edot', 'wdot'],
-    'axes': {'VW_ref_mps': {'min': 4, 'max': 12, 'step': 4},
-             'z0_m': {'min': 0.5, 'max': 2.5, 'step': 1.0},
-             'psi0_deg': {'min': 45, 'max': 135, 'step': 45},
-             'CL0': {'min': 0.5, 'max': 1.0, 'step': 0.25}},
-    'fixed': {'z_ref_m': 31.5, 'h0_m': 1.0e-3, 'dt_s': 0.01, 'V0_mps': 16.0},
-    'selection': {'n_max_below': 2.0, 'VW_ref_below_mps': 10.0,
-                  'sample_filter': 'airspeed_floor',
-                  'airspeed_floor_mps': {'BBA': 18.0, 'WAN': 8.98}},  # BBA: above V0
-    'samples': {'resamples': 3, 'seed': 5, 'every_steps': 1},
-    'chunk_size': 40,
-}
 
 
 @pytest.fixture(scope='module')
