@@ -146,6 +146,11 @@ def validate(config: ClimbConfig) -> ClimbConfig:
     by its declaration, then the ones that bound each other."""
     for name, setting in CLIMB_SETTINGS.items():
         setting.check(getattr(config, name))
+    return _check_relations(config)
+
+
+def _check_relations(config: ClimbConfig) -> ClimbConfig:
+    """The settings that bound each other (each one already valid by itself)."""
     if config.z0_m <= config.h0_m:
         raise ValueError(f'z0_m ({config.z0_m}) must be above h0_m ({config.h0_m})')
     if config.z_ref_m <= config.h0_m:
@@ -164,4 +169,6 @@ def validate(config: ClimbConfig) -> ClimbConfig:
 def config_from_mapping(values: dict[str, Any]) -> ClimbConfig:
     """Build and validate a config from a mapping (text, YAML or ROS values); unknown keys
     are refused by name."""
-    return validate(ClimbConfig(**check_mapping(CLIMB_SETTINGS, values)))
+    # Each given value is checked here, the defaults by their declarations: only the relations
+    # are left to check.
+    return _check_relations(ClimbConfig(**check_mapping(CLIMB_SETTINGS, values)))
