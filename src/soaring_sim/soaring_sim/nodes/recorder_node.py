@@ -81,9 +81,8 @@ SUMMARY = 'records the five topics of a run, raw, to a rosbag2 MCAP bag'
 
 
 def bag_options(values: dict[str, object]) -> dict[str, object]:
-    """BagRecorder's keyword arguments from the recorder's bag parameters; ValueError with one
-    line when one is wrong."""
-    values = {name: BAG_SETTINGS[name].check(values[name]) for name in BAG_SETTINGS}
+    """BagRecorder's keyword arguments from the recorder's bag parameters (each checked by its
+    declaration when declared); ValueError when bag_path is missing."""
     if not values['bag_path']:
         raise ValueError('bag_path is required')
     return {'compress': values['compression'] == 'zstd',
