@@ -20,9 +20,8 @@ never becomes a NaN command. The node exits once the sensor it listens to has le
 
 from __future__ import annotations
 
-from sensor_msgs.msg import JointState
-
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
+from soaring_common.hop import InputMessage
 from soaring_common.relay import RelayNode, run_relay
 
 from .law import GAIN_SETTINGS, EscGains, LiftRateController
@@ -43,7 +42,7 @@ class EscNode(RelayNode):
         self.law = LiftRateController(gains)
         self.wire = CommandWire()
 
-    def respond(self, measurement: JointState) -> bytes:
+    def respond(self, measurement: InputMessage) -> bytes:
         u = self.law.command(measurement_time_s(measurement), measured_value(measurement))
         return self.wire.command_bytes(measurement, u)
 

@@ -7,16 +7,17 @@ import math
 from sensor_msgs.msg import JointState
 
 from soaring_common.contract import COMMAND_NAME, WORLD_FRAME, stamp_ns_of, time_msg
+from soaring_common.hop import InputMessage
 from soaring_common.simtime import stamp_seconds
 from soaring_common.wire import FramedTemplates
 
 
-def measured_value(msg: JointState) -> float:
+def measured_value(msg: InputMessage) -> float:
     """The single measured value of a /sensor/measurement message (NaN when absent)."""
     return float(msg.position[0]) if len(msg.position) else math.nan
 
 
-def measurement_time_s(msg: JointState) -> float:
+def measurement_time_s(msg: InputMessage) -> float:
     """Header stamp in s, converted as the vehicle converts it."""
     return stamp_seconds(stamp_ns_of(msg.header.stamp))
 
@@ -40,6 +41,6 @@ class CommandWire:
             stamp_ns, frame_id, values[0]), 1)
         self.templates.prepare(WORLD_FRAME)
 
-    def command_bytes(self, measurement: JointState, u_CL_per_s: float) -> bytes:
+    def command_bytes(self, measurement: InputMessage, u_CL_per_s: float) -> bytes:
         return self.templates.serialize(stamp_ns_of(measurement.header.stamp),
                                         measurement.header.frame_id, (u_CL_per_s,))

@@ -6,6 +6,10 @@ processes). This loop waits on the hot subscriptions with one persistent wait se
 everything else (timers, parameter services, events) to a normal executor every
 ``housekeeping_s``. A node with a clock of its own (the vehicle in real time) also gives a
 deadline to wake at and what to do then.
+
+The loop's nodes (vehicle, sensor, ESC) run the same loop on rclpy's experimental
+EventsExecutor by default (``executor='events'``, their parameter ``hop_executor``,
+soaring_common.hop), which took raw inputs faster still; the recorder keeps the wait set.
 """
 
 from __future__ import annotations
@@ -35,8 +39,13 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
                housekeeping_s: float = 0.05, batch_s: float = 0.0,
                deadline_s: Callable[[], float] = _never,
                on_deadline: Callable[[float], None] | None = None,
-               housekeeping_now: Callable[[], bool] = _always) -> None:
+               housekeeping_now: Callable[[], bool] = _always,
+               executor: str = 'wait_set') -> None:
     """Serve ``hot`` subscriptions with low latency until ``done()``.
+
+    ``executor`` 'events' serves them with rclpy's experimental EventsExecutor instead (the
+    node's timers and services too; ``batch_s`` and ``housekeeping_now`` then do not apply):
+    an alternative that ``bench_graph --compare`` measures (soaring_common.hop).
 
     ``batch_s`` > 0 trades latency for fewer wake-ups: after a message arrives the loop waits
     that long and then takes everything queued (for a node off the critical path).
@@ -53,8 +62,11 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
     collector first, so that a full collection does not hold a message up for tens of ms.
     """
     gc.freeze()
-    executor = SingleThreadedExecutor(context=node.context)
-    executor.add_node(node)
+    if executor == 'events':
+        _spin_events(node, hot, done, deadline_s, on_deadline, housekeeping_s)
+        return
+    housekeeper = SingleThreadedExecutor(context=node.context)
+    housekeeper.add_node(node)
     wait_set = SubscriptionWaitSet(node.context, len(hot))
     due_s = time.monotonic()
     try:
@@ -67,7 +79,7 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
                 continue
             latest_s = due_s + housekeeping_s
             if now >= due_s and (housekeeping_now() or now >= latest_s):
-                executor.spin_once(timeout_sec=0.0)
+                housekeeper.spin_once(timeout_sec=0.0)
                 due_s = time.monotonic() + housekeeping_s
                 continue
             wake_s = min(deadline_s(), due_s if now < due_s else latest_s)
@@ -78,6 +90,37 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
                 time.sleep(batch_s)
             for sub in hot:
                 drain(sub)
+    except Exception:
+        if rclpy.ok(context=node.context):
+            raise
+    finally:
+        housekeeper.remove_node(node)
+        housekeeper.shutdown(timeout_sec=0.0)
+    if not rclpy.ok(context=node.context):
+        raise ExternalShutdownException()
+
+
+def _spin_events(node: Node, hot: Sequence[Subscription], done: Callable[[], bool],
+                 deadline_s: Callable[[], float], on_deadline: Callable[[float], None] | None,
+                 longest_wait_s: float) -> None:
+    """spin_until on rclpy's EventsExecutor: its callbacks run inside ``spin_once``."""
+    from rclpy.experimental import EventsExecutor
+
+    executor = EventsExecutor(context=node.context)
+    executor.add_node(node)
+    # The executor hears of messages that arrive from now on; one that came in between two
+    # spins (the vehicle's first command, between connecting and stepping) is taken here.
+    for sub in hot:
+        drain(sub)
+    try:
+        while rclpy.ok(context=node.context) and not done():
+            now = time.monotonic()
+            if now >= deadline_s():
+                for sub in hot:  # as the wait-set loop does: what came in goes first
+                    drain(sub)
+                on_deadline(now)
+                continue
+            executor.spin_once(timeout_sec=min(deadline_s() - now, longest_wait_s))
     except Exception:
         if rclpy.ok(context=node.context):
             raise

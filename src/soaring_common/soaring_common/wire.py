@@ -179,3 +179,106 @@ class FramedTemplates:
         if template is None:
             return cdr_bytes(self.build(stamp_ns, frame_id, values))
         return template.serialize(stamp_ns, values)
+
+
+class Stamp:
+    """builtin_interfaces/Time as plain ints."""
+
+    __slots__ = ('sec', 'nanosec')
+
+    def __init__(self, sec: int, nanosec: int) -> None:
+        self.sec, self.nanosec = sec, nanosec
+
+
+class Header:
+    """std_msgs/Header as plain values."""
+
+    __slots__ = ('stamp', 'frame_id')
+
+    def __init__(self, stamp: Stamp, frame_id: str) -> None:
+        self.stamp, self.frame_id = stamp, frame_id
+
+
+class JointStateView:
+    """The fields of a sensor_msgs/JointState as plain Python values (tuples for the arrays),
+    read by the same attribute names as the rclpy message."""
+
+    __slots__ = ('header', 'name', 'position', 'velocity', 'effort')
+
+    def __init__(self, header: Header, name: tuple[str, ...], position: tuple[float, ...],
+                 velocity: tuple[float, ...], effort: tuple[float, ...]) -> None:
+        self.header, self.name = header, name
+        self.position, self.velocity, self.effort = position, velocity, effort
+
+
+_U32 = struct.Struct('<I')
+_CDR_LE = (b'\x00\x01', b'\x00\x03')
+"""Encapsulation ids of little-endian plain CDR and PL_CDR (what rmw_fastrtps writes)."""
+
+
+def _aligned(pos: int, size: int) -> int:
+    """``pos`` rounded up to a multiple of ``size`` counted after the 4-byte encapsulation."""
+    return 4 + (pos - 4 + size - 1) // size * size
+
+
+def _cdr_string(data: bytes, pos: int) -> tuple[str, int]:
+    pos = _aligned(pos, 4)
+    (length,) = _U32.unpack_from(data, pos)
+    end = pos + 4 + length
+    if length < 1 or end > len(data) or data[end - 1] != 0:
+        raise ValueError('not a CDR string')
+    return data[pos + 4:end - 1].decode(), end
+
+
+def _cdr_doubles(data: bytes, pos: int) -> tuple[tuple[float, ...], int]:
+    pos = _aligned(pos, 4)
+    (count,) = _U32.unpack_from(data, pos)
+    pos += 4
+    if not count:
+        return (), pos
+    pos = _aligned(pos, 8)
+    if pos + 8 * count > len(data):
+        raise ValueError('sequence runs past the message')
+    return struct.unpack_from(f'<{count}d', data, pos), pos + 8 * count
+
+
+class JointStateReader:
+    """sensor_msgs/JointState read from its serialized (CDR) bytes, for a node that takes its
+    input raw: several times cheaper than rclpy's conversion into a message object, which runs
+    the generated Python setters of every field. The names of the last message are kept, so a
+    stream of one layout decodes them once. ``read`` gives None for bytes that are not a
+    little-endian CDR JointState; the caller then deserializes them with rclpy."""
+
+    def __init__(self) -> None:
+        self._names: tuple[bytes, tuple[str, ...]] | None = None
+
+    def read(self, data: bytes) -> JointStateView | None:
+        """The message in ``data``, or None."""
+        try:
+            if data[:2] not in _CDR_LE:
+                return None
+            sec, nanosec = _STAMP.unpack_from(data, 4)
+            frame_id, pos = _cdr_string(data, 12)
+            pos = _aligned(pos, 4)
+            known = self._names
+            if known is not None and data.startswith(known[0], pos):
+                names, pos = known[1], pos + len(known[0])
+            else:
+                start = pos
+                (count,) = _U32.unpack_from(data, pos)
+                pos += 4
+                if count > len(data):
+                    raise ValueError('sequence runs past the message')
+                decoded = []
+                for _ in range(count):
+                    name, pos = _cdr_string(data, pos)
+                    decoded.append(name)
+                names = tuple(decoded)
+                self._names = (bytes(data[start:pos]), names)
+            position, pos = _cdr_doubles(data, pos)
+            velocity, pos = _cdr_doubles(data, pos)
+            effort, pos = _cdr_doubles(data, pos)
+        except (struct.error, UnicodeDecodeError, ValueError):
+            return None
+        return JointStateView(Header(Stamp(sec, nanosec), frame_id), names, position,
+                              velocity, effort)

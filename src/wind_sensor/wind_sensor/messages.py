@@ -8,10 +8,11 @@ from collections.abc import Sequence
 from sensor_msgs.msg import JointState
 
 from soaring_common.contract import WORLD_FRAME, stamp_ns_of, time_msg
+from soaring_common.hop import InputMessage
 from soaring_common.wire import FramedTemplates
 
 
-def quantity_from_state(msg: JointState, quantity: str) -> float:
+def quantity_from_state(msg: InputMessage, quantity: str) -> float:
     """The value named ``quantity`` in a /bird/state message (NaN when it is missing)."""
     try:
         return float(msg.position[list(msg.name).index(quantity)])
@@ -39,6 +40,6 @@ class MeasurementWire:
         self.templates = FramedTemplates(build, 1)
         self.templates.prepare(WORLD_FRAME)
 
-    def measurement_bytes(self, state: JointState, value: float) -> bytes:
+    def measurement_bytes(self, state: InputMessage, value: float) -> bytes:
         return self.templates.serialize(stamp_ns_of(state.header.stamp), state.header.frame_id,
                                         (value,))

@@ -9,9 +9,9 @@ state. The node exits once the vehicle it measures is gone.
 from __future__ import annotations
 
 import numpy as np
-from sensor_msgs.msg import JointState
 
 from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC
+from soaring_common.hop import InputMessage
 from soaring_common.relay import RelayNode, run_relay
 
 from .faults import FAULT_SETTINGS, SEED_SETTING, FaultySensor, SensorFaults
@@ -36,7 +36,7 @@ class SensorNode(RelayNode):
         self.quantity = SOURCE_QUANTITY[self.objective]
         self.wire = MeasurementWire(MEASUREMENT_NAMES[self.objective])
 
-    def respond(self, state: JointState) -> bytes:
+    def respond(self, state: InputMessage) -> bytes:
         J = self.sensor.measure(quantity_from_state(state, self.quantity))
         return self.wire.measurement_bytes(state, J)
 

@@ -1,49 +1,66 @@
-"""Benchmark of the lockstep graph against the in-process loop of the same climb.
+"""Benchmark of the lockstep graph: its default set-up against alternatives, in interleaved
+runs, beside the in-process loop of the same climb.
 
-Prints steps per wall second and the real-time factor (simulated s per wall s) of the graph with
-its nodes pinned (the loop's three nodes on one CPU, the recorder on the others: the default)
-and placed by the OS, runs of the two alternating, and of the in-process loop, with their
-ratios, all measured in one run so that a noisy shared machine affects them alike.
+    bench_graph                                   # default against every alternative
+    bench_graph --compare wait-set best-effort    # only these
+    bench_graph --repeats 6 --run-for-s 40
+
+Each round flies the default graph and then each alternative, the order rotating from round
+to round (soaring_sim.bench.setups), so that a slow period of the shared machine hits them
+alike; every alternative is reported with the median of its steps per second and the median of
+its ratio to the default run of the same round. The rate is the steady one, after the first
+command (which also waits for the sensor-ESC link to be discovered). The alternatives:
+
+{alternatives}
 """
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import sys
-import tempfile
 import time
-from pathlib import Path
 
-from soaring_common.cli import OneLineParser
+from soaring_common.cli import OneLineParser, positive_float
+from soaring_common.hop import HOP_SETTINGS
+from soaring_sim.bench.setups import DEFAULT, HOP_ALTERNATIVES, SetUp, describe, graph_run, rounds
 from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
-from soaring_sim.graph.launcher import GraphRun, run_graph
 from soaring_sim.graph.supervisor import GraphError
 
+ALTERNATIVES = {'os-placed': SetUp('the nodes placed by the OS, not pinned (the default pins the '
+                                   "loop's three nodes to one CPU and the recorder to the "
+                                   'others: soaring_sim.graph.cpus)', pin_cpus=False),
+                **HOP_ALTERNATIVES}
+__doc__ = __doc__.format(alternatives=describe(ALTERNATIVES))
 
-def _graph_run(config: ClimbConfig, pin_cpus: bool) -> GraphRun:
-    with tempfile.TemporaryDirectory() as tmp:
-        return run_graph(config, Path(tmp) / 'run', progress=False, pin_cpus=pin_cpus)
 
-
-def _in_process_steps_per_s(config: ClimbConfig, min_wall_s: float = 2.0) -> tuple[float, int]:
+def in_process_steps_per_s(config: ClimbConfig, min_wall_s: float = 2.0) -> float:
+    """Steps per wall second of fly_climb, the same climb in this process."""
     started = time.perf_counter()
-    loops = 0
+    loops = steps = 0
     while time.perf_counter() - started < min_wall_s or loops < 3:
-        trajectory = fly_climb(config)
+        steps += len(fly_climb(config).t_s) - 1
         loops += 1
-    steps = len(trajectory.t_s) - 1
-    return steps * loops / (time.perf_counter() - started), steps
+    return steps / (time.perf_counter() - started)
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = OneLineParser(prog='bench_graph', description=__doc__)
+    parser = OneLineParser(prog='bench_graph', description=__doc__,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--compare', nargs='*', choices=sorted(ALTERNATIVES),
+                        default=list(ALTERNATIVES), metavar='NAME',
+                        help=f'alternatives to measure against the default '
+                             f'(default: all of {", ".join(ALTERNATIVES)})')
     parser.add_argument('--repeats', type=int, default=3,
-                        help='graph runs of each placement (default 3)')
-    parser.add_argument('--dt-s', type=float, default=0.005,
+                        help='rounds: runs of each set-up (default 3)')
+    parser.add_argument('--run-for-s', type=positive_float, default=20.0,
+                        help='simulated seconds per run, flown in laps of the climb '
+                             '(default 20)')
+    parser.add_argument('--dt-s', type=positive_float, default=0.005,
                         help='integration step in s (default 0.005, i.e. 200 Hz)')
-    parser.add_argument('--target-rtf', type=float, default=5.0,
-                        help='real-time factor the graph should reach (default 5)')
+    parser.add_argument('--target-rtf', type=positive_float, default=8.0,
+                        help='real-time factor the default graph should reach (default 8)')
     args = parser.parse_args(argv)
     if args.repeats < 1:
         print('bench_graph: --repeats must be >= 1', file=sys.stderr)
@@ -53,38 +70,44 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f'bench_graph: {exc}', file=sys.stderr)
         return 2
-    rates: dict[bool, list[float]] = {True: [], False: []}
+    setups = {'default': DEFAULT} | {name: ALTERNATIVES[name] for name in args.compare}
+    rates: dict[str, list[float]] = {name: [] for name in setups}
     placement = None
-    for i in range(args.repeats):
-        for pinned in (True, False):
-            try:
-                run = _graph_run(config, pinned)
-            except GraphError as exc:
-                print(f'bench_graph: graph failed: {exc}', file=sys.stderr)
-                return 3
+    for i, name in rounds(list(args.compare), args.repeats):
+        try:
+            run = graph_run(config, setups[name], args.run_for_s)
+        except GraphError as exc:
+            print(f'bench_graph: graph failed ({name}): {exc}', file=sys.stderr)
+            return 3
+        if name == 'default':
             placement = placement or run.placement
-            steps, wall_s = run.done['steps'], run.done['wall_s']
-            rates[pinned].append(steps / wall_s)
-            print(f'graph run {i + 1}/{args.repeats} {"pinned" if pinned else "OS-placed"}: '
-                  f'{steps} steps in {wall_s:.3f} s wall -> {steps / wall_s:.0f} steps/s, '
-                  f'rtf {run.done["t_f_s"] / wall_s:.2f} (first command after '
-                  f'{run.done["first_step_s"] * 1e3:.1f} ms)', flush=True)
-    loop_rate, loop_steps = _in_process_steps_per_s(config)
-    pinned_rate = statistics.median(rates[True])
+        rate = run.done['steady_steps_per_s']
+        rates[name].append(rate)
+        print(f'round {i + 1}/{args.repeats} {name:<12} {run.done["steps"]} steps in '
+              f'{run.done["wall_s"]:.2f} s wall: {rate:.0f} steps/s steady, rtf '
+              f'{rate * config.dt_s:.2f}', flush=True)
+    loop_rate = in_process_steps_per_s(config)
+    default_rate = statistics.median(rates['default'])
     print(f'\nclimb: {config.species}, J_{config.objective}, phi {config.phi_deg:g} deg, '
-          f'dt {config.dt_s * 1e3:g} ms ({1 / config.dt_s:g} Hz), {loop_steps} steps')
-    print(f'pinned: {placement.describe() if placement else "not possible here (one CPU)"}')
-    print(f'{"driver":<28}{"steps/s":>10}{"rtf":>9}')
-    for label, rate in (('lockstep graph, pinned', pinned_rate),
-                        ('lockstep graph, OS-placed', statistics.median(rates[False])),
-                        ('in-process loop', loop_rate)):
-        print(f'{label:<28}{rate:>10.0f}{rate * config.dt_s:>9.2f}')
-    print(f'pinned / OS-placed: {pinned_rate / statistics.median(rates[False]):.2f}; '
-          f'in-process / pinned graph: {loop_rate / pinned_rate:.1f}  (medians of '
-          f'{args.repeats} runs each, whole climb including the first command)')
-    verdict = 'met' if pinned_rate * config.dt_s >= args.target_rtf else 'MISSED'
-    print(f'target: graph rtf >= {args.target_rtf:g} at {1 / config.dt_s:g} Hz (default '
-          f'placement): {verdict}')
+          f'dt {config.dt_s * 1e3:g} ms ({1 / config.dt_s:g} Hz), {args.run_for_s:g} s '
+          f'simulated per run')
+    hop = ', '.join(f'{s.name} {s.default}' for s in HOP_SETTINGS.values())
+    print(f'default: {placement.describe() if placement else "not pinned (one CPU)"}; {hop}')
+    print(f'{"set-up":<16}{"steps/s":>9}{"rtf":>7}{"ratio":>8}  faster than the default in')
+    print(f'{"default":<16}{default_rate:>9.0f}{default_rate * config.dt_s:>7.2f}{1:>8.2f}')
+    for name in args.compare:
+        ratios = [a / b for a, b in zip(rates[name], rates['default'], strict=True)]
+        rate = statistics.median(rates[name])
+        faster = sum(r > 1 for r in ratios)
+        print(f'{name:<16}{rate:>9.0f}{rate * config.dt_s:>7.2f}'
+              f'{statistics.median(ratios):>8.2f}  {faster} of {len(ratios)} rounds')
+    print(f'{"in-process loop":<16}{loop_rate:>9.0f}{loop_rate * config.dt_s:>7.2f}'
+          f'{loop_rate / default_rate:>8.1f}')
+    print('(medians over the rounds; ratio: the median of each round\'s rate over the default '
+          'rate of the same round)')
+    verdict = 'met' if default_rate * config.dt_s >= args.target_rtf else 'MISSED'
+    print(f'target: default graph rtf >= {args.target_rtf:g} at {1 / config.dt_s:g} Hz: '
+          f'{verdict} ({default_rate * config.dt_s:.2f})')
     return 0
 
 

@@ -5,6 +5,12 @@ Prints the steps flown, missed deadlines (ticks started more than one period lat
 and a share of the steps, steps flown on a stale command, and the command latency (publishing
 state k to receiving the command stamped with its time) at p50, p99 and max, against the
 targets. It prints figures; it is not a pass/fail test (exit 0 whatever the verdicts).
+
+``--compare NAME ...`` measures alternatives of the nodes' inputs against the default in rounds
+(soaring_sim.bench.setups; --repeats rounds of --duration-s each) and prints, per set-up, the
+medians of missed deadlines and of the p99 latency over the rounds:
+
+{alternatives}
 """
 
 from __future__ import annotations
@@ -12,15 +18,26 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import statistics
 import sys
 import tempfile
 from pathlib import Path
 from typing import Any
 
 from soaring_common.cli import OneLineParser
-from soaring_sim.core.config import config_from_mapping
+from soaring_sim.bench.setups import (
+    DEFAULT,
+    HOP_ALTERNATIVES,
+    describe,
+    graph_run,
+    rounds,
+)
+from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.graph.launcher import run_graph
 from soaring_sim.graph.supervisor import GraphError
+
+ALTERNATIVES = HOP_ALTERNATIVES
+__doc__ = __doc__.format(alternatives=describe(ALTERNATIVES))
 
 START_UP_ALLOWANCE_S = 120.0
 """Wall time allowed on top of --duration-s before the run is abandoned."""
@@ -37,6 +54,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help='largest share of missed deadlines, %% of steps (default 0.1)')
     parser.add_argument('--target-p99-ms', type=float, default=2.0,
                         help='p99 command latency must stay below this, ms (default 2)')
+    parser.add_argument('--compare', nargs='+', choices=sorted(ALTERNATIVES), default=[],
+                        metavar='NAME', help='alternatives to measure against the default in '
+                                             f'rounds ({", ".join(ALTERNATIVES)})')
+    parser.add_argument('--repeats', type=int, default=3,
+                        help='rounds of --compare (default 3)')
     parser.add_argument('--out', type=Path, default=None,
                         help='keep the run (bag, logs, params) here instead of a temporary dir')
     return parser
@@ -79,6 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f'bench_realtime: {exc}', file=sys.stderr)
         return 2
+    if args.compare:
+        return compare(config, args)
     print(f'bench_realtime: flying {config.species} J_{config.objective} at '
           f'{config.rate_hz:g} Hz for {args.duration_s:g} s ...', flush=True)
     load_before = os.getloadavg()[0]
@@ -98,6 +122,42 @@ def main(argv: list[str] | None = None) -> int:
         print(line)
     print(f'machine: {os.cpu_count()} cores, 1-min load average {load_before:.2f} before the '
           f'run, {os.getloadavg()[0]:.2f} after (other work competes with the graph)')
+    return 0
+
+
+def compare(config: ClimbConfig, args: argparse.Namespace) -> int:
+    """The default and ``args.compare`` in rounds: missed deadlines and p99 latency of each."""
+    if args.repeats < 1:
+        print('bench_realtime: --repeats must be >= 1', file=sys.stderr)
+        return 2
+    setups = {'default': DEFAULT} | {name: ALTERNATIVES[name] for name in args.compare}
+    missed: dict[str, list[float]] = {name: [] for name in setups}
+    p99: dict[str, list[float]] = {name: [] for name in setups}
+    for i, name in rounds(list(args.compare), args.repeats):
+        try:
+            run = graph_run(config, setups[name], args.duration_s,
+                            timeout_s=args.duration_s + START_UP_ALLOWANCE_S)
+        except GraphError as exc:
+            print(f'bench_realtime: graph failed ({name}): {exc}', file=sys.stderr)
+            return 3
+        done = run.done
+        if 'latency_ms_p99' not in done:
+            print(f'bench_realtime: the {name} run did not finish', file=sys.stderr)
+            return 3
+        missed[name].append(100.0 * done['missed_deadlines'] / done['steps'])
+        p99[name].append(done['latency_ms_p99'])
+        print(f'round {i + 1}/{args.repeats} {name:<14} {done["steps"]} steps: missed '
+              f'{missed[name][-1]:.3f}%, latency p50 {done["latency_ms_p50"]:.3f} ms, p99 '
+              f'{p99[name][-1]:.3f} ms, max {done["latency_ms_max"]:.2f} ms', flush=True)
+    print(f'\nreal time at {config.rate_hz:g} Hz, {args.duration_s:g} s per run, medians of '
+          f'{args.repeats} rounds (targets: missed <= {args.target_missed_pct:g}%, p99 < '
+          f'{args.target_p99_ms:g} ms)')
+    print(f'{"set-up":<16}{"missed %":>10}{"p99 ms":>9}  fewer misses than the default in')
+    for name in setups:
+        fewer = sum(a < b for a, b in zip(missed[name], missed['default'], strict=True))
+        print(f'{name:<16}{statistics.median(missed[name]):>10.3f}'
+              f'{statistics.median(p99[name]):>9.3f}'
+              + ('' if name == 'default' else f'  {fewer} of {args.repeats} rounds'))
     return 0
 
 

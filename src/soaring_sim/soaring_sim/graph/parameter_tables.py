@@ -13,7 +13,7 @@ from pathlib import Path
 
 from esc_controller.esc_node import SETTINGS as ESC_SETTINGS
 from soaring_common.cli import OneLineParser
-from soaring_common.contract import LINK_QOS_SETTINGS
+from soaring_common.relay import RELAY_SETTINGS
 from soaring_common.settings import markdown_table
 from soaring_sim.core.config import CLIMB_SETTINGS
 from soaring_sim.nodes.dynamics_node import NODE_SETTINGS, PLANT_FIELDS
@@ -55,8 +55,8 @@ def tables() -> dict[str, str]:
         'climb': markdown_table(CLIMB_SETTINGS.values()) + '\n\n' + _readers(),
         'dynamics': markdown_table(NODE_SETTINGS.values()),
         'recorder': markdown_table(BAG_SETTINGS.values()),
-        'sensor': markdown_table([*SENSOR_SETTINGS, *LINK_QOS_SETTINGS.values()]),
-        'esc': markdown_table([*ESC_SETTINGS, *LINK_QOS_SETTINGS.values()]),
+        'sensor': markdown_table([*SENSOR_SETTINGS, *RELAY_SETTINGS]),
+        'esc': markdown_table([*ESC_SETTINGS, *RELAY_SETTINGS]),
         'sweep': sweep,
     }
 

@@ -46,6 +46,7 @@ from soaring_common.contract import (
     STATE_TOPIC,
     stamp_ns_of,
 )
+from soaring_common.hop import HOP_SETTINGS, InputMessage, input_callback, input_qos
 from soaring_common.params import (
     EXIT_INTERRUPTED,
     EXIT_PEER_LOST,
@@ -80,6 +81,7 @@ NODE_SETTINGS: dict[str, Setting] = {s.name: s for s in (
             low_open=True, doc='wall time without a command after which the run is abandoned'),
     Setting(name='run_for_s', kind=float, default=0.0, unit='s', low=0.0,
             doc='keep flying new laps of the climb until this simulated time; 0 = one climb'),
+    *HOP_SETTINGS.values(),
 )}
 SETTINGS = (*(CLIMB_SETTINGS[name] for name in PLANT_FIELDS), *NODE_SETTINGS.values())
 RUN_FOR_REASON = 'run_for_s'
@@ -131,8 +133,11 @@ class DynamicsNode(Node):
         self.inner_pub = (self.create_publisher(JointState, INNER_LOOP_TOPIC, LINK_QOS)
                           if names else None)
         self.inner_wire = ValuesWire(names) if names else None
-        self.command_sub = self.create_subscription(JointState, COMMAND_TOPIC, self.on_command,
-                                                    LINK_QOS)
+        self.hop_executor = str(node_values['hop_executor'])
+        callback, raw = input_callback(node_values['hop_input'], self.on_command)
+        self.command_sub = self.create_subscription(
+            JointState, COMMAND_TOPIC, callback, input_qos(node_values['hop_qos'], LINK_QOS),
+            raw=raw)
         self.driver = RealtimeDriver(self) if self.realtime else LockstepDriver(self)
         self.create_timer(0.05, self.supervise)
 
@@ -205,7 +210,7 @@ class DynamicsNode(Node):
         self.k += 1
         self.publish_state(outgoing)
 
-    def on_command(self, msg: JointState) -> None:
+    def on_command(self, msg: InputMessage) -> None:
         """Hand a command to the driver (lockstep answers only the state last published)."""
         if not self.started or self.done:
             return
@@ -217,7 +222,7 @@ class DynamicsNode(Node):
                 self.first_command_at = now
         self.driver.on_command(stamp_ns, msg, now)
 
-    def finite_command(self, msg: JointState) -> float:
+    def finite_command(self, msg: InputMessage) -> float:
         """dC_L/dt of a command, 0 (C_L held) when it is not finite."""
         u = command_from_msg(msg)
         if not math.isfinite(u):
@@ -247,7 +252,8 @@ def main(argv: list[str] | None = None) -> None:
     except ValueError as exc:
         fail(NODE_NAME, f'bad parameter: {exc}')
     spin_until(node, [node.command_sub],
-               lambda: node.started or node.error is not None or stop.requested)
+               lambda: node.started or node.error is not None or stop.requested,
+               executor=node.hop_executor)
     started = time.monotonic()
     if node.started and not stop.requested:
         print(f'{NODE_NAME}: graph connected; stepping', flush=True)

@@ -9,8 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from sensor_msgs.msg import JointState
-
+from soaring_common.hop import InputMessage
 from soaring_common.signals import StopRequest
 from soaring_common.spin import spin_until
 
@@ -24,7 +23,7 @@ class LockstepDriver:
     def __init__(self, node: DynamicsNode) -> None:
         self.node = node
 
-    def on_command(self, stamp_ns: int, msg: JointState, now_s: float) -> None:
+    def on_command(self, stamp_ns: int, msg: InputMessage, now_s: float) -> None:
         node = self.node
         if stamp_ns != node.stamp_ns:
             return
@@ -37,7 +36,8 @@ class LockstepDriver:
         """Serve commands until the run is done, fails or is stopped."""
         node = self.node
         spin_until(node, [node.command_sub],
-                   lambda: node.done or node.error is not None or stop.requested)
+                   lambda: node.done or node.error is not None or stop.requested,
+                   executor=node.hop_executor)
 
     def published(self, stamp_ns: int) -> None:
         """Nothing to time: lockstep waits for every command."""

@@ -19,6 +19,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from soaring_common.contract import BODY_FRAME, COMMAND_NAME, WORLD_FRAME, time_msg
+from soaring_common.hop import InputMessage
 from soaring_common.wire import CdrTemplate
 from soaring_sim.core.derived import PUBLISHED_NAMES
 from soaring_sim.core.model import GAMMA, N_STATES, PHI, PSI, FloatArray, X, Y, Z
@@ -140,7 +141,7 @@ class ValuesWire:
         return self.template.serialize(stamp_ns, [float(v) for v in values])
 
 
-def command_from_msg(msg: JointState) -> float:
+def command_from_msg(msg: InputMessage) -> float:
     """dC_L/dt from an /esc/command message (name C_L, velocity); NaN if absent."""
     try:
         return float(msg.velocity[list(msg.name).index(COMMAND_NAME)])

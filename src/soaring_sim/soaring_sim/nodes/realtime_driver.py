@@ -25,8 +25,7 @@ import math
 import time
 from typing import TYPE_CHECKING, Any
 
-from sensor_msgs.msg import JointState
-
+from soaring_common.hop import InputMessage
 from soaring_common.signals import StopRequest
 from soaring_common.spin import spin_until
 from soaring_sim.nodes.realtime_clock import (
@@ -67,7 +66,7 @@ class RealtimeDriver:
         if self.schedule is not None:
             self.latency.published(stamp_ns, time.monotonic())
 
-    def on_command(self, stamp_ns: int, msg: JointState, now_s: float) -> None:
+    def on_command(self, stamp_ns: int, msg: InputMessage, now_s: float) -> None:
         """Count and time a command and hold it if it is the newest; once state k is answered,
         publish its clock and odometry and work out state k+1."""
         node = self.node
@@ -137,7 +136,8 @@ class RealtimeDriver:
                    lambda: node.done or node.error is not None or stop.requested,
                    housekeeping_s=HOUSEKEEPING_S, deadline_s=self.wake_at,
                    on_deadline=self.tick,
-                   housekeeping_now=lambda: self.ahead is not None or self.schedule is None)
+                   housekeeping_now=lambda: self.ahead is not None or self.schedule is None,
+                   executor=node.hop_executor)
 
     def report(self) -> dict[str, Any]:
         """The real-time figures, once the clock has started."""
