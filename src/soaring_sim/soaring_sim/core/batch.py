@@ -16,6 +16,7 @@ flies it, and both draw orders share them.
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -154,13 +155,17 @@ class BatchResult:
         return [END_REASONS[c - 1] for c in self.end_code]
 
 
+_SHARED_KEY = operator.attrgetter(*SHARED_FIELDS)
+
+
 def shared_settings(configs: Sequence[ClimbConfig]) -> ClimbConfig:
     """The first config, after checking every config shares SHARED_FIELDS (ValueError)."""
     first = configs[0]
+    shared = _SHARED_KEY(first)  # one C call per config: a sweep chunk holds thousands
     for config in configs[1:]:
-        for name in SHARED_FIELDS:
-            if getattr(config, name) != getattr(first, name):
-                raise ValueError(f'climbs of one batch must share {name}')
+        if _SHARED_KEY(config) != shared:
+            name = next(n for n in SHARED_FIELDS if getattr(config, n) != getattr(first, n))
+            raise ValueError(f'climbs of one batch must share {name}')
     if any(getattr(first, name) for name in FAULT_NAMES):
         raise ValueError('the batch engine flies an ideal sensor; set the sensor faults to 0')
     if any(config.vehicle != 'point_mass' for config in configs):

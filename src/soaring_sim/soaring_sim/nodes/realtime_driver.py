@@ -4,13 +4,13 @@
 Start-up: state 0 is published and the tick clock starts when its command arrives, so that the
 loop is known to be matched over DDS (the wait that lockstep reports as ``first_step_s``) and
 discovery is not counted as stepping. Then tick n is due at t0 + n / rate_hz (t0: command 0
-taken) and publishes state n; in between, the node waits on its wait set with a timeout,
-taking commands as they come, and holds the newest (zero-order hold). It never waits for the
-controller again. State k+1 is the step from state k with the command held at tick k+1: worked
-out as soon as the command answering state k arrives (the held one cannot change before the
-tick), else at the tick with the older command held. Each tick publishes /bird/state at once;
-/clock and /bird/odom follow when that state's command is in (or after the next state), off the
-loop's critical path.
+taken) and publishes state n; in between, the node waits for commands with a timeout (in the
+EventsExecutor or on its wait set: ``hop_executor``), taking them as they come, and holds the
+newest (zero-order hold). It never waits for the controller again. State k+1 is the step from
+state k with the command held at tick k+1: worked out as soon as the command answering state k
+arrives (the held one cannot change before the tick), else at the tick with the older command
+held. Each tick publishes /bird/state at once; /clock and /bird/odom follow when that state's
+command is in (or after the next state), off the loop's critical path.
 
 Counted (see soaring_sim.nodes.realtime_clock): missed deadlines (a tick starting more than one
 period late; late ticks run back to back, none is skipped), stale steps (the held command does
