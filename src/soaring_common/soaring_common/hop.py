@@ -1,9 +1,10 @@
-"""How a node of the lockstep loop serves its input: the executor that spins it and the QoS of
-its input subscription (the sensor's /bird/state, the ESC's /sensor/measurement, the vehicle's
-/esc/command).
+"""How a node of the loop serves its input (the sensor's /bird/state, the ESC's
+/sensor/measurement, the vehicle's /esc/command): the executor that spins it, the QoS of its
+input subscription and whether it takes message objects or bytes.
 
-Both are switches that ``bench_graph --compare`` measures against the defaults in interleaved
-runs; the defaults are what measured fastest here (the README's "Speed" section has the figures).
+Each is a switch that ``bench_graph --compare`` and ``bench_realtime --compare`` measure against
+the defaults in interleaved rounds; the defaults are what measured fastest here (the README's
+"Speed" section has the figures).
 The publishers keep the link QoS whatever is chosen, so the recorder's own reliable
 subscription still records every message.
 """

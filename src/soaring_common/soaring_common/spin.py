@@ -17,7 +17,9 @@ from __future__ import annotations
 import gc
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -65,17 +67,12 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
     if executor == 'events':
         _spin_events(node, hot, done, deadline_s, on_deadline, housekeeping_s)
         return
-    housekeeper = SingleThreadedExecutor(context=node.context)
-    housekeeper.add_node(node)
     wait_set = SubscriptionWaitSet(node.context, len(hot))
     due_s = time.monotonic()
-    try:
+    with _serving(node, SingleThreadedExecutor(context=node.context)) as housekeeper:
         while rclpy.ok(context=node.context) and not done():
             now = time.monotonic()
-            if now >= deadline_s():
-                for sub in hot:
-                    drain(sub)
-                on_deadline(now)
+            if _tick_if_due(now, hot, deadline_s, on_deadline):
                 continue
             latest_s = due_s + housekeeping_s
             if now >= due_s and (housekeeping_now() or now >= latest_s):
@@ -90,14 +87,6 @@ def spin_until(node: Node, hot: Sequence[Subscription], done: Callable[[], bool]
                 time.sleep(batch_s)
             for sub in hot:
                 drain(sub)
-    except Exception:
-        if rclpy.ok(context=node.context):
-            raise
-    finally:
-        housekeeper.remove_node(node)
-        housekeeper.shutdown(timeout_sec=0.0)
-    if not rclpy.ok(context=node.context):
-        raise ExternalShutdownException()
 
 
 def _spin_events(node: Node, hot: Sequence[Subscription], done: Callable[[], bool],
@@ -106,21 +95,27 @@ def _spin_events(node: Node, hot: Sequence[Subscription], done: Callable[[], boo
     """spin_until on rclpy's EventsExecutor: its callbacks run inside ``spin_once``."""
     from rclpy.experimental import EventsExecutor
 
-    executor = EventsExecutor(context=node.context)
-    executor.add_node(node)
-    # The executor hears of messages that arrive from now on; one that came in between two
-    # spins (the vehicle's first command, between connecting and stepping) is taken here.
-    for sub in hot:
-        drain(sub)
-    try:
+    with _serving(node, EventsExecutor(context=node.context)) as executor:
+        # The executor hears of messages that arrive from now on; one that came in between
+        # two spins (the vehicle's first command, between connecting and stepping) is taken
+        # here.
+        for sub in hot:
+            drain(sub)
         while rclpy.ok(context=node.context) and not done():
             now = time.monotonic()
-            if now >= deadline_s():
-                for sub in hot:  # as the wait-set loop does: what came in goes first
-                    drain(sub)
-                on_deadline(now)
+            if _tick_if_due(now, hot, deadline_s, on_deadline):
                 continue
             executor.spin_once(timeout_sec=min(deadline_s() - now, longest_wait_s))
+
+
+@contextmanager
+def _serving(node: Node, executor: Any) -> Iterator[Any]:
+    """``executor`` serves ``node`` inside. An error raised once ROS is shut down is the
+    shutdown's doing and is dropped; leaving after a shutdown raises
+    ExternalShutdownException."""
+    executor.add_node(node)
+    try:
+        yield executor
     except Exception:
         if rclpy.ok(context=node.context):
             raise
@@ -129,6 +124,18 @@ def _spin_events(node: Node, hot: Sequence[Subscription], done: Callable[[], boo
         executor.shutdown(timeout_sec=0.0)
     if not rclpy.ok(context=node.context):
         raise ExternalShutdownException()
+
+
+def _tick_if_due(now: float, hot: Sequence[Subscription], deadline_s: Callable[[], float],
+                 on_deadline: Callable[[float], None] | None) -> bool:
+    """At or past the deadline: take what came in first, then ``on_deadline(now)``; whether
+    it was due."""
+    if now < deadline_s():
+        return False
+    for sub in hot:
+        drain(sub)
+    on_deadline(now)
+    return True
 
 
 def drain(sub: Subscription) -> None:

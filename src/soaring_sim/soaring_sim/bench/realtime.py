@@ -36,8 +36,7 @@ from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.graph.launcher import run_graph
 from soaring_sim.graph.supervisor import GraphError
 
-ALTERNATIVES = HOP_ALTERNATIVES
-__doc__ = __doc__.format(alternatives=describe(ALTERNATIVES))
+__doc__ = __doc__.format(alternatives=describe(HOP_ALTERNATIVES))
 
 START_UP_ALLOWANCE_S = 120.0
 """Wall time allowed on top of --duration-s before the run is abandoned."""
@@ -54,9 +53,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help='largest share of missed deadlines, %% of steps (default 0.1)')
     parser.add_argument('--target-p99-ms', type=float, default=2.0,
                         help='p99 command latency must stay below this, ms (default 2)')
-    parser.add_argument('--compare', nargs='+', choices=sorted(ALTERNATIVES), default=[],
+    parser.add_argument('--compare', nargs='+', choices=sorted(HOP_ALTERNATIVES), default=[],
                         metavar='NAME', help='alternatives to measure against the default in '
-                                             f'rounds ({", ".join(ALTERNATIVES)})')
+                                             f'rounds ({", ".join(HOP_ALTERNATIVES)})')
     parser.add_argument('--repeats', type=int, default=3,
                         help='rounds of --compare (default 3)')
     parser.add_argument('--out', type=Path, default=None,
@@ -130,7 +129,7 @@ def compare(config: ClimbConfig, args: argparse.Namespace) -> int:
     if args.repeats < 1:
         print('bench_realtime: --repeats must be >= 1', file=sys.stderr)
         return 2
-    setups = {'default': DEFAULT} | {name: ALTERNATIVES[name] for name in args.compare}
+    setups = {'default': DEFAULT} | {name: HOP_ALTERNATIVES[name] for name in args.compare}
     missed: dict[str, list[float]] = {name: [] for name in setups}
     p99: dict[str, list[float]] = {name: [] for name in setups}
     for i, name in rounds(list(args.compare), args.repeats):
