@@ -78,9 +78,7 @@ def _by_objective(engine: str, configs: list) -> list:
     groups: dict[str, list] = {}
     for c in configs:
         groups.setdefault(c.objective, []).append(c)
-    return [compiled.fly_batch_with(engine, group, **({'threads': 1} if engine == 'compiled'
-                                                       else {}))
-            for group in groups.values()]
+    return [compiled.fly_batch_with(engine, group, threads=1) for group in groups.values()]
 
 
 def cold_compile_s() -> float:

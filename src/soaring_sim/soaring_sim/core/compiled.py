@@ -632,9 +632,11 @@ def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray 
     return _with_samples(result, draws if samples else None, samples, VW, shared)
 
 
-def fly_batch_with(engine: str, configs: Sequence[ClimbConfig], **kwargs: Any) -> BatchResult:
+def fly_batch_with(engine: str, configs: Sequence[ClimbConfig], *, threads: int | None = None,
+                   **kwargs: Any) -> BatchResult:
     """``fly_batch`` on ``engine`` ('compiled' or 'numpy'; 'compiled' falls back to numpy
-    where numba is missing)."""
+    where numba is missing); ``threads`` is the compiled kernel's (the numpy engine runs on
+    one)."""
     if resolve_engine(engine) == 'compiled':
-        return fly_batch_compiled(configs, **kwargs)
+        return fly_batch_compiled(configs, threads=threads, **kwargs)
     return fly_batch(configs, **kwargs)

@@ -22,10 +22,9 @@ from soaring_sim.core.batch import (
     SampleSpec,
     airspeed_floor_instants,
     all_instants,
-    fly_batch,
     upwind_instants,
 )
-from soaring_sim.core.compiled import fly_batch_compiled, resolve_engine
+from soaring_sim.core.compiled import fly_batch_with
 from soaring_sim.core.version import code_version
 from soaring_sim.sweep.config import SweepConfig
 
@@ -88,11 +87,8 @@ def fly_chunk(config: SweepConfig, chunk: Chunk,
                       order=config.sample_order)
     configs = config.climb_configs(chunk.group, chunk.start, chunk.stop)
     floor = np.full(len(ids), config.floor_mps(species))
-    if resolve_engine(engine) == 'compiled':
-        result = fly_batch_compiled(configs, climb_ids=ids, samples=spec,
-                                    sample_floor_mps=floor, threads=1)
-    else:
-        result = fly_batch(configs, climb_ids=ids, samples=spec, sample_floor_mps=floor)
+    result = fly_batch_with(engine, configs, climb_ids=ids, samples=spec, sample_floor_mps=floor,
+                            threads=1)
     out = {'climb_id': ids} | {name: getattr(result, name) for name in CLIMB_ARRAYS[1:]}
     out['drawn_passing'] = result.drawn_passing
     return out | {f'sample_{name}': result.samples[name] for name in SAMPLE_FIELDS}
