@@ -28,6 +28,7 @@ setup(
         'fig2g = soaring_sim.optimal.command:main',
         'soaring_bag = soaring_sim.bags.command:main',
         'calibrate_esc = soaring_sim.studies.calibration.command:main',
+        'seeking_study = soaring_sim.studies.seeking.command:main',
         'robustness = soaring_sim.studies.robustness.command:main',
         'sweep = soaring_sim.sweep.command:main',
         'compare_vehicles = soaring_sim.jsbsim.command:main',

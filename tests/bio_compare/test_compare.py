@@ -191,6 +191,11 @@ def test_dataset_against_dataset(sweep_bag: Path, tmp_path: Path) -> None:
     with (tmp_path / 'obj' / 'table3.csv').open() as handle:
         rows = {r['dataset']: r for r in csv.DictReader(handle)}
     assert list(rows) == ['J_Wdot', 'J_edot']  # the reference first
+    # the paper's Table 3 beside ours: D_W of VW_ref 0.512 and 1.955 m/s against the same field
+    # data put its two datasets at least 1.955 - 0.512 = 1.443 m/s apart (triangle inequality)
+    assert 'VW_ref: paper J_edot 0.111, 0.512; J_Wdot 0.278, 1.955 (so D_W between them >= ' \
+           '1.443); ours J_edot against J_Wdot ' in result.stdout
+    assert f"{float(rows['J_edot']['DW_V_a']):.3f}" in result.stdout.split('V_a: paper')[1]
     datasets = {d.name: d for d in sweep_datasets(sweep_bag)}
     ref_slope, ref_intercept = _richardson_line(datasets['J_Wdot'])
     slope, intercept = _richardson_line(datasets['J_edot'])
@@ -207,6 +212,31 @@ def test_dataset_against_dataset(sweep_bag: Path, tmp_path: Path) -> None:
     assert float(rows['J_edot']['mean_V_a']) == pytest.approx(mean_va, rel=1e-12)
     assert float(rows['J_Wdot']['mean_V_a']) == pytest.approx(
         np.mean(datasets['J_Wdot'].columns['V_a']), rel=1e-12)
+
+
+def test_the_histogram_reading_reaches_the_table(sweep_bag: Path, tmp_path: Path) -> None:
+    """``--bin-width-mps V_a=0.5 --l2 probability``: J_edot's L2_V_a is the mean over its
+    resamplings of sqrt(sum((P - Q)^2)) of per-bin probabilities on 0.5 m/s bins whose edges
+    are multiples of 0.5 (counted here with numpy), and the command says which reading."""
+    result = subprocess.run([*COMPARE, str(sweep_bag), '--reference-dataset', 'J_Wdot',
+                             '--out', str(tmp_path / 'h'), '--bin-width-mps', 'V_a=0.5',
+                             '--l2', 'probability'], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert 'histograms: bins V_a 0.5, V_g 1, VW_ref 2 m/s; L2 probability:' in result.stdout
+    with (tmp_path / 'h' / 'table3.csv').open() as handle:
+        rows = {r['dataset']: r for r in csv.DictReader(handle)}
+    datasets = {d.name: d for d in sweep_datasets(sweep_bag)}
+    ref = datasets['J_Wdot'].columns['V_a']
+    by_hand = []
+    for r in datasets['J_edot'].resamples:
+        mine = datasets['J_edot'].resample(r)['V_a']
+        both = np.concatenate([mine, ref])
+        lo, hi = np.floor(both.min() * 2) / 2, np.ceil(both.max() * 2) / 2
+        edges = np.linspace(lo, hi, int(round((hi - lo) * 2)) + 1)
+        p = np.histogram(mine, edges)[0] / len(mine)
+        q = np.histogram(ref, edges)[0] / len(ref)
+        by_hand.append(np.sqrt(np.sum((p - q) ** 2)))
+    assert float(rows['J_edot']['L2_V_a']) == pytest.approx(np.mean(by_hand), rel=1e-6)
 
 
 def test_pennycuick_style_with_published_lines(sweep_bag: Path, tmp_path: Path) -> None:

@@ -40,9 +40,9 @@ else:
     raise SystemExit('rclpy is still importable')
 '''
 ANALYSIS_MODULES = ['bio_compare.compare_cli', 'bio_compare.run_table', 'bio_compare.datasets',
-                    'bio_compare.field_data', 'bio_compare.metrics', 'bio_compare.richardson',
-                    'bio_compare.pennycuick', 'bio_compare.plots', 'soaring_common.cli',
-                    'soaring_common.exit_codes', 'soaring_common.topics',
+                    'bio_compare.field_data', 'bio_compare.histograms', 'bio_compare.metrics',
+                    'bio_compare.richardson', 'bio_compare.pennycuick', 'bio_compare.plots',
+                    'soaring_common.cli', 'soaring_common.exit_codes', 'soaring_common.topics',
                     'soaring_sim.bags.run_bag', 'soaring_sim.sweep.bag']
 SMALL = {
     'name': 'tiny', 'species': ['WAN_b'], 'objectives': ['edot', 'wdot'],

@@ -83,8 +83,9 @@ def test_help_lists_the_documented_defaults_and_ranges() -> None:
     rows = {line.split('`')[1]: [cell.strip() for cell in line.split('|')[1:-1]]
             for line in result.stdout.splitlines() if line.startswith('| `')}
     assert rows['omega_radps'][1:4] == ['rad/s', '`10`', '> 0']
-    assert rows['a1'][2:4] == ['`0.05`', '> 0']
-    assert rows['a2'][2:4] == ['`1`', '> 0']
+    assert rows['a1'][2:4] == ['`0.05`', '>= 0']
+    assert rows['a2'][2:4] == ['`1`', '>= 0']
+    assert rows['dither_phase_deg'][1:4] == ['deg', '`0`', 'in [-360, 360]']
     assert rows['qos_depth'][1:4] == ['messages', '`10000`', '>= 1']
 
 

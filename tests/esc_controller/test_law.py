@@ -54,13 +54,37 @@ def _convex(c: FloatArray) -> FloatArray:
     return (c - C_STAR) ** 2
 
 
-@pytest.mark.parametrize('name', ['omega_radps', 'a1', 'a2'])
-@pytest.mark.parametrize('bad', [0.0, -1.0, math.nan, math.inf])
-def test_gains_refuse_non_positive_or_non_finite(name: str, bad: float) -> None:
-    """Every gain must be a positive finite number; the error names the gain."""
+@pytest.mark.parametrize(('name', 'bad', 'need'), [
+    *((name, bad, '> 0') for name in ('omega_radps',) for bad in (0.0, -1.0)),
+    *((name, -1.0, '>= 0') for name in ('a1', 'a2')),
+    ('dither_phase_deg', 400.0, r'in \[-360, 360\]'),
+    *((name, bad, '') for name in ('omega_radps', 'a1', 'a2', 'dither_phase_deg')
+      for bad in (math.nan, math.inf)),
+])
+def test_gains_refuse_out_of_range_or_non_finite(name: str, bad: float, need: str) -> None:
+    """omega must be positive, a1 and a2 at least 0, the phase within a turn either way, all
+    finite; the error names the gain and what it must be."""
     values = {'omega_radps': 20.0, 'a1': 1.0, 'a2': 0.1} | {name: bad}
-    with pytest.raises(ValueError, match=rf'ESC gain {name} must be a positive finite number'):
+    with pytest.raises(ValueError, match=rf'ESC gain {name} must be finite and {need}'):
         EscGains(**values)
+
+
+def test_a1_zero_is_the_dither_alone_and_a2_zero_holds_C_L() -> None:
+    """a1 = 0 leaves sqrt(omega) a2 cos(omega t) whatever J; a1 = a2 = 0 commands nothing."""
+    t = np.linspace(0.0, 1.0, 7)
+    dither = lift_rate_command(t, 5.0, EscGains(omega_radps=4.0, a1=0.0, a2=0.5))
+    np.testing.assert_allclose(dither, 2.0 * 0.5 * np.cos(4.0 * t), rtol=1e-15)
+    assert not np.any(lift_rate_command(t, 5.0, EscGains(omega_radps=4.0, a1=0.0, a2=0.0)))
+
+
+def test_dither_phase_shifts_both_dithers() -> None:
+    """A phase of 90 deg turns (sin, cos) into (cos, -sin); 180 deg negates both."""
+    t = np.array([0.0, 0.3, 1.1])
+    for phase_deg, expected in ((90.0, (np.cos(OMEGA * t), -np.sin(OMEGA * t))),
+                                (180.0, (-np.sin(OMEGA * t), -np.cos(OMEGA * t)))):
+        u21, u22 = dither_pair(t, OMEGA, phase_deg)
+        np.testing.assert_allclose(u21, expected[0], atol=1e-14)
+        np.testing.assert_allclose(u22, expected[1], atol=1e-14)
 
 
 def test_dither_pair_is_sin_then_cos() -> None:

@@ -4,6 +4,7 @@ Fig. 3 / Table 3 (Richardson) and Fig. 4 / Table 4 (Pennycuick).
     compare SWEEP_BAG --field birds.csv --out runs/cmp                 # Richardson style
     compare SWEEP_BAG --style pennycuick --lines pennycuick.yaml --out runs/cmp4
     compare SWEEP_BAG --reference-dataset J_Wdot --out runs/cmp_obj   # J_edot against J_Wdot
+    compare SWEEP_BAG --reference-dataset J_Wdot --bin-width-mps 0.5 --l2 probability
 """
 
 from __future__ import annotations
@@ -24,9 +25,11 @@ from soaring_sim.core.sample_quantities import (
     WIND_ALONG,
 )
 
-from . import pennycuick, richardson
+from . import histograms, pennycuick, richardson
 from .datasets import Dataset, field_dataset, sweep_datasets
 from .field_data import FieldDataError, read_lines, read_samples
+from .metrics import L2_DEFINITIONS
+from .paper_table3 import objective_lines
 from .plots import plot_fig3, plot_fig4
 
 
@@ -59,7 +62,26 @@ def build_parser() -> argparse.ArgumentParser:
                         help='richardson style: keep the field samples with VW_ref below MPS '
                              f'(default {richardson.FIELD_VW_REF_BELOW_MPS:g}, the supplement\'s '
                              'cut; "none" keeps them all)')
+    widths = ','.join(f'{n}={w:g}' for n, w in histograms.default_widths().items())
+    parser.add_argument('--bin-width-mps', type=_bin_widths, default=histograms.default_widths(),
+                        metavar='NAME=MPS,...|MPS',
+                        help='richardson style: histogram bin widths in m/s per variable '
+                             f'({", ".join(histograms.BIN_WIDTH_MPS)}; default {widths}, '
+                             'a variable not named keeps its default), or one width for all; '
+                             'edges lie on multiples of the width')
+    parser.add_argument('--l2', choices=histograms.L2.choices, default=histograms.L2.default,
+                        help='richardson style: which L2 distance between the histograms '
+                             f'(default {histograms.L2.default}): '
+                             + '; '.join(f'{n}: {d}' for n, (_, d) in L2_DEFINITIONS.items()))
     return parser
+
+
+def _bin_widths(text: str) -> dict[str, float]:
+    """``--bin-width-mps``, checked (histograms.parse_widths)."""
+    try:
+        return histograms.parse_widths(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _wind_limit(text: str) -> float | None:
@@ -78,6 +100,7 @@ def _wind_limit(text: str) -> float | None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    after: list[str] = []
     try:
         datasets = [d for bag in args.bags for d in sweep_datasets(
             bag, ground_speed_as=args.ground_speed, wind_along_as=args.wind_along)]
@@ -90,10 +113,17 @@ def main(argv: list[str] | None = None) -> int:
         if args.style == 'richardson':
             if reference is None:
                 raise ValueError('the richardson style needs --field or --reference-dataset')
-            rows = richardson.table_rows([richardson.compare(d, reference) for d in datasets],
-                                         reference)
-            plot_fig3([reference, *datasets], args.out / 'fig3.png')
+            reading = histograms.Histograms(widths=args.bin_width_mps, l2=args.l2)
+            print(reading.describe())
+            compared = [richardson.compare(d, reference, reading) for d in datasets]
+            rows = richardson.table_rows(compared, reference)
+            plot_fig3([reference, *datasets], args.out / 'fig3.png', reading.widths)
             _write(rows, args.out / 'table3')
+            objectives = {'J_edot', 'J_Wdot'}
+            if args.field is None and {reference.name, *(r.dataset for r in compared)} \
+                    == objectives:
+                row = next(r for r in compared if r.dataset in objectives)
+                after = objective_lines({n: (row.l2[n], row.wasserstein[n]) for n in row.l2})
         else:
             if reference is not None:
                 lines, means = pennycuick.lines_by_species(reference)
@@ -106,6 +136,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f'compare: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     print(_markdown(rows))
+    for line in after:
+        print(line)
     print(f'wrote {args.out}')
     return 0
 

@@ -1,8 +1,10 @@
 """The comparison metrics of the paper: regression lines and their percent errors, histogram
-L2 distance on stated bin edges, and the Wasserstein distance (scipy.stats)."""
+L2 distances on stated bin edges (by one of the readings of ``L2_DEFINITIONS``), and the
+Wasserstein distance (scipy.stats)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,11 +63,47 @@ def density(values: ArrayLike, edges: FloatArray) -> FloatArray:
     return counts
 
 
-def l2_distance(a: ArrayLike, b: ArrayLike, edges: FloatArray) -> float:
-    """L2 distance between the two normalised histograms on ``edges``:
-    sqrt(sum((p_a - p_b)^2 * bin width))."""
-    pa, pb = density(a, edges), density(b, edges)
-    return float(np.sqrt(np.sum((pa - pb) ** 2 * np.diff(edges))))
+def _density_l2(p: FloatArray, q: FloatArray, width: FloatArray) -> float:
+    return float(np.sqrt(np.sum((p - q) ** 2 * width)))
+
+
+def _probability_l2(p: FloatArray, q: FloatArray, width: FloatArray) -> float:
+    return float(np.sqrt(np.sum(((p - q) * width) ** 2)))
+
+
+def _density_values_l2(p: FloatArray, q: FloatArray, width: FloatArray) -> float:
+    return float(np.sqrt(np.sum((p - q) ** 2)))
+
+
+def _cdf_l2(p: FloatArray, q: FloatArray, width: FloatArray) -> float:
+    return float(np.sqrt(np.sum((np.cumsum(p * width) - np.cumsum(q * width)) ** 2 * width)))
+
+
+L2_DEFINITIONS: dict[str, tuple[Callable[[FloatArray, FloatArray, FloatArray], float], str]] = {
+    'density': (_density_l2, 'sqrt(sum((p - q)^2 w)) of the densities p, q (1/(m/s)) with the '
+                'bin width w: the L2 norm of the density difference, in (m/s)^-1/2'),
+    'probability': (_probability_l2, 'sqrt(sum((P - Q)^2)) of the per-bin probabilities '
+                    'P = p w (sum P = 1), no width: dimensionless, at most sqrt(2)'),
+    'density-values': (_density_values_l2, 'sqrt(sum((p - q)^2)) of the density values '
+                       'without the width (the norm of two numpy density=True histograms), '
+                       'in 1/(m/s)'),
+    'cdf': (_cdf_l2, 'sqrt(sum((F - G)^2 w)) of the cumulative probabilities at the right '
+            'bin edges: the L2 sibling of D_W (the L1 of F - G), in (m/s)^1/2'),
+}
+"""The readings of the paper's "L_2 distance" between two histograms on the same edges, by
+name: (function of the two densities and the bin widths, one-line definition with units)."""
+
+
+def l2_distance(a: ArrayLike, b: ArrayLike, edges: FloatArray,
+                definition: str = 'density') -> float:
+    """L2 distance between the histograms of ``a`` and ``b`` on ``edges`` (m/s), by the
+    reading ``definition`` of ``L2_DEFINITIONS`` (default ``'density'``:
+    sqrt(sum((p_a - p_b)^2 * bin width)) of the normalised densities); ValueError on an unknown
+    one."""
+    if definition not in L2_DEFINITIONS:
+        raise ValueError(f'unknown L2 definition {definition!r} '
+                         f'(known: {", ".join(L2_DEFINITIONS)})')
+    return L2_DEFINITIONS[definition][0](density(a, edges), density(b, edges), np.diff(edges))
 
 
 def wasserstein(a: ArrayLike, b: ArrayLike) -> float:

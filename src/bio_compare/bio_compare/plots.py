@@ -22,9 +22,11 @@ def _line(ax, line: Line, x: np.ndarray, color: str, label: str) -> None:
     ax.plot(xs, line.slope * xs + line.intercept, color=color, lw=2, label=label)
 
 
-def plot_fig3(datasets: list[Dataset], path: Path) -> Path:
+def plot_fig3(datasets: list[Dataset], path: Path,
+              widths: dict[str, float] | None = None) -> Path:
     """Scatter of V_g vs V_wf (one resampling) with mean regression lines; densities of V_a,
-    V_g and VW_ref with mean lines. ``datasets[0]`` is the reference."""
+    V_g and VW_ref with mean lines, on bins of ``widths`` (m/s per variable; default
+    ``richardson.HISTOGRAM_BIN_MPS``). ``datasets[0]`` is the reference."""
     fig = plt.figure(figsize=(13, 6.5), constrained_layout=True)
     grid = fig.add_gridspec(3, 2, width_ratios=[1.4, 1])
     ax = fig.add_subplot(grid[:, 0])
@@ -40,7 +42,7 @@ def plot_fig3(datasets: list[Dataset], path: Path) -> Path:
     ax.set_title('(a) V_g against V_wf')
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    for row, (name, width) in enumerate(richardson.HISTOGRAM_BIN_MPS.items()):
+    for row, (name, width) in enumerate((widths or richardson.HISTOGRAM_BIN_MPS).items()):
         axh = fig.add_subplot(grid[row, 1])
         edges = common_edges(datasets[0].columns[name],
                              np.concatenate([d.columns[name] for d in datasets]), width)
@@ -66,7 +68,7 @@ def plot_fig4(datasets: list[Dataset], reference_lines: dict[str, Line], path: P
     species = [s for s in species if s]
     fig, axes = plt.subplots(1, max(1, len(species)), figsize=(5 * max(1, len(species)), 4.5),
                              constrained_layout=True, squeeze=False)
-    for ax, name in zip(axes[0], species):
+    for ax, name in zip(axes[0], species, strict=False):
         xs_all = []
         for i, d in enumerate(datasets):
             mine = d.of_species(name)

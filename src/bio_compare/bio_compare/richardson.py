@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .datasets import Dataset
+from .histograms import Histograms, default_widths
 from .metrics import (
     Line,
     common_edges,
@@ -18,8 +19,8 @@ from .metrics import (
     wasserstein,
 )
 
-HISTOGRAM_BIN_MPS = {'V_a': 1.0, 'V_g': 1.0, 'VW_ref': 2.0}
-"""Bin widths of the histograms (VW_ref: the sweep's 2 m/s discretisation)."""
+HISTOGRAM_BIN_MPS = default_widths()
+"""Default bin widths of the histograms, m/s (declared in ``histograms.BIN_WIDTH_MPS``)."""
 FIELD_VW_REF_BELOW_MPS = 15.0
 """The supplement: "For the comparison with [Richardson et al.] ... we isolate the data-points
 for which V_Wref < 15 m/s, since about 97.5% of the data falls within this range": the cut the
@@ -57,17 +58,21 @@ class RichardsonRow:
     wasserstein: dict[str, float]
 
 
-def compare(dataset: Dataset, reference: Dataset) -> RichardsonRow:
+def compare(dataset: Dataset, reference: Dataset,
+            histograms: Histograms | None = None) -> RichardsonRow:
     """Line errors, and per quantity: mean (over resamplings), L2 and Wasserstein distance
-    (each the mean over the dataset's resamplings against the whole reference)."""
+    (each the mean over the dataset's resamplings against the whole reference); the L2 on the
+    bins and by the definition of ``histograms`` (default: ``Histograms()``)."""
+    histograms = histograms or Histograms()
     line, ref_line = regression(dataset), regression(reference)
     means, l2, dw = {}, {}, {}
     ref_all = reference.columns
-    for name, width in HISTOGRAM_BIN_MPS.items():
+    for name, width in histograms.widths.items():
         per = [dataset.resample(r)[name] for r in dataset.resamples]
         means[name] = float(np.mean([np.mean(v) for v in per]))
         l2[name] = float(np.mean([l2_distance(v, ref_all[name],
-                                              common_edges(v, ref_all[name], width))
+                                              common_edges(v, ref_all[name], width),
+                                              histograms.l2)
                                   for v in per]))
         dw[name] = float(np.mean([wasserstein(v, ref_all[name]) for v in per]))
     return RichardsonRow(dataset=dataset.name, line=line,

@@ -6,12 +6,13 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any, NoReturn
 
 import yaml
 
 from .exit_codes import EXIT_BAD_INPUT
+from .settings import Setting
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -63,3 +64,19 @@ def parse_assignments(items: list[str]) -> dict[str, Any]:
             raise ValueError(f'--set expects KEY=VALUE, got {item!r}')
         values[key.strip()] = yaml.safe_load(text)
     return values
+
+
+def add_setting_options(parser: argparse.ArgumentParser, settings: Iterable[Setting],
+                        help_prefix: str = '') -> None:
+    """One ``--name-with-dashes`` option per setting, its value checked by the setting's own
+    declaration (a refusal names the setting and its range), its default the setting's."""
+    for setting in settings:
+        def check(text: str, setting: Setting = setting) -> Any:
+            try:
+                return setting.check(text)
+            except ValueError as exc:
+                raise argparse.ArgumentTypeError(str(exc)) from None
+        check.__name__ = setting.name  # argparse names a refused value by its type's name
+        parser.add_argument(f'--{setting.name.replace("_", "-")}', dest=setting.name,
+                            type=check, default=setting.default,
+                            help=f'{help_prefix}{setting.doc}')

@@ -79,3 +79,32 @@ def test_fig2_config_starts_each_species_from_its_state(species: str) -> None:
 def test_fig2_state_follows_the_aliases_and_is_empty_elsewhere() -> None:
     assert fig2_state('WAN_a') == fig2_state('WAN(a)') == FIG2_STATES['WAN']
     assert fig2_state('WAN_b') == {} and fig2_state('no such bird') == {}
+
+
+def test_every_regime_lies_on_the_grids_and_the_default_is_the_climb_defaults() -> None:
+    """Each regime's states lie on the Table 2 grid and its gains on the seeking study's log
+    axes (omega 0.5 * sqrt(2)^k, a1 1e-3 * 2^k, a2 1e-2 * 2^k) or, for the dither-dominated one,
+    on the earlier calibration grid; the default regime's gains are ClimbConfig's."""
+    from soaring_sim.core.paper_reading import DEFAULT_REGIME, ESC_REGIMES, esc_regime
+    defaults = ClimbConfig()
+    assert esc_regime(DEFAULT_REGIME).gains == {
+        'omega_radps': defaults.omega_radps, 'a1': defaults.a1, 'a2': defaults.a2}
+    for regime in ESC_REGIMES.values():
+        for species, state in regime.states.items():
+            for name, value in state.items():
+                assert np.isclose(_grid(*TABLE2_PENNYCUICK[name]), value).any(), (species, name)
+    seeking = esc_regime('wdot-seeking').gains
+    for name, (start, ratio) in {'omega_radps': (0.5, 2 ** 0.5), 'a1': (1e-3, 2.0),
+                                 'a2': (1e-2, 2.0)}.items():
+        steps = np.log(seeking[name] / start) / np.log(ratio)
+        assert abs(steps - round(steps)) < 1e-6, name
+    with pytest.raises(ValueError, match="unknown ESC regime 'loud'"):
+        esc_regime('loud')
+
+
+def test_fig2_config_takes_the_gains_and_state_of_its_regime() -> None:
+    config = fig2_config('BBA', 'wdot', 15.0, regime='wdot-seeking')
+    assert (config.omega_radps, config.a1, config.a2) == (2.0, 1.024, 0.32)
+    assert (config.VW_ref_mps, config.z0_m, config.V0_mps, config.CL0) == (16.0, 2.0, 16.0, 1.0)
+    assert fig2_config('BBA', regime='wdot-seeking', a1=0.0).a1 == 0.0  # overrides win
+    assert fig2_state('WAN', 'wdot-seeking')['VW_ref_mps'] == 14.0

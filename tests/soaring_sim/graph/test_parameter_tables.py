@@ -10,7 +10,7 @@ from soaring_sim.core.config import CLIMB_SETTINGS, ClimbConfig
 from soaring_sim.graph.parameter_tables import blocks_in, tables
 
 README = ROOT / 'README.md'
-TABLES = ('climb', 'dynamics', 'recorder', 'sensor', 'esc', 'sweep')
+TABLES = ('climb', 'dynamics', 'recorder', 'sensor', 'esc', 'floors', 'sweep')
 """The tables the README promises (its section names), written here, not taken from the code."""
 
 
@@ -34,7 +34,7 @@ def test_every_climb_field_is_declared_once_with_its_default() -> None:
 
 def test_the_climb_table_has_a_row_per_setting_with_its_unit() -> None:
     rows = [line for line in tables()['climb'].splitlines() if line.startswith('| `')]
-    assert len(rows) == len(dataclasses.fields(ClimbConfig)) == 31
+    assert len(rows) == len(dataclasses.fields(ClimbConfig)) == 32
     by_name = {row.split('`')[1]: row for row in rows}
     # a few rows as the README must read them (units and ranges typed from the README's text)
     assert by_name['dt_s'].startswith('| `dt_s` | s | `0.00125` | > 0 |')

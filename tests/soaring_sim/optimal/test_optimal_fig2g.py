@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 
 import pytest
 
+from soaring_sim.core.climb import fly_climb
+from soaring_sim.core.paper_reading import fig2_config
 from soaring_sim.optimal.command import main
 
 
@@ -68,3 +71,56 @@ def test_fig2g_help_names_the_readings(capsys) -> None:
     assert exit_.value.code == 0
     out = capsys.readouterr().out
     assert all(name in out for name in ('caption', 'esc-warm', 'fixed-tf'))
+
+
+def _gain(config) -> float:
+    """delta_E (J) of ``config`` flown by hand."""
+    energy = fly_climb(config).column('E')
+    return float(energy[-1] - energy[0])
+
+
+def test_fig2g_judges_every_esc_climb_three_ways(tmp_path, capsys) -> None:
+    """The ESC row and each species row carry the same config (--set included) flown with
+    a1 = 0 and with a1 = a2 = 0; the optima carry their gain over constant C_L; one line per
+    ESC climb gives the three gains and the share."""
+    assert main(['--out', str(tmp_path), '--t-f-max-s', '1', '--intervals', '8',
+                 '--reading', 'caption', '--set', 'a2=0.8']) == 0
+    expected = {}
+    for species in ('WAN', 'BBA', 'GHA'):
+        config = fig2_config(species, 'edot', 10.0, a2=0.8)
+        esc = _gain(config)
+        dither = _gain(dataclasses.replace(config, a1=0.0))
+        constant = _gain(dataclasses.replace(config, a1=0.0, a2=0.0))
+        expected[species] = (esc, dither, constant)
+    with (tmp_path / 'fig2g_table.csv').open() as handle:
+        rows = list(csv.DictReader(handle))
+    esc, dither, constant = expected['WAN']
+    (esc_row,) = [r for r in rows if r['reading'] == 'ESC']
+    assert float(esc_row['delta_E_J']) == esc
+    assert float(esc_row['delta_E_dither_J']) == dither
+    assert float(esc_row['delta_E_constant_J']) == constant
+    assert float(esc_row['feedback_share']) == pytest.approx((esc - dither) / abs(dither),
+                                                             rel=1e-12)
+    assert float(esc_row['gain_over_constant_J']) == pytest.approx(esc - constant, rel=1e-12)
+    for row in rows[:-1]:
+        assert (row['delta_E_dither_J'], row['delta_E_constant_J'], row['feedback_share']) == (
+            '', '', '')
+        assert float(row['gain_over_constant_J']) == pytest.approx(
+            float(row['delta_E_J']) - constant, rel=1e-12)
+    with (tmp_path / 'fig2g_species.csv').open() as handle:
+        gaps = {r['species']: r for r in csv.DictReader(handle)}
+    assert set(gaps) == set(expected)
+    out = capsys.readouterr().out
+    for species, (esc, dither, constant) in expected.items():
+        row = gaps[species]
+        assert float(row['delta_E_ESC_J']) == esc
+        assert float(row['delta_E_dither_J']) == dither
+        assert float(row['delta_E_constant_J']) == constant
+        share = (esc - dither) / abs(dither)
+        assert float(row['feedback_share']) == pytest.approx(share, rel=1e-12)
+        assert float(row['gain_over_constant_J']) == pytest.approx(esc - constant, rel=1e-12)
+        assert float(row['gap_constant_J']) == pytest.approx(
+            float(row['delta_E_opt_J']) - constant, rel=1e-12)
+        assert (f'{species} (t_f_max = t_f_ESC): ESC {esc:.1f} J, dither alone {dither:.1f} J, '
+                f'constant C_L {constant:.1f} J, feedback share {100 * share:+.1f}%') in out
+    assert out.count('(t_f_max study): ESC ') == 1

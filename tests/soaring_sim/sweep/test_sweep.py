@@ -171,6 +171,8 @@ def test_the_command_sweeps_and_prints_counts(tmp_path: Path) -> None:
     assert 'every reading' in done.stdout and '* complete/draw_then_filter' in done.stdout
     summary = json.loads((tmp_path / 'out' / 'summary.json').read_text())
     assert summary['counts']['total']['simulated'] == 80
+    assert 'what the feedback adds: 2,000 random climbs' in done.stdout
+    assert [s['sample']['climbs'] for s in summary['feedback_sample']] == [20] * 4
     assert SWEEP_KEY in (tmp_path / 'out' / 'bag' / 'metadata.yaml').read_text()
     other = tmp_path / 'other.yaml'
     other.write_text(yaml.safe_dump(TINY | {'name': 'other', 'species': ['WAN_a']}))

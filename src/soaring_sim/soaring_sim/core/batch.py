@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from esc_controller.law import EscGains, lift_rate_command
+from esc_controller.law import GAIN_SETTINGS, EscGains, lift_rate_command
 from soaring_common.simtime import step_time_s
 from soaring_sim.core.climb import END_REASONS, Plant, advance, end_codes, initial_state
 from soaring_sim.core.config import ClimbConfig
@@ -48,7 +48,7 @@ SHARED_FIELDS = ('objective', 'dt_s', 't_max_s', 'V_min_mps', 'CL_min', 'CL_max'
                  'h0_m', *FAULT_NAMES)
 """Settings every climb of one batch must share (the rest, the ESC gains included, may differ
 per climb)."""
-GAIN_FIELDS = ('omega_radps', 'a1', 'a2')
+GAIN_FIELDS = tuple(GAIN_SETTINGS)
 SAMPLE_FIELDS = ('t_s', 'V_a', 'V_g', 'V_wf', 'z', 'psi_deg', 'gamma_deg', 'xdot', 'ydot',
                  'zdot', 'W')
 """What is kept of a sampled instant (see ``instant_columns``): time (s), airspeed, ground speed

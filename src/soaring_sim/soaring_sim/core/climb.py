@@ -206,8 +206,7 @@ class Controller:
         self.source = DERIVED_NAMES.index(SOURCE_QUANTITY[config.objective])
         self.sensor = FaultySensor(SensorFaults.from_mapping(config.as_dict()),
                                    np.random.default_rng(config.seed))
-        self.law = LiftRateController(
-            EscGains(omega_radps=config.omega_radps, a1=config.a1, a2=config.a2))
+        self.law = LiftRateController(EscGains.of(config))
 
     def respond(self, t_s: float, derived: FloatArray) -> tuple[float, float]:
         """(J, dC_L/dt) for one state's derived quantities (J is NaN when dropped)."""

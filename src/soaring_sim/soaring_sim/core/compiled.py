@@ -441,7 +441,7 @@ def _kernel_source(variant: str) -> Callable:
 
 
 def _fly_parallel_libm(x0, m_kg, S_m2, AR, CD0, oswald_e, VW_ref, scale, omega, a1, a2,  # noqa
-                       floor, ids, z_ref_m, h0_m, dt_s, CL_lo, CL_hi, V_min, t_max, source,
+                       phase, floor, ids, z_ref_m, h0_m, dt_s, CL_lo, CL_hi, V_min, t_max, source,
                        filter_code, resamples, seed, every, filter_first, delta_E, n_max,
                        CL_min, CL_max, t_f, end_code, steps, any_passing, drawn_passing,
                        t_draw, Va_draw, gamma_draw, psi_draw, z_draw):
@@ -449,13 +449,14 @@ def _fly_parallel_libm(x0, m_kg, S_m2, AR, CD0, oswald_e, VW_ref, scale, omega, 
     fly_batch_compiled): one climb at a time."""
     for part in numba.prange(x0.shape[1]):
         fly_part_libm(part, x0, m_kg, S_m2, AR, CD0, oswald_e, VW_ref, scale, omega, a1, a2,
-                      floor, ids, z_ref_m, h0_m, dt_s, CL_lo, CL_hi, V_min, t_max, source,
+                      phase, floor, ids, z_ref_m, h0_m, dt_s, CL_lo, CL_hi, V_min, t_max, source,
                       filter_code, resamples, seed, every, filter_first, delta_E, n_max,
                       CL_min, CL_max, t_f, end_code, steps, any_passing, drawn_passing,
                       t_draw, Va_draw, gamma_draw, psi_draw, z_draw)
 
 
-def _fly_climb(part, x0, m_kg, S_m2, AR, CD0, oswald_e, VW_ref, scale, omega, a1, a2, floor, ids,  # noqa
+def _fly_climb(part, x0, m_kg, S_m2, AR, CD0, oswald_e, VW_ref, scale, omega, a1, a2, phase,  # noqa
+                floor, ids,
                 z_ref_m, h0_m, dt_s, CL_lo, CL_hi, V_min, t_max, source, filter_code,
                 resamples, seed, every, filter_first,
                 delta_E, n_max, CL_min, CL_max, t_f, end_code, steps,
@@ -465,7 +466,7 @@ def _fly_climb(part, x0, m_kg, S_m2, AR, CD0, oswald_e, VW_ref, scale, omega, a1
         airframe = Afr(m_kg[i], S_m2[i], AR[i], CD0[i], oswald_e[i])
         wind = Wnd(VW_ref[i], z_ref_m, h0_m, scale[i])
         plant = Plt(airframe, wind, dt_s, CL_lo, CL_hi, V_min, t_max)
-        gains = Gns(omega[i], a1[i], a2[i])
+        gains = Gns(omega[i], a1[i], a2[i], phase[i])
         x = make_state((x0[0, i], x0[1, i], x0[2, i], x0[3, i], x0[4, i], x0[5, i], x0[6, i],
                         x0[7, i]))
         E0 = derived(x, airframe, wind)[_E]
@@ -615,7 +616,8 @@ def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray 
             column([a.oswald_e for a in frames]), VW, column(LogWind(
                 VW_ref_mps=VW, z_ref_m=shared.z_ref_m, h0_m=shared.h0_m).shear_scale_mps),
             column([c.omega_radps for c in configs]), column([c.a1 for c in configs]),
-            column([c.a2 for c in configs]), floor, ids,
+            column([c.a2 for c in configs]), column([c.dither_phase_deg for c in configs]),
+            floor, ids,
             float(shared.z_ref_m), float(shared.h0_m), float(shared.dt_s),
             float(shared.CL_min), float(shared.CL_max), float(shared.V_min_mps),
             float(shared.t_max_s), DERIVED_NAMES.index(SOURCE_QUANTITY[shared.objective]),

@@ -110,6 +110,7 @@ class ClimbConfig:
     omega_radps: float = _field('omega_radps')
     a1: float = _field('a1')
     a2: float = _field('a2')
+    dither_phase_deg: float = _field('dither_phase_deg')
     noise_sigma: float = _field('noise_sigma')
     bias: float = _field('bias')
     delay_steps: int = _field('delay_steps')

@@ -39,27 +39,66 @@ FIG2_STATES: dict[str, dict[str, float]] = {
     'BBA': {'VW_ref_mps': 8.0, 'z0_m': 0.5, 'V0_mps': 16.0, 'CL0': 1.0},
     'GHA': {'VW_ref_mps': 8.0, 'z0_m': 0.5, 'V0_mps': 16.0, 'CL0': 1.0},
 }
-# calibrate_esc: roll 0-20/5 deg, omega 10, a1 0.05, a2 1 (the grid's values), worst error 0.782
+# calibrate_esc --reading dither-dominated: roll 0-20/5 deg, omega 10, a1 0.05, a2 1, worst 0.782
 """Initial state and reference wind of each species' Fig. 2 climbs, Table 2 grid values chosen
-by ``./scripts/calibrate`` (the same for every roll angle and both objectives of a species)."""
+by ``./scripts/calibrate --reading dither-dominated`` (the same for every roll angle and both
+objectives of a species): the default regime's."""
 
 
-def fig2_state(species: str) -> dict[str, float]:
-    """The Fig. 2 grid state of ``species`` (any alias of it), or {} for a species Fig. 2 does
-    not fly or does not know (ClimbConfig refuses an unknown one by name)."""
+@dataclass(frozen=True, kw_only=True)
+class EscRegime:
+    """A named ESC tuning with the Fig. 2 grid state of each species it was calibrated with."""
+
+    name: str
+    gains: dict[str, float]
+    states: dict[str, dict[str, float]]
+    summary: str
+
+
+ESC_REGIMES: dict[str, EscRegime] = {r.name: r for r in (
+    EscRegime(
+        name='dither-dominated', gains={'omega_radps': 10.0, 'a1': 0.05, 'a2': 1.0},
+        states=FIG2_STATES,
+        summary='the default: meets every Fig. 2 target, by the dither (the feedback moves the '
+                'featured climb by -0.4%); `calibrate --reading dither-dominated`'),
+    EscRegime(
+        name='wdot-seeking', gains={'omega_radps': 2.0, 'a1': 1.024, 'a2': 0.32},
+        states={'WAN': {'VW_ref_mps': 14.0, 'z0_m': 2.5, 'V0_mps': 20.0, 'CL0': 1.0},
+                'BBA': {'VW_ref_mps': 16.0, 'z0_m': 2.0, 'V0_mps': 16.0, 'CL0': 1.0},
+                'GHA': {'VW_ref_mps': 16.0, 'z0_m': 2.0, 'V0_mps': 16.0, 'CL0': 1.0}},
+        summary='seeks with J_Wdot on the featured climb (adapts from C_L0 0.5-1.5, the '
+                'feedback adds from C_L0 0.5); meets the Fig. 2 numbers from these states, but '
+                'its feedback costs energy there; `calibrate --floor-objectives wdot`'),
+)}
+"""The ESC regimes one switch away (``fig2 --regime``, ``soaring_graph --regime``): README,
+"What the ESC's feedback does"."""
+DEFAULT_REGIME = 'dither-dominated'
+
+
+def esc_regime(name: str) -> EscRegime:
+    """The regime named ``name`` (ValueError naming the known ones)."""
+    if name not in ESC_REGIMES:
+        raise ValueError(f'unknown ESC regime {name!r} (known: {", ".join(ESC_REGIMES)})')
+    return ESC_REGIMES[name]
+
+
+def fig2_state(species: str, regime: str = DEFAULT_REGIME) -> dict[str, float]:
+    """The Fig. 2 grid state of ``species`` (any alias of it) in ``regime``, or {} for a
+    species Fig. 2 does not fly or does not know (ClimbConfig refuses an unknown one by name)."""
     from soaring_sim.core.species import get_airframe
     try:
         name = get_airframe(species).name
     except ValueError:
         return {}
-    return dict(FIG2_STATES.get('WAN' if name == 'WAN_a' else name, {}))
+    return dict(esc_regime(regime).states.get('WAN' if name == 'WAN_a' else name, {}))
 
 
-def fig2_config(species: str, objective: str = 'edot', phi_deg: float = 10.0,
-                **overrides: Any) -> ClimbConfig:
-    """The Fig. 2 climb of ``species`` (ClimbConfig defaults, that species' grid state)."""
-    return ClimbConfig(species=species, objective=objective, phi_deg=float(phi_deg),
-                       **(fig2_state(species) | overrides))
+def fig2_config(species: str, objective: str = 'edot', phi_deg: float = 10.0, *,
+                regime: str = DEFAULT_REGIME, **overrides: Any) -> ClimbConfig:
+    """The Fig. 2 climb of ``species`` in ``regime`` (ClimbConfig defaults, the regime's gains
+    and that species' grid state), then ``overrides``."""
+    values = esc_regime(regime).gains | fig2_state(species, regime) | overrides
+    return ClimbConfig(species=species, objective=objective, phi_deg=float(phi_deg), **values)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -112,13 +151,44 @@ READINGS: tuple[Reading, ...] = (
         words='"a_{i,1} and a_{i,2} are control parameters, and u_{i,1}(t), u_{i,2}(t) are '
               'periodic and zero-average dither signals with angular frequency omega" (no '
               'values); one "universal" law',
-        default='omega = 10 rad/s, a1 = 0.05, a2 = 1 (`esc_controller.law.DEFAULT_GAINS`), grid '
-                'values chosen by `./scripts/calibrate` among tunings whose dither completes at '
-                'least 5 periods in the 3.26 s climb',
-        alternatives='`--set omega_radps=... --set a1=... --set a2=...`; the ESC node\'s '
-                     'parameters',
-        effect='`./scripts/calibrate` prints the best tuning of every roll set and plots '
-               'delta_E against each gain (`sensitivity.png`)'),
+        default='omega = 10 rad/s, a1 = 0.05, a2 = 1 (`esc_controller.law.DEFAULT_GAINS`, the '
+                '`dither-dominated` regime), grid values chosen by `./scripts/calibrate '
+                '--reading dither-dominated` among tunings whose dither completes at least 5 '
+                'periods in the 3.26 s climb',
+        alternatives='`--regime wdot-seeking` (fig2, soaring_graph, demo); `--set '
+                     'omega_radps=... --set a1=... --set a2=...`; the ESC node\'s parameters',
+        effect='`./scripts/seeking`: over 2,805 tunings (omega 0.5-128 rad/s, a1 1e-3-16, a2 '
+               '0.01-10) none seeks with J_edot with a dither inside the C_L range; with '
+               'J_Wdot 10 do (README, "What the ESC\'s feedback does")'),
+    Reading(
+        choice='ESC regime: seeking or dither-dominated',
+        words='"the ESC is directly applied to the system dynamics, and adapt in real-time '
+              'throughout the climb"; "there is no need to provide a guess for the bounds"; '
+              '"ESC with J_edot and J_Wdot measurements yield almost identical energy gains"',
+        default='`dither-dominated`: the Fig. 2 targets are met, and fig2 prints each as met by '
+                'the dither (feedback share -2.2% to +2.7% on every Fig. 2 climb); no tuning '
+                'that seeks with J_edot exists to take its place',
+        alternatives='`--regime wdot-seeking` (omega 2, a1 1.024, a2 0.32 and its own grid '
+                     'states: seeks with J_Wdot on the featured climb); `calibrate '
+                     '--floor-objectives wdot` chooses it',
+        effect='wdot-seeking meets every Fig. 2 number (worst error 0.88) but not by the ESC: '
+               'its feedback costs 18-45% against the dither alone at its states, where '
+               'constant C_L gains 136 J on the featured climb against its 85 J '
+               '(`./scripts/fig2 --regime wdot-seeking`, `./scripts/calibrate '
+               '--floor-objectives wdot`)'),
+    Reading(
+        choice='Dither phase',
+        words='"u_{i,1}(t), u_{i,2}(t) are periodic and zero-average dither signals with '
+              'angular frequency omega" (no phase)',
+        default='0: u21 = sin(omega t), u22 = cos(omega t), so C_L first swings up from C_L0 '
+                '(`dither_phase_deg` 0)',
+        alternatives='`--set dither_phase_deg=180` (both dithers shifted by pi, still '
+                     'maximising: C_L first swings down), or any phase in [-360, 360] deg',
+        effect='shifting by pi lowers every Fig. 2 gain by 9-31% (WAN phi 20 deg J_edot 60.5 '
+               'against 48.3 J, BBA 31.4 against 23.0 J) and misses four Fig. 2 targets (the '
+               'three ranges and the WAN t_f); the averaged law ignores the phase, so on these '
+               'climbs of a few dither periods the phase, not the averaging, decides much of '
+               'delta_E (`./scripts/fig2 --set dither_phase_deg=180`)'),
     Reading(
         choice='Dither pair and sign',
         words='"b_{2,1} = J(x), b_{2,2} = 1"; "two objective functions to be maximized"',
@@ -222,6 +292,52 @@ READINGS: tuple[Reading, ...] = (
                 '6/5 of these, as if V0 had six values)',
         alternatives='any axis in the sweep YAML',
         effect='`./scripts/sweep` prints both'),
+    Reading(
+        choice='Heading bounds labelled phi_0 in the supplement',
+        words='"initial heading in the across-wind direction (0 <= phi_0 <= 45, 135 <= phi_0 '
+              '<= 180 deg) besides the upwind one (135 >= phi_0 >= 45 deg)"; Table 2 lists '
+              'phi_0 (-45 to 45) and psi_0 (0 to 180) apart',
+        default='the sentence\'s phi_0 is the heading psi_0 (Table 2\'s psi0_deg axis, 0-180 '
+                'deg for Richardson, 45-135 deg for Pennycuick)',
+        alternatives='none: read as the roll angle, 135-180 deg would fly the bird upside down',
+        effect='a sweep axis `phi_deg: {min: 0, max: 180, ...}` is refused in one line '
+               '("phi_deg must lie in (-90, 90)"); `./scripts/sweep` on the shipped configs'),
+    Reading(
+        choice='Histogram bins and the L2 distance of Fig. 3 / Table 3',
+        words='"the overlap of probability density histograms of airspeed V_a, V_g, and '
+              'reference wind W_ref"; "the histograms L_2 distance and Wasserstein distance '
+              'D_W"; "the L_2 distance and Wasserstein distance D_W never exceed the dataset '
+              'V_a0 and V_Wref discretizations value of 2 m/s" (no bin width, no definition; '
+              'Table 3: L_2 0.070-0.278 beside D_W 0.452-1.955 m/s, L_2/D_W 0.14-0.22)',
+        default='bins of 1 m/s for V_a and V_g, 2 m/s for VW_ref, edges on multiples of the '
+                'width (`bio_compare.histograms.BIN_WIDTH_MPS`); L2 `density`: '
+                'sqrt(sum((p - q)^2 w)) of the normalised densities',
+        alternatives='`compare --bin-width-mps V_a=0.5,V_g=1,VW_ref=2` (or one width for all: '
+                     '`--bin-width-mps 0.5`); `compare --l2 probability` (sqrt(sum((P - Q)^2)) '
+                     'of per-bin probabilities), `density-values` (the densities without the '
+                     'width), `cdf` (sqrt(sum((F - G)^2 w)) of the cumulative histograms)',
+        effect='J_edot against J_Wdot of the Richardson sweep, L2 of V_a / V_g / VW_ref at the'
+               ' default bins: density 0.044 / 0.031 / 0.0071, probability 0.044 / 0.031 / '
+               '0.0101, density-values 0.044 / 0.031 / 0.0050 (the three agree wherever w = 1 '
+               'm/s), cdf 0.078 / 0.114 / 0.017, beside D_W 0.20 / 0.38 / 0.044 m/s; no '
+               'reading reaches the paper\'s 0.07-0.28 (these two datasets lie 2-40 times '
+               'closer in D_W than the paper\'s ESC and field data), but the histogram readings'
+               ' give L2/D_W 0.08-0.23, around the paper\'s 0.14-0.22, and cdf 0.30-0.39, twice'
+               ' it. Bins of 0.5 / 2 m/s: density V_a 0.052 / 0.035, probability 0.037 / '
+               '0.049, density-values 0.073 / 0.025 (each a factor sqrt(w) from density); '
+               'probability alone keeps VW_ref (on the 2 m/s grid) at 0.0101 for every width '
+               '(`./scripts/compare runs/richardson/bag --reference-dataset J_Wdot --l2 '
+               'READING --bin-width-mps W`)'),
+    Reading(
+        choice='Units of a1 under the two objectives',
+        words='"b_{2,1} = J(x)"; "J_edot(x) = edot, J_Wdot(x) = Wdot": one law for both',
+        default='one a1 for both objectives: 1/(m/s) with J_edot, 1/(m/s^2) with J_Wdot, the '
+                'same number',
+        alternatives='`--set a1=...` per run (a tuning per objective)',
+        effect='on the featured climb J_edot has an rms of 0.69 m/s and J_Wdot of 0.84 m/s^2, so '
+               'the same a1 weights the two feedbacks alike (peaks 0.27 and 0.23 /s against a '
+               '3.16 /s dither); the seeking study\'s maps are per objective '
+               '(`./scripts/seeking`)'),
 )
 """Every open choice, in the order of the README table."""
 

@@ -21,7 +21,7 @@ from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
-from soaring_sim.core.paper_reading import fig2_state
+from soaring_sim.core.paper_reading import DEFAULT_REGIME, ESC_REGIMES, esc_regime, fig2_state
 from soaring_sim.core.species import VEHICLES
 from soaring_sim.core.summary import climb_summary_of, format_summary
 from soaring_sim.core.vehicle import check_vehicle
@@ -55,6 +55,9 @@ def build_parser() -> argparse.ArgumentParser:
                              'from its own climb set-up (soaring_sim.jsbsim.climb_setup)')
     parser.add_argument('--objective', choices=('edot', 'wdot'), help='J measured (default edot)')
     parser.add_argument('--phi-deg', type=float, help='fixed roll angle in deg (default 10)')
+    parser.add_argument('--regime', choices=tuple(ESC_REGIMES), default=DEFAULT_REGIME,
+                        help='the ESC tuning and the species\' Fig. 2 state it was calibrated '
+                             'with (soaring_sim.core.paper_reading.ESC_REGIMES); --set overrides')
     parser.add_argument('--set', dest='settings', action='append', default=[], metavar='KEY=VALUE',
                         help='any other climb setting; repeatable')
     parser.add_argument('--params-file', type=Path,
@@ -71,8 +74,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
     """Merge --params-file, then --set, then the named options (later wins), over the starting
-    point: a JSBSim vehicle's climb set-up (soaring_sim.jsbsim.climb_setup), else the species'
-    Fig. 2 grid state (soaring_sim.core.paper_reading.fig2_state) where one is named."""
+    point: the regime's gains, then a JSBSim vehicle's climb set-up
+    (soaring_sim.jsbsim.climb_setup), else the species' Fig. 2 grid state in the regime
+    (soaring_sim.core.paper_reading.fig2_state) where one is named."""
     values: dict[str, Any] = {}
     if args.params_file is not None:
         values |= _read_settings_file(args.params_file)
@@ -81,10 +85,12 @@ def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
                        ('objective', args.objective), ('phi_deg', args.phi_deg)):
         if value is not None:
             values[key] = value
+    regime = getattr(args, 'regime', DEFAULT_REGIME)
+    gains = esc_regime(regime).gains
     vehicle = str(values.get('vehicle', 'point_mass'))
     if vehicle != 'point_mass':
-        return climb_setup(vehicle) | values
-    return fig2_state(str(values.get('species', 'WAN'))) | values
+        return gains | climb_setup(vehicle) | values
+    return gains | fig2_state(str(values.get('species', 'WAN')), regime) | values
 
 
 def _read_settings_file(path: Path) -> dict[str, Any]:

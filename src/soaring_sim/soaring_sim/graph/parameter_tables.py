@@ -15,6 +15,7 @@ from esc_controller.esc_node import SETTINGS as ESC_SETTINGS
 from soaring_common.cli import OneLineParser
 from soaring_common.relay import RELAY_SETTINGS
 from soaring_common.settings import markdown_table
+from soaring_sim.core.ablation import FLOOR_SETTINGS
 from soaring_sim.core.config import CLIMB_SETTINGS
 from soaring_sim.nodes.dynamics_node import NODE_SETTINGS, PLANT_FIELDS
 from soaring_sim.nodes.recorder_node import BAG_SETTINGS
@@ -57,6 +58,7 @@ def tables() -> dict[str, str]:
         'recorder': markdown_table(BAG_SETTINGS.values()),
         'sensor': markdown_table([*SENSOR_SETTINGS, *RELAY_SETTINGS]),
         'esc': markdown_table([*ESC_SETTINGS, *RELAY_SETTINGS]),
+        'floors': markdown_table(FLOOR_SETTINGS.values()),
         'sweep': sweep,
     }
 

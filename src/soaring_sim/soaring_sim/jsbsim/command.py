@@ -1,5 +1,6 @@
-"""``compare_vehicles``: fly one climb with the point-mass model and with a JSBSim aircraft
-under the same ESC; write comparison.csv, comparison.md and comparison.png and print the table.
+"""``compare_vehicles``: fly one climb with the point-mass model and with a JSBSim aircraft,
+each three ways (the ESC, its dither alone and constant C_L); write comparison.csv,
+comparison.md and comparison.png and print the table and one three-way line per vehicle.
 
 The climb is the aircraft's default set-up (soaring_sim.jsbsim.climb_setup) with ``--set``
 overrides of any climb setting. Bad input: one line, exit 2.
@@ -16,7 +17,7 @@ from soaring_common.tables import markdown_table, write_csv
 from soaring_sim.core.config import config_from_mapping
 from soaring_sim.core.species import VEHICLES
 from soaring_sim.jsbsim.climb_setup import climb_setup
-from soaring_sim.jsbsim.compare import TABLE_COLUMNS, compare, summary_row
+from soaring_sim.jsbsim.compare import TABLE_COLUMNS, Flights, ablation_of, compare, comparison_rows
 
 PROG = 'compare_vehicles'
 JSBSIM_VEHICLES = tuple(v for v in VEHICLES if v != 'point_mass')
@@ -34,6 +35,12 @@ def build_parser() -> OneLineParser:
     return parser
 
 
+def three_way_lines(flights: Flights) -> list[str]:
+    """One line per vehicle: its ESC, dither-alone and constant-C_L gains and the share."""
+    return [f'{vehicle}: {ablation_of(parts).line()}'
+            for vehicle, parts in flights.items()]
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
@@ -45,15 +52,18 @@ def main(argv: list[str] | None = None) -> int:
         print(f'{PROG}: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     args.out.mkdir(parents=True, exist_ok=True)
-    rows = [summary_row(trajectory, name) for name, trajectory in flights.items()]
+    rows = comparison_rows(flights)
     write_csv(rows, args.out / 'comparison.csv', TABLE_COLUMNS)
     table = markdown_table(rows, TABLE_COLUMNS)
-    (args.out / 'comparison.md').write_text(table)
+    lines = ''.join(f'\n{line}\n' for line in three_way_lines(flights))
+    (args.out / 'comparison.md').write_text(table + lines)
     if not args.no_figure:
         from soaring_sim.jsbsim.plot import plot_comparison
 
         plot_comparison(flights, args.out / 'comparison.png')
     print(table, end='')
+    for line in three_way_lines(flights):
+        print(line)
     return 0
 
 

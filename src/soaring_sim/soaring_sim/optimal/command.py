@@ -2,6 +2,10 @@
 
     fig2g --out runs/optimal                     # every reading; figure and verdicts: caption
     fig2g --out runs/optimal --reading esc-warm  # one reading only
+
+Every ESC climb (the study's and each species') is also flown with the dither alone (a1 = 0)
+and with constant C_L (a1 = a2 = 0); the tables carry those gains, the feedback share and the
+gains over constant C_L, and one line per ESC climb is printed.
 """
 
 from __future__ import annotations
@@ -29,8 +33,9 @@ DESCRIPTION = (
     'Optimal windward climbs (direct collocation, CasADi + IPOPT) for t_f_max = 1, 2, t_f_ESC '
     'and 6 s beside the ESC climb, the paper\'s Fig. 2g, under each reading of how its GPOPS-II '
     'runs were posed: ' + '; '.join(f'{r.name}: {r.summary}' for r in READINGS.values())
-    + f'. Default: all readings, {DEFAULT_READING} first (its figure is fig2g.png); then one '
-    'verdict line per caption statement and reading.')
+    + f'. Default: all readings, {DEFAULT_READING} first (its figure is fig2g.png); then, per '
+    'ESC climb, its gain beside the dither alone (a1 = 0) and constant C_L (a1 = a2 = 0), and '
+    'one verdict line per caption statement and reading.')
 
 
 def _bound_s(text: str) -> float:
@@ -84,6 +89,7 @@ def main(argv: list[str] | None = None) -> int:
             markdown_table,
             run_study,
             species_gaps,
+            three_way_lines,
             write_table,
         )
         from soaring_sim.optimal.fig2g_plot import plot_fig2g
@@ -133,6 +139,8 @@ def main(argv: list[str] | None = None) -> int:
     print(markdown_table(study.rows, TABLE_COLUMNS))
     if gaps:
         print(markdown_table(gaps, GAP_COLUMNS))
+    for line in three_way_lines(study, gaps):
+        print(line)
     for line in [v.line() for v in verdicts] + tally(verdicts, readings):
         print(line)
     failed = [r for r in study.rows + gaps if r.get('success') is False]

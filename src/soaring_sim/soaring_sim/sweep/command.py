@@ -24,6 +24,7 @@ from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import Any
 
+from soaring_common import jsonio
 from soaring_common.cli import OneLineParser, whole_number
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
@@ -32,6 +33,8 @@ from soaring_sim.core.compiled import ENGINES, resolve_engine
 from soaring_sim.core.version import code_version
 from soaring_sim.sweep.chunks import DEFAULT_ENGINE
 from soaring_sim.sweep.config import SweepConfig, count_lines, load_sweep_config
+from soaring_sim.sweep.feedback_sample import SAMPLE_CLIMBS, SAMPLE_SEED, feedback_sample
+from soaring_sim.sweep.feedback_sample import lines as feedback_lines
 from soaring_sim.sweep.run import (
     SweepError,
     SweepOutcome,
@@ -87,6 +90,11 @@ def build_parser() -> argparse.ArgumentParser:
                              'for a quick look')
     parser.add_argument('--max-chunks', type=whole_number(1), default=None, metavar='N',
                         help='fly at most N chunks in this run, then stop (resume later)')
+    parser.add_argument('--feedback-sample', type=whole_number(0), default=SAMPLE_CLIMBS,
+                        metavar='N',
+                        help='fly N random climbs of each species-objective again with the '
+                             'dither alone and with constant C_L, and report what the feedback '
+                             'adds (0: skip)')
     parser.add_argument('--with-sweep', type=Path, action='append', default=[], metavar='DIR',
                         help='a finished sweep (its DIR/summary.json) whose counts are added '
                              'to this one\'s against the paper\'s 10,691 (both sweeps together); '
@@ -204,15 +212,25 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
         for line in combined_table([(config.name, outcome.counts['total'], config.resamples),
                                     *others], config_variant(config)):
             print(line)
+    feedback = None
+    if args.feedback_sample:
+        began = time.perf_counter()
+        feedback = feedback_sample(config, limit=args.limit, size=args.feedback_sample,
+                                   engine=resolve_engine(args.engine))
+        print(f'what the feedback adds: {args.feedback_sample:,} random climbs per '
+              f'species-objective (seed {SAMPLE_SEED}), each also flown with its dither alone '
+              f'and with constant C_L ({time.perf_counter() - began:.1f} s):')
+        for line in feedback_lines(feedback):
+            print(line)
     messages = outcome.messages or {}
     print(f'wrote {outcome.bag} ({", ".join(f"{t} {n:,}" for t, n in messages.items())} '
           f'messages) in {outcome.bag_s:.1f} s; total {wall_s:.1f} s')
     summary = {'config': config.as_dict(), 'grid': count_lines(config), 'limit': args.limit,
                'counts': outcome.counts, 'messages': messages, 'fly_s': outcome.fly_s,
                'climbs_flown': flown, 'bag_s': outcome.bag_s, 'wall_s': wall_s,
-               'engine': resolve_engine(args.engine),
+               'engine': resolve_engine(args.engine), 'feedback_sample': feedback,
                'code_version': code_version()}
-    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+    (out / 'summary.json').write_text(jsonio.dumps(summary))
     return 0
 
 

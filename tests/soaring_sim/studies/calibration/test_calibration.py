@@ -90,3 +90,54 @@ def test_sensitivity_flies_each_value_for_each_species_and_objective() -> None:
                         states={'BBA': FIG2_STATES['BBA']})
     assert set(gains) == {('BBA', 'edot'), ('BBA', 'wdot')}
     assert all(len(series) == 2 and all(g > 0 for g in series) for series in gains.values())
+
+
+def test_the_seeking_floors_are_the_adaptation_test_flown_by_hand() -> None:
+    """floors_pass keeps a tuning exactly when its featured climb, flown from every C_L0 with
+    fly_climb and scored by hand (ratio, poor-start share, dither swing), passes the floors."""
+    from soaring_sim.core.ablation import ADAPTATION_CL0
+    from soaring_sim.core.climb import fly_climb
+    from soaring_sim.studies.calibration.seeking_search import floors_pass
+    base = dataclasses.replace(fig2_config('WAN', 'wdot', 10.0), dt_s=0.01)
+    tunings = np.array([[2.0, 1.024, 0.32], [10.0, 0.05, 1.0], [4.0, 2.048, 2.56]])
+    kept = floors_pass(tunings, base, objectives=['wdot'], engine='numpy')
+
+    def gain(c: ClimbConfig) -> float:
+        E = fly_climb(c).column('E')
+        return float(E[-1] - E[0])
+    for (omega, a1, a2), keep in zip(tunings, kept, strict=True):
+        tuned = dataclasses.replace(base, omega_radps=omega, a1=a1, a2=a2)
+        esc = [gain(dataclasses.replace(tuned, CL0=c)) for c in ADAPTATION_CL0]
+        dither = gain(dataclasses.replace(tuned, CL0=0.5, a1=0.0))
+        ratio = min(esc) / max(esc) if max(esc) > 0 else -math.inf
+        share = (esc[0] - dither) / abs(dither)
+        assert bool(keep) == (ratio >= 0.75 and share >= 0.25 and a2 / math.sqrt(omega) <= 0.75)
+    assert not kept[2], 'a dither swinging C_L by 1.28 is not a search'
+
+
+def test_the_seeking_ranking_scores_each_state_as_fig2_errors_do() -> None:
+    """rank over two grid states: the pick's errors are fig2 species_errors (plus n / 3 and the
+    featured t_f) of the climbs flown one at a time, at the chosen state of each species."""
+    from soaring_sim.core.climb import fly_climb
+    from soaring_sim.studies.calibration.seeking_search import SCREEN_DT_S, rank
+    from soaring_sim.studies.fig2.study import featured_errors, species_errors
+    tuning = np.array([[2.0, 1.024, 0.32]])
+    states = np.array([[14.0, 2.5, 20.0, 1.0], [10.0, 1.5, 20.0, 1.0]])
+    (pick,) = rank(tuning, states, objectives=['wdot'], engine='numpy')
+    for species, state in pick.states.items():
+        rows = []
+        for objective in ('edot', 'wdot'):
+            for phi in (0.0, 5.0, 10.0, 15.0, 20.0):
+                config = fig2_config(species, objective, phi, dt_s=SCREEN_DT_S, omega_radps=2.0,
+                                     a1=1.024, a2=0.32, **state)
+                flown = fly_climb(config)
+                E = flown.column('E')
+                rows.append({'species': species, 'objective': objective, 'phi_deg': phi,
+                             't_f_s': float(flown.t_s[-1]), 'delta_E_J': float(E[-1] - E[0]),
+                             'n_max': float(flown.column('n').max()),
+                             'end_reason': flown.end_reason})
+        by_hand = species_errors(species, rows) + [max(r['n_max'] for r in rows) / 3.0]
+        if species == 'WAN':
+            by_hand += featured_errors(rows)
+        assert any(np.allclose(pick.errors[i:i + len(by_hand)], by_hand, rtol=1e-9)
+                   for i in range(len(pick.errors) - len(by_hand) + 1)), species

@@ -68,6 +68,46 @@ def test_targets_name_each_miss() -> None:
     assert 'BBA J_edot: delta_E falls' not in text
 
 
+def test_a_met_target_says_whether_the_ESC_or_the_dither_met_it() -> None:
+    """With the ablation columns, a met target is the ESC's only when every row it draws on
+    has a feedback share at the floor (25%); one row under it makes it the dither's."""
+    rows = [_row('WAN', o, p, g, a, feedback_share=0.3) for o in ('edot', 'wdot')
+            for p, g, a in ((0.0, 107.0, 0.0), (10.0, 80.0, 5.0), (20.0, 58.0, 9.0))]
+    lines = _lines(rows)
+    assert all(line.startswith('[met by the ESC]') for line in lines.values()), lines
+    rows[2]['feedback_share'] = 0.2  # J_edot at 20 deg: an end of the range, its own row
+    lines = _lines(rows)
+    assert lines['WAN delta_E range within 15% of 58-107 J'].startswith('[met by the dither]')
+    assert lines['WAN J_edot: delta_E falls and across-wind distance grows with |phi|'
+                 ].startswith('[met by the dither]')
+    assert lines['WAN J_wdot: delta_E falls and across-wind distance grows with |phi|'
+                 ].startswith('[met by the ESC]')
+    assert lines['WAN J_edot phi=10 deg t_f within 10% of 3.26 s'].startswith('[met by the ESC]')
+    plain = _lines([{k: v for k, v in r.items() if k != 'feedback_share'} for r in rows])
+    assert all(line.startswith('[met] ') for line in plain.values())
+
+
+def test_ablated_rows_are_the_climbs_flown_with_the_gains_set_by_hand() -> None:
+    """fig2's ablation columns: the same climb with a1 = 0 and with a1 = a2 = 0 (fly_climb),
+    the share and the gain over constant by hand, and who met it at the 25% floor."""
+    from soaring_sim.studies.fig2.mechanism import ablated_rows
+    configs = plan(dataclasses.replace(ClimbConfig(), dt_s=0.005), species=['GHA'],
+                   objectives=['wdot'], phi_deg=[0.0, 20.0])
+    rows = ablated_rows([fly_in_process(c) for c in configs])
+    for config, row in zip(configs, rows, strict=True):
+        def gain(c: ClimbConfig) -> float:
+            return fly_in_process(c).row()['delta_E_J']
+        dither = gain(dataclasses.replace(config, a1=0.0))
+        constant = gain(dataclasses.replace(config, a1=0.0, a2=0.0))
+        share = (row['delta_E_J'] - dither) / abs(dither)
+        assert row['delta_E_dither_J'] == pytest.approx(dither, rel=1e-9)
+        assert row['delta_E_constant_J'] == pytest.approx(constant, rel=1e-9)
+        assert row['feedback_share'] == pytest.approx(share, rel=1e-9)
+        assert row['gain_over_constant_J'] == pytest.approx(row['delta_E_J'] - constant,
+                                                            rel=1e-9)
+        assert row['met_by'] == ('ESC' if share >= 0.25 else 'dither')
+
+
 def test_table_is_written_as_csv_and_markdown(tmp_path: Path) -> None:
     rows = [fly_in_process(c).row() for c in plan(ClimbConfig(), species=['BBA'],
                                                     objectives=['edot'], phi_deg=[0, 20])]
@@ -100,10 +140,17 @@ def test_fig2_command_writes_figure_table_and_target_report(tmp_path: Path) -> N
     assert len(report['rows']) == 4
     assert report['tuning']['omega_radps'] == ClimbConfig().omega_radps
     assert 'GHA delta_E range within 15%' in result.stdout
+    for name in ('fig2_adaptation.csv', 'fig2_adaptation.md', 'fig2_adaptation.png'):
+        assert (out / name).stat().st_size > 0, name
+    assert len(report['adaptation']['rows']) == 4 * 5  # every climb from five C_L0
+    assert 'GHA J_edot: ESC' in result.stdout and 'dither alone' in result.stdout
+    assert ' of 4 climbs pass both floors' in result.stdout
 
 
 @pytest.mark.parametrize('argv, named', [
     (['--species', 'XYZ'], 'XYZ'),
+    (['--share-floor', 'inf'], 'share_floor'),
+    (['--regime', 'loud'], 'regime'),
     (['--phi-deg', 'nan'], 'phi_deg'),
     (['--set', 'omega_radps=-1'], 'omega_radps'),
 ])

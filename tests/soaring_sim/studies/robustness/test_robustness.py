@@ -4,6 +4,7 @@ input is refused in one line with exit code 2."""
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 import re
 import subprocess
@@ -47,6 +48,66 @@ def test_tiny_sweep_writes_every_run_the_summary_and_the_figure(
     printed = capsys.readouterr().out
     assert '| noise_sigma | runs | delta_E_mean_J' in printed
     assert '| 0.2 | 2 |' in printed
+
+
+def _gain(config: ClimbConfig) -> float:
+    """delta_E (J) of ``config`` flown by hand."""
+    energy = fly_climb(config).column('E')
+    return float(energy[-1] - energy[0])
+
+
+def test_every_run_is_flown_again_with_the_dither_alone_and_constant_CL(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Each row's dither-alone and constant-C_L gains are its own config (fault, value, seed)
+    flown with a1 = 0 and a1 = a2 = 0; the share and gain over constant follow from them, and
+    the summary and printed table carry their means."""
+    out = tmp_path / 'three_way'
+    assert main(['--fault', 'noise_sigma', '--values', '0', '0.3', '--seeds', '1', '2',
+                 '--in-process', *SHORT, '--out', str(out)]) == 0
+    with (out / 'runs.csv').open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert tuple(rows[0])[-5:] == ('delta_E_dither_J', 'delta_E_constant_J', 'feedback_share',
+                                   'gain_over_constant_J', 'ablation_mode')
+    by_hand = {}
+    for row in rows:
+        config = ClimbConfig(noise_sigma=float(row['value']), seed=int(row['seed']),
+                             t_max_s=0.5, dt_s=0.0025)
+        esc = _gain(config)
+        dither = _gain(dataclasses.replace(config, a1=0.0))
+        constant = _gain(dataclasses.replace(config, a1=0.0, a2=0.0))
+        by_hand[(row['value'], row['seed'])] = (dither, constant, (esc - dither) / abs(dither),
+                                                esc - constant)
+        assert float(row['delta_E_J']) == esc
+        assert float(row['delta_E_dither_J']) == dither
+        assert float(row['delta_E_constant_J']) == constant
+        assert float(row['feedback_share']) == pytest.approx((esc - dither) / abs(dither),
+                                                             rel=1e-12)
+        assert float(row['gain_over_constant_J']) == pytest.approx(esc - constant, rel=1e-12)
+        assert row['ablation_mode'] == 'in-process'
+    # the noise reaches the ESC's climb; the dither alone flies the same whatever J says
+    assert rows[2]['delta_E_J'] != rows[3]['delta_E_J']
+    assert len({row['delta_E_dither_J'] for row in rows}) == 1
+    assert len({row['delta_E_constant_J'] for row in rows}) == 1
+    with (out / 'summary.csv').open() as handle:
+        summary = {r['value']: r for r in csv.DictReader(handle)}
+    for value, row in summary.items():
+        mine = [v for (val, _), v in by_hand.items() if val == value]
+        for i, name in enumerate(('delta_E_dither_mean_J', 'delta_E_constant_mean_J',
+                                  'feedback_share_mean', 'gain_over_constant_mean_J')):
+            assert float(row[name]) == pytest.approx(np.mean([v[i] for v in mine]), rel=1e-12)
+    printed = capsys.readouterr().out
+    assert ('| delta_E_dither_mean_J | delta_E_constant_mean_J | feedback_share_mean | '
+            'gain_over_constant_mean_J |') in printed
+
+
+def test_summary_means_the_three_way_columns_over_finite_values() -> None:
+    rows = [{'value': 1, 'seed': s, 'delta_E_J': 3.0, 't_f_s': 1.0, 'n_max': 1.0,
+             'end_reason': 'climb_end', 'delta_E_dither_J': d, 'delta_E_constant_J': 4.0,
+             'feedback_share': f, 'gain_over_constant_J': -1.0}
+            for s, (d, f) in enumerate([(2.0, 0.5), (0.0, math.nan)])]
+    (row,) = summarise(rows)
+    assert (row['delta_E_dither_mean_J'], row['delta_E_constant_mean_J'],
+            row['feedback_share_mean'], row['gain_over_constant_mean_J']) == (1.0, 4.0, 0.5, -1.0)
 
 
 def test_dropout_rows_count_the_dropped_measurements(tmp_path: Path) -> None:

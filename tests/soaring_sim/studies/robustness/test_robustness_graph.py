@@ -4,6 +4,7 @@ repeats the in-process run of the same seed, measurement for measurement."""
 from __future__ import annotations
 
 import csv
+import dataclasses
 import subprocess
 import sys
 from pathlib import Path
@@ -55,4 +56,18 @@ def test_graph_run_with_faults_equals_the_in_process_run(tmp_path: Path,
     assert float(row['delta_E_J']) == pytest.approx(energy[-1] - energy[0], rel=1e-9)
     assert (row['mode'], row['end_reason'], int(row['dropped'])) == (
         'graph', reference.end_reason, int(dropped.sum()))
+    # the dither alone and constant C_L of the same config, flown in process by hand
+    config = ClimbConfig(noise_sigma=0.05, seed=3, **FAULTS, **SHORT)
+    gains = {}
+    for name, zeroed in (('dither', {'a1': 0.0}), ('constant', {'a1': 0.0, 'a2': 0.0})):
+        flown = fly_climb(dataclasses.replace(config, **zeroed)).column('E')
+        gains[name] = flown[-1] - flown[0]
+    assert row['ablation_mode'] == 'in-process'
+    assert float(row['delta_E_dither_J']) == gains['dither']
+    assert float(row['delta_E_constant_J']) == gains['constant']
+    esc = float(row['delta_E_J'])
+    assert float(row['feedback_share']) == pytest.approx(
+        (esc - gains['dither']) / abs(gains['dither']), rel=1e-12)
+    assert float(row['gain_over_constant_J']) == pytest.approx(esc - gains['constant'],
+                                                               rel=1e-12)
     assert (out / 'robustness.png').stat().st_size > 10_000

@@ -1,10 +1,15 @@
 """``calibrate_esc``: choose the Fig. 2 set-up and the one ESC tuning on the batch engine.
 
-Flies every (tuning, initial state) pair of the gain grid and the Table 2 grid through the
-stages of ``soaring_sim.studies.calibration.search``, ranks each candidate roll-angle set,
-takes the widest that meets every Fig. 2 target, checks it at the default step and plots
-the gain's sensitivity to each gain around it. ``--shared-state`` asks for one initial
-state for all three species.
+Two readings (``--reading``). ``seeking`` (the default): only tunings whose feedback seeks on
+the featured climb (the adaptation and feedback-share floors of ``core.ablation``, over the
+seeking study's grid) are ranked, each species taking its best Table 2 grid state
+(``soaring_sim.studies.calibration.seeking_search``); the best is adopted whether or not it
+meets the Fig. 2 targets, and the command says which it misses. ``dither-dominated``: the
+earlier search without floors (``soaring_sim.studies.calibration.search``): every (tuning,
+initial state) pair of its gain grid and the Table 2 grid through staged screens, each
+candidate roll-angle set ranked, the widest that meets every Fig. 2 target taken. Either way
+the pick is checked at the default step and the gain's sensitivity to each gain is plotted.
+``--shared-state`` asks for one initial state for all three species (dither-dominated).
 """
 
 from __future__ import annotations
@@ -18,10 +23,17 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from soaring_common.cli import OneLineParser
+from soaring_common import jsonio
+from soaring_common.cli import OneLineParser, add_setting_options
 from soaring_common.exit_codes import EXIT_BAD_INPUT
+from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.paper_reading import GAMMA0_DEG, PSI0_DEG, TABLE2_PENNYCUICK_STATES
+
+READINGS = ('seeking', 'dither-dominated')
+OBJECTIVES = ('edot', 'wdot')
+CONFIRM_PICKS = 3
+"""Seeking reading: the best picks flown again at the default step."""
 
 QUICK_GAINS = {'omega_radps': (5.0, 20.0, 80.0), 'a1': (0.1, 0.3, 1.0), 'a2': (0.01, 0.1, 1.0)}
 """``--quick``: a 27-tuning grid for a fast look (and the tests)."""
@@ -33,6 +45,13 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument('--out', type=Path, default=Path('runs/calibration'),
                         help='output directory (calibration.json, sensitivity.png)')
+    parser.add_argument('--reading', choices=READINGS, default=READINGS[0],
+                        help='seeking: rank only tunings that pass the floors; '
+                             'dither-dominated: the search without floors')
+    add_setting_options(parser, FLOOR_SETTINGS.values(), 'seeking reading: ')
+    parser.add_argument('--floor-objectives', nargs='+', choices=OBJECTIVES, default=['edot'],
+                        help='seeking reading: the objectives a tuning must seek with on the '
+                             'featured climb')
     parser.add_argument('--workers', type=int, default=os.cpu_count() or 1,
                         help='processes flying the batches')
     parser.add_argument('--shared-state', action='store_true',
@@ -55,6 +74,8 @@ def main(argv: list[str] | None = None) -> int:
         print('calibrate_esc: --workers must be >= 1 and --min-dither-periods in [0, 1000)',
               file=sys.stderr)
         return EXIT_BAD_INPUT
+    if args.reading == 'seeking':
+        return _seeking(args, Floors(**{name: getattr(args, name) for name in FLOOR_SETTINGS}))
     from soaring_sim.studies.calibration.search import (
         GAIN_GRID,
         MIN_DITHER_PERIODS,
@@ -133,6 +154,94 @@ def main(argv: list[str] | None = None) -> int:
     (args.out / 'calibration.json').write_text(json.dumps(report, indent=2) + '\n')
     print(f'wrote {args.out}/calibration.json'
           + ('' if pick is None or args.no_sensitivity else ', sensitivity.png'))
+    return 0
+
+
+def _seeking(args: argparse.Namespace, floors: Floors) -> int:
+    """The seeking reading (module docstring)."""
+    from soaring_sim.core.ablation import adaptation
+    from soaring_sim.core.paper_reading import FIG2_PHI_DEG, fig2_config
+    from soaring_sim.studies.calibration.search import describe
+    from soaring_sim.studies.calibration.seeking_search import floors_pass, rank, states_grid
+    from soaring_sim.studies.calibration.study import fig2_misfit, fig2_rows
+    from soaring_sim.studies.fig2.mechanism import ablated_rows
+    from soaring_sim.studies.fig2.study import check_targets, fig2_errors, fly_in_process, plan
+    from soaring_sim.studies.seeking.command import _axes
+    from soaring_sim.studies.seeking.grid import as_array, tunings_of
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    base = fig2_config('WAN', 'edot', 10.0)
+    tunings = as_array(tunings_of(_axes(args.quick, base.dt_s)))
+    J = ' and '.join('J_' + ('edot' if o == 'edot' else 'Wdot') for o in args.floor_objectives)
+    print(f'calibrate_esc (seeking): {len(tunings):,} tunings of the seeking grid on the '
+          f'featured climb from C_L0 0.5-1.5 with {J}; seeking: adaptation >= '
+          f'{floors.adaptation_floor:g}, share from C_L0 0.5 >= {floors.share_floor:+.0%}, '
+          f'dither swing <= {floors.dither_swing_max:g}')
+    keep = floors_pass(tunings, base, objectives=args.floor_objectives, floors=floors)
+    report: dict[str, object] = {'reading': 'seeking', 'floors': floors.__dict__,
+                                 'floor_objectives': args.floor_objectives,
+                                 'tunings': len(tunings), 'passing': int(keep.sum())}
+    print(f'{int(keep.sum())} tunings seek')
+    if not keep.any():
+        print(f'no tuning of the grid seeks on the featured climb with {J}: nothing to adopt '
+              '(the default stays the dither-dominated regime; README, "What the ESC\'s '
+              'feedback does")')
+        (args.out / 'calibration.json').write_text(jsonio.dumps(report))
+        return 0
+    states = states_grid({k: v[::4] if k == 'z0_m' else v
+                          for k, v in TABLE2_PENNYCUICK_STATES.items()}
+                         if args.quick else TABLE2_PENNYCUICK_STATES)
+    bar = tqdm(desc='ranking the seeking tunings over the grid states', unit='tuning',
+               total=int(keep.sum()), file=sys.stderr, disable=None)
+    picks = rank(tunings[keep], states, objectives=args.floor_objectives, floors=floors,
+                 progress=lambda done, total: bar.update(done - bar.n))
+    bar.close()
+    print(f'best picks at dt 0.01 s (roll {FIG2_PHI_DEG[0]:g}-{FIG2_PHI_DEG[-1]:g} deg; worst '
+          'error <= 1 meets every target):')
+    for pick in picks[:5]:
+        print(f'  {describe(pick)}')
+    confirmed = []
+    for pick in picks[:CONFIRM_PICKS]:
+        chosen = dataclasses.replace(fig2_config('WAN'), **pick.gains)
+        rows = fig2_rows(chosen, phi_deg=FIG2_PHI_DEG, states=pick.states)
+        featured = dataclasses.replace(fig2_config('WAN', 'edot', 10.0, **pick.states['WAN']),
+                                       **pick.gains)
+        seeks = all(t.seeks(floors) for t in adaptation(
+            [dataclasses.replace(featured, objective=o) for o in args.floor_objectives]))
+        confirmed.append((fig2_misfit(rows), not seeks, pick, rows))
+    misfit, lost, pick, rows = min(confirmed, key=lambda c: (c[1], c[0]))
+    met = max(fig2_errors(rows)) <= 1.0
+    print(f'picked (the best of {len(confirmed)} confirmed at dt {base.dt_s:g} s): '
+          f'{describe(pick)}; misfit at the default step {misfit:.3f}; the floors '
+          f'{"hold" if not lost else "DO NOT hold"} at its WAN state')
+    runs = [fly_in_process(c) for c in plan(dataclasses.replace(fig2_config('WAN'),
+                                                                **pick.gains),
+                                            phi_deg=FIG2_PHI_DEG, states=pick.states)]
+    ablated = ablated_rows(runs, floors)
+    checks = check_targets(ablated, floors)
+    for check in checks:
+        print('  ' + check.line())
+    by_esc = all(c.met and c.by == 'ESC' for c in checks)
+    shares = [r['feedback_share'] for r in ablated]
+    print(('every Fig. 2 target met' if met else 'some Fig. 2 targets missed (above)')
+          + f'; feedback share at the Fig. 2 states {min(shares):+.0%} to {max(shares):+.0%}: '
+          + ('every target reproduced by the ESC' if by_esc else
+             'not reproduced by the ESC (a target counts as the ESC\'s only with every share '
+             f'at the {floors.share_floor:+.0%} floor)'))
+    print('to adopt it: a regime of soaring_sim.core.paper_reading.ESC_REGIMES with these gains '
+          'and states (the default regime\'s gains are also esc_controller.law.GAIN_SETTINGS\' '
+          'defaults)')
+    report |= {'picks': [dataclasses.asdict(p) for p in picks[:10]],
+               'picked': dataclasses.asdict(pick) | {'misfit_at_default_step': misfit,
+                                                     'floors_hold': not lost, 'met': met,
+                                                     'reproduced_by_esc': by_esc,
+                                                     'rows': ablated}}
+    (args.out / 'calibration.json').write_text(jsonio.dumps(report))
+    if not args.no_sensitivity:
+        plot_sensitivity(dataclasses.replace(fig2_config('WAN'), **pick.gains), pick.states,
+                         args.out / 'sensitivity.png')
+    print(f'wrote {args.out}/calibration.json'
+          + ('' if args.no_sensitivity else ', sensitivity.png'))
     return 0
 
 

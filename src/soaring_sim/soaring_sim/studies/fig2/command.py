@@ -1,5 +1,9 @@
 """``fig2``: fly the paper's Fig. 2 study and write its figure, table, step study and target checks.
 
+Every climb is also flown with its dither alone (a1 = 0) and with C_L held at C_L0, and from
+every C_L0 of the adaptation test; each target met says whether the ESC (feedback share at the
+floor in every climb it draws on) or the dither met it.
+
     fig2 --out runs/fig2            # in-process loop, all three species, both objectives
                                     # (each species from its grid state, paper_reading)
     fig2 --graph --species WAN      # through the ROS 2 graph, one bag per climb
@@ -8,23 +12,32 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
 
-from soaring_common.cli import OneLineParser, parse_assignments
+from soaring_common import jsonio
+from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError
+from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
-from soaring_sim.core.paper_reading import fig2_state
+from soaring_sim.core.paper_reading import DEFAULT_REGIME, ESC_REGIMES, esc_regime, fig2_state
 from soaring_sim.core.version import code_version
 from soaring_sim.graph.supervisor import GraphError
-from soaring_sim.studies.fig2.plot import plot_fig2
+from soaring_sim.studies.fig2.mechanism import (
+    ADAPTATION_SUMMARY_COLUMNS,
+    ADAPTATION_TABLE_COLUMNS,
+    ablated_rows,
+    ablation_lines,
+    adaptation_tables,
+)
+from soaring_sim.studies.fig2.plot import plot_fig2, plot_fig2_adaptation
 from soaring_sim.studies.fig2.study import (
+    ABLATED_COLUMNS,
     OBJECTIVES,
     PHI_DEG,
     SPECIES,
@@ -61,6 +74,12 @@ def build_parser() -> argparse.ArgumentParser:
                         help='override a ClimbConfig default for every run (repeatable)')
     parser.add_argument('--no-step-study', action='store_true',
                         help=f'skip flying every run again at a {STEP_STUDY_FACTOR}x smaller step')
+    parser.add_argument('--regime', choices=tuple(ESC_REGIMES), default=DEFAULT_REGIME,
+                        help='the ESC tuning and the grid states it was calibrated with '
+                             '(soaring_sim.core.paper_reading.ESC_REGIMES); --set overrides')
+    parser.add_argument('--no-adaptation', action='store_true',
+                        help='skip flying every climb from C_L0 = 0.5 ... 1.5')
+    add_setting_options(parser, FLOOR_SETTINGS.values())
     return parser
 
 
@@ -68,9 +87,11 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
     try:
+        floors = Floors(**{name: getattr(args, name) for name in FLOOR_SETTINGS})
         assignments = parse_assignments(args.set)
-        base = config_from_mapping(ClimbConfig().as_dict() | assignments)
-        states = species_states(args.species, set(assignments))
+        regime = esc_regime(args.regime)
+        base = config_from_mapping(ClimbConfig().as_dict() | regime.gains | assignments)
+        states = species_states(args.species, set(assignments), regime.name)
         configs = plan(base, species=args.species, objectives=args.objectives,
                        phi_deg=args.phi_deg, states=states)
     except ValueError as exc:
@@ -88,16 +109,36 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print('fig2: interrupted', file=sys.stderr)
         return EXIT_INTERRUPTED
-    rows = [run.row() for run in runs]
-    write_table(rows, args.out / 'fig2_table.csv', args.out / 'fig2_table.md')
+    print('flying each climb again with its dither alone and with constant C_L ...',
+          file=sys.stderr)
+    rows = ablated_rows(runs, floors)
+    write_table(rows, args.out / 'fig2_table.csv', args.out / 'fig2_table.md', ABLATED_COLUMNS)
     plot_fig2(runs, args.out / 'fig2.png')
-    checks = check_targets(rows)
+    checks = check_targets(rows, floors)
     report: dict[str, Any] = {'mode': mode, 'code_version': code_version(),
+                              'regime': args.regime,
                               'tuning': _tuning(base), 'states': states, 'rows': rows,
+                              'floors': floors.__dict__,
                               'targets': [c.__dict__ for c in checks]}
-    print(markdown_table(rows))
+    print(markdown_table(rows, ABLATED_COLUMNS))
+    for line in ablation_lines(rows, floors):
+        print(line)
     for check in checks:
         print(check.line())
+    if not args.no_adaptation:
+        print('flying each climb from C_L0 = 0.5 ... 1.5 (adaptation) ...', file=sys.stderr)
+        tests, adaptation_rows, summary = adaptation_tables(configs, floors)
+        write_table(adaptation_rows, args.out / 'fig2_adaptation.csv',
+                    args.out / 'fig2_adaptation.md', ADAPTATION_TABLE_COLUMNS)
+        plot_fig2_adaptation(configs, tests, args.out / 'fig2_adaptation.png')
+        print(markdown_table(summary, ADAPTATION_SUMMARY_COLUMNS))
+        seeking = sum(s['seeks'] for s in summary)
+        ratios = [s['adaptation_ratio'] for s in summary]
+        print(f'adaptation: worst over best ESC gain across C_L0 0.5-1.5 from {min(ratios):.2f} '
+              f'to {max(ratios):.2f}; {seeking} of {len(summary)} climbs pass both floors '
+              f'(ratio >= {floors.adaptation_floor:g}, share from C_L0 0.5 >= '
+              f'{floors.share_floor:+.0%})')
+        report['adaptation'] = {'rows': adaptation_rows, 'summary': summary}
     if not args.no_step_study:
         study = step_study(configs, factor=STEP_STUDY_FACTOR,
                            progress=_progress(f'step study (dt/{STEP_STUDY_FACTOR})'))
@@ -110,14 +151,17 @@ def main(argv: list[str] | None = None) -> int:
         print(line)
         report['step_study'] = study
         report['targets'].append({'target': 'step study', 'measured': line, 'met': met})
-    (args.out / 'fig2_report.json').write_text(json.dumps(report, indent=2) + '\n')
-    print(f'wrote {args.out}/fig2.png, fig2_table.csv, fig2_table.md, fig2_report.json')
+    (args.out / 'fig2_report.json').write_text(jsonio.dumps(report))
+    print(f'wrote {args.out}/fig2.png, fig2_table.csv, fig2_table.md, fig2_report.json'
+          + ('' if args.no_adaptation else ', fig2_adaptation.csv, .md, .png'))
     return 0
 
 
-def species_states(species: list[str], overridden: set[str]) -> dict[str, dict[str, float]]:
-    """Each species' Fig. 2 grid state (paper_reading.fig2_state), less what ``--set`` set."""
-    return {name: {k: v for k, v in fig2_state(name).items() if k not in overridden}
+def species_states(species: list[str], overridden: set[str],
+                   regime: str = DEFAULT_REGIME) -> dict[str, dict[str, float]]:
+    """Each species' Fig. 2 grid state in ``regime`` (paper_reading.fig2_state), less what
+    ``--set`` set."""
+    return {name: {k: v for k, v in fig2_state(name, regime).items() if k not in overridden}
             for name in species}
 
 

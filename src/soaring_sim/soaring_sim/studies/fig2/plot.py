@@ -15,6 +15,8 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from soaring_sim.core.ablation import Adaptation  # noqa: E402
+from soaring_sim.core.config import ClimbConfig  # noqa: E402
 from soaring_sim.studies.fig2.study import Fig2Run  # noqa: E402
 
 SPECIES_COLORMAPS = {'WAN': 'Blues', 'BBA': 'Greens', 'GHA': 'Oranges'}
@@ -61,5 +63,43 @@ def plot_fig2(runs: Sequence[Fig2Run], path: Path) -> Path:
         ax_e.legend(fontsize=7, ncol=2, loc='lower right')
     fig.suptitle('Windward climbs under one ESC tuning (darker: J_edot, lighter: J_Wdot)')
     fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_fig2_adaptation(configs: Sequence[ClimbConfig], tests: Sequence[Adaptation],
+                         path: Path) -> Path:
+    """delta_E against C_L0 per species (columns) and objective (rows): the ESC solid, its
+    dither alone dotted, constant C_L dashed (black, once per panel), shade by roll angle."""
+    species = list(dict.fromkeys(c.species for c in configs))
+    objectives = list(dict.fromkeys(c.objective for c in configs))
+    fig, axes = plt.subplots(len(objectives), len(species), squeeze=False,
+                             figsize=(5.0 * len(species), 4.0 * len(objectives)),
+                             constrained_layout=True)
+    for r, objective in enumerate(objectives):
+        for c, name in enumerate(species):
+            ax = axes[r, c]
+            mine = [(cf, t) for cf, t in zip(configs, tests, strict=True)
+                    if cf.species == name and cf.objective == objective]
+            phis = [cf.phi_deg for cf, _ in mine]
+            cmap = plt.get_cmap(SPECIES_COLORMAPS.get(name, 'Greys'))
+            low = 0.0
+            for cf, test in mine:
+                rank = sorted(phis).index(cf.phi_deg) / max(1, len(phis) - 1)
+                color = cmap(0.45 + 0.55 * rank)
+                ax.plot(test.CL0, test.esc_J, 'o-', color=color,
+                        label=f'phi {cf.phi_deg:g}: ratio {test.ratio:.2f}')
+                ax.plot(test.CL0, test.dither_J, ':', color=color)
+                ax.plot(test.CL0, test.constant_J, '--', color='k', lw=0.8, alpha=0.5)
+                low = min(low, float(np.min(test.esc_J)))
+            ax.set_ylim(max(low - 10.0, -150.0), None)
+            ax.set_title(f'{name} {OBJECTIVE_LABEL[objective]}: ESC (solid), dither alone '
+                         '(dotted), constant C_L (dashed)', fontsize=9)
+            ax.set_xlabel('C_L0')
+            ax.set_ylabel('delta_E (J)')
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle('Adaptation: each Fig. 2 climb from C_L0 = 0.5 ... 1.5')
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path

@@ -12,11 +12,13 @@ import dataclasses
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
 from soaring_common import tables
 from soaring_common.contract import STATE_TOPIC
+from soaring_sim.core.ablation import ABLATION_COLUMNS, DEFAULT_FLOORS, Floors
 from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig, validate
 from soaring_sim.core.model import FloatArray
@@ -41,6 +43,8 @@ N_LIMIT = 3.0
 
 TABLE_COLUMNS = ('species', 'objective', 'phi_deg', 't_f_s', 'delta_E_J', 'CL_min', 'CL_max',
                  'n_max', 'across_wind_m', 'upwind_m', 'end_reason')
+ABLATED_COLUMNS = (*TABLE_COLUMNS[:5], *ABLATION_COLUMNS, *TABLE_COLUMNS[5:])
+"""The table with each climb also flown with its dither alone and with constant C_L."""
 
 Columns = dict[str, FloatArray]
 
@@ -105,9 +109,10 @@ def fly_all(configs: Iterable[ClimbConfig], fly: Callable[[ClimbConfig], Fig2Run
     return [fly(config) for config in progress(configs)]
 
 
-def write_table(rows: Sequence[dict[str, Any]], csv_path: Path, md_path: Path) -> None:
+def write_table(rows: Sequence[dict[str, Any]], csv_path: Path, md_path: Path,
+                columns: Sequence[str] = TABLE_COLUMNS) -> None:
     """The study's table as CSV and as a Markdown table (4 significant figures)."""
-    tables.write_csv_and_markdown(rows, TABLE_COLUMNS, csv_path, md_path)
+    tables.write_csv_and_markdown(rows, columns, csv_path, md_path)
 
 
 def markdown_table(rows: Sequence[dict[str, Any]], columns: Sequence[str] = TABLE_COLUMNS) -> str:
@@ -117,76 +122,100 @@ def markdown_table(rows: Sequence[dict[str, Any]], columns: Sequence[str] = TABL
 
 @dataclass(frozen=True, kw_only=True)
 class TargetCheck:
-    """One published figure against what the study measured."""
+    """One published figure against what the study measured; ``by`` says, for a met target
+    whose rows carry the feedback share, whether the ESC ('ESC': every row's share at the
+    floor) or the dither ('dither') met it."""
 
     target: str
     measured: str
     met: bool
+    by: str | None = None
 
     def line(self) -> str:
-        return f'[{"met" if self.met else "MISSED"}] {self.target}: {self.measured}'
+        if not self.met:
+            return f'[MISSED] {self.target}: {self.measured}'
+        who = {None: '', 'ESC': ' by the ESC', 'dither': ' by the dither'}[self.by]
+        return f'[met{who}] {self.target}: {self.measured}'
 
 
-def check_targets(rows: Sequence[dict[str, Any]]) -> list[TargetCheck]:
-    """The targets of the paper's Fig. 2 that the table can be held to."""
+def met_by(rows: Sequence[dict[str, Any]], floors: Floors = DEFAULT_FLOORS) -> str | None:
+    """'ESC' when every row's feedback share reaches the floor, 'dither' when one does not,
+    None when the rows carry no share (ablation columns)."""
+    if not rows or any('feedback_share' not in r for r in rows):
+        return None
+    shares = [r['feedback_share'] for r in rows]
+    return 'ESC' if all(math.isfinite(s) and s >= floors.share_floor for s in shares) \
+        else 'dither'
+
+
+def check_targets(rows: Sequence[dict[str, Any]], floors: Floors = DEFAULT_FLOORS
+                  ) -> list[TargetCheck]:
+    """The targets of the paper's Fig. 2 that the table can be held to (each met one said to
+    be met by the ESC or by the dither when the rows carry the ablation columns)."""
     checks: list[TargetCheck] = []
     by_species: dict[str, list[dict[str, Any]]] = {}
     for row in rows:
         by_species.setdefault(row['species'], []).append(row)
     for species, species_rows in by_species.items():
-        checks += _species_checks(species, species_rows)
+        checks += _species_checks(species, species_rows, floors)
     wan = featured_wan_row(rows)
     if wan is not None:
         t_f = wan['t_f_s']
         off = t_f / PAPER_WAN_TF_S - 1.0
         checks.append(TargetCheck(
             target=f'WAN J_edot phi=10 deg t_f within {TF_TOLERANCE:.0%} of {PAPER_WAN_TF_S} s',
-            measured=f'{t_f:.3f} s ({off:+.1%})', met=abs(off) <= TF_TOLERANCE))
+            measured=f'{t_f:.3f} s ({off:+.1%})', met=abs(off) <= TF_TOLERANCE,
+            by=met_by([wan], floors)))
+    everyone = met_by(rows, floors)
     cl_lo = min(r['CL_min'] for r in rows)
     cl_hi = max(r['CL_max'] for r in rows)
     checks.append(TargetCheck(
         target=f'{CL_RANGE[0]:g} <= C_L <= {CL_RANGE[1]:g} in every climb',
         measured=f'C_L {cl_lo:.3f}-{cl_hi:.3f}',
-        met=cl_lo >= CL_RANGE[0] - 1e-12 and cl_hi <= CL_RANGE[1] + 1e-12))
+        met=cl_lo >= CL_RANGE[0] - 1e-12 and cl_hi <= CL_RANGE[1] + 1e-12, by=everyone))
     n_max = max(r['n_max'] for r in rows)
     checks.append(TargetCheck(target=f'load factor below {N_LIMIT:g}',
-                              measured=f'n_max {n_max:.2f}', met=n_max < N_LIMIT))
+                              measured=f'n_max {n_max:.2f}', met=n_max < N_LIMIT, by=everyone))
     ends = sorted({r['end_reason'] for r in rows})
     checks.append(TargetCheck(target='every climb ends at the top of the climb (gamma = 0)',
-                              measured=', '.join(ends), met=ends == ['climb_end']))
+                              measured=', '.join(ends), met=ends == ['climb_end'], by=everyone))
     return checks
 
 
-def _species_checks(species: str, rows: list[dict[str, Any]]) -> list[TargetCheck]:
+def _species_checks(species: str, rows: list[dict[str, Any]],
+                    floors: Floors) -> list[TargetCheck]:
     checks = []
     if species in PAPER_DELTA_E_J:
         p_lo, p_hi = PAPER_DELTA_E_J[species]
         lo, hi, off_lo, off_hi = range_offsets(species, rows)
+        ends = [r for r in rows if r['delta_E_J'] in (lo, hi)]
         checks.append(TargetCheck(
             target=f'{species} delta_E range within {RANGE_TOLERANCE:.0%} of {p_lo:g}-{p_hi:g} J',
             measured=f'{lo:.1f}-{hi:.1f} J (ends {off_lo:+.1%}, {off_hi:+.1%})',
-            met=abs(off_lo) <= RANGE_TOLERANCE and abs(off_hi) <= RANGE_TOLERANCE))
+            met=abs(off_lo) <= RANGE_TOLERANCE and abs(off_hi) <= RANGE_TOLERANCE,
+            by=met_by(ends, floors)))
     pairs = objective_pairs(rows)
     if pairs:
         worst = max(abs(w / e - 1.0) for e, w in pairs.values())
         checks.append(TargetCheck(
             target=f'{species} J_edot and J_Wdot gains within {OBJECTIVE_TOLERANCE:.0%} '
                    'at each roll angle',
-            measured=f'largest difference {worst:.1%}', met=worst <= OBJECTIVE_TOLERANCE))
+            measured=f'largest difference {worst:.1%}', met=worst <= OBJECTIVE_TOLERANCE,
+            by=met_by(rows, floors)))
     for objective in sorted({r['objective'] for r in rows}):
         ordered = by_bank(rows, objective)
         if len(ordered) < 2:
             continue
         gain = [r['delta_E_J'] for r in ordered]
         across = [r['across_wind_m'] for r in ordered]
-        falls = all(b < a for a, b in zip(gain, gain[1:]))
-        grows = all(b > a for a, b in zip(across, across[1:]))
+        falls = all(b < a for a, b in pairwise(gain))
+        grows = all(b > a for a, b in pairwise(across))
         checks.append(TargetCheck(
             target=f'{species} J_{objective}: delta_E falls and across-wind distance grows '
                    'with |phi|',
             measured=('delta_E ' + ' > '.join(f'{g:.1f}' for g in gain) + ' J; across '
                       + ' < '.join(f'{a:.1f}' for a in across) + ' m'),
-            met=falls and grows))
+            met=falls and grows, by=met_by(ordered, floors)))
     return checks
 
 
@@ -203,7 +232,7 @@ def species_errors(species: str, rows: Sequence[dict[str, Any]]) -> list[float]:
                       if edot_gain > 0 else 10.0)
     for objective in ('edot', 'wdot'):
         ordered = [r['delta_E_J'] for r in by_bank(rows, objective)]
-        rises = sum(max(0.0, b - a) for a, b in zip(ordered, ordered[1:]))
+        rises = sum(max(0.0, b - a) for a, b in pairwise(ordered))
         errors.append(rises / max(1.0, abs(ordered[0])) * 10.0 if ordered else 0.0)
     return errors
 

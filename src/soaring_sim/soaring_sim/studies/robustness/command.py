@@ -4,6 +4,11 @@ ROS 2 graph (default) or the in-process loop, and tabulate and plot the energy g
     robustness --fault noise_sigma --values 0 0.05 0.1 --seeds 0 1 2 --in-process
     robustness --fault delay_steps --range 0 20 5 --set noise_sigma=0.05 --out runs/delay
 
+Every run is also flown, in this process (``fly_climb``) whatever the mode, with the dither
+alone (a1 = 0) and with constant C_L (a1 = a2 = 0), the same fault, value and seed: each row
+gets delta_E_dither_J, delta_E_constant_J, feedback_share and gain_over_constant_J beside its
+delta_E_J, and the summary their means per value.
+
 Writes into --out: runs.csv (one row per run), summary.csv (one row per fault value),
 robustness.png (delta_E against the fault value), settings.json, and in graph mode one
 directory per run under graph_runs/ (bag, params.yaml, logs).
@@ -36,6 +41,7 @@ from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.core.version import code_version
 from soaring_sim.graph.supervisor import GraphError
 from soaring_sim.studies.robustness.study import (
+    ABLATION_MODE,
     FAULTS,
     RUN_COLUMNS,
     SUMMARY_COLUMNS,
@@ -58,9 +64,11 @@ DEFAULT_SEEDS = (0, 1, 2)
 
 
 DESCRIPTION = ('Fly one windward climb over a range of one sensor fault with several seeds, '
-               'through the ROS 2 graph (default) or the in-process loop. Writes every run to '
-               'runs.csv, a per-value summary to summary.csv and delta_E against the fault '
-               'value to robustness.png, and prints the summary.')
+               'through the ROS 2 graph (default) or the in-process loop; each run is also '
+               'flown in process with the dither alone (a1 = 0) and with constant C_L '
+               '(a1 = a2 = 0). Writes every run to runs.csv, a per-value summary to '
+               'summary.csv and delta_E against the fault value to robustness.png, and prints '
+               'the summary.')
 EPILOG = ('faults (units of J: m/s for edot, m/s^2 for wdot), applied in the order delay, bias, '
           'noise, quantisation, dropout:\n'
           + '\n'.join(f'  {s.name:<13} {s.doc} ({s.unit + ", " if s.unit else ""}'
@@ -173,7 +181,9 @@ def _progress(label: str) -> Callable[[Iterable[Case]], Iterable[Case]]:
 def _settings(args: argparse.Namespace, base: ClimbConfig, cases: list[Case],
               mode: str) -> dict[str, Any]:
     return {'fault': args.fault, 'values': sorted({c.value for c in cases}),
-            'seeds': list(args.seeds), 'mode': mode, 'base': base.as_dict(),
+            'seeds': list(args.seeds), 'mode': mode,
+            'ablation': f'dither alone (a1 = 0) and constant C_L (a1 = a2 = 0), {ABLATION_MODE}',
+            'base': base.as_dict(),
             'code_version': code_version()}
 
 

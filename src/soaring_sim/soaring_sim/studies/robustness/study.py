@@ -1,6 +1,13 @@
 """Robustness of the climb to one sensor fault: plan the runs (fault values x seeds), fly them
 (in this process or through the ROS 2 graph), tabulate every run, summarise per fault value and
-plot delta_E against the fault value."""
+plot delta_E against the fault value.
+
+Every run is judged three ways (``core.ablation``): beside its ESC gain, the same config (the
+same fault, value and seed) flown with the dither alone (a1 = 0) and with constant C_L
+(a1 = a2 = 0). Those two are always flown in this process by ``fly_climb``, also in a graph
+study (the row's ``ablation_mode`` says so); the faults still act on what is measured, though
+with constant C_L nothing measured is used, and with the dither alone J is not.
+"""
 
 from __future__ import annotations
 
@@ -20,6 +27,7 @@ import numpy as np  # noqa: E402
 
 from soaring_common import tables  # noqa: E402
 from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC  # noqa: E402
+from soaring_sim.core.ablation import THREE_WAY_COLUMNS, ablate_flown  # noqa: E402
 from soaring_sim.core.climb import fly_climb  # noqa: E402
 from soaring_sim.core.config import ClimbConfig, validate  # noqa: E402
 from soaring_sim.core.summary import climb_summary_of  # noqa: E402
@@ -29,9 +37,17 @@ from wind_sensor.faults import FAULT_NAMES  # noqa: E402
 FAULTS = FAULT_NAMES
 J_UNITS = {'edot': 'm/s', 'wdot': 'm/s^2'}
 RUN_COLUMNS = ('fault', 'value', 'seed', 'delta_E_J', 't_f_s', 'end_reason', 'n_max', 'CL_min',
-               'CL_max', 'steps', 'dropped', 'mode')
+               'CL_max', 'steps', 'dropped', 'mode', *THREE_WAY_COLUMNS, 'ablation_mode')
+ABLATION_MODE = 'in-process'
+"""How the dither-alone and constant-C_L climbs of every run are flown (``fly_climb``)."""
+THREE_WAY_MEANS = {'delta_E_dither_J': 'delta_E_dither_mean_J',
+                   'delta_E_constant_J': 'delta_E_constant_mean_J',
+                   'feedback_share': 'feedback_share_mean',
+                   'gain_over_constant_J': 'gain_over_constant_mean_J'}
+"""Run column -> its per-value mean in the summary."""
 SUMMARY_COLUMNS = ('value', 'runs', 'delta_E_mean_J', 'delta_E_std_J', 'delta_E_min_J',
-                   'delta_E_max_J', 't_f_mean_s', 'n_max', 'end_reasons')
+                   'delta_E_max_J', *THREE_WAY_MEANS.values(), 't_f_mean_s', 'n_max',
+                   'end_reasons')
 
 FaultValue = float | int
 
@@ -57,6 +73,12 @@ class Flight:
     columns: dict[str, np.ndarray]
     J: np.ndarray
     end_reason: str
+
+
+def finite_mean(values: Sequence[Any]) -> float:
+    """The mean of the finite numbers among ``values`` (NaN when there are none)."""
+    finite = [float(v) for v in values if isinstance(v, int | float) and math.isfinite(v)]
+    return sum(finite) / len(finite) if finite else math.nan
 
 
 def check_fault(fault: str) -> str:
@@ -130,25 +152,30 @@ def graph_flyer(out_dir: Path, timeout_s: float = 300.0) -> Callable[[Case], Fli
 
 
 def run_row(case: Case, flight: Flight, mode: str) -> dict[str, Any]:
-    """The CSV row of one run."""
+    """The CSV row of one run, with the same config flown in process with the dither alone and
+    with constant C_L (THREE_WAY_COLUMNS; energy gains in J)."""
     summary = climb_summary_of(flight.columns)
+    ablation = ablate_flown(case.config, summary['delta_E_J'])
     return {'fault': case.fault, 'value': case.value, 'seed': case.seed,
             'delta_E_J': summary['delta_E_J'], 't_f_s': summary['t_f_s'],
             'end_reason': flight.end_reason, 'n_max': summary['n_max'],
             'CL_min': summary['CL_min'], 'CL_max': summary['CL_max'],
             'steps': summary['steps'], 'dropped': int(np.count_nonzero(np.isnan(flight.J))),
-            'mode': mode}
+            'mode': mode, **ablation.three_way(), 'ablation_mode': ABLATION_MODE}
 
 
 def fly_all(cases: Iterable[Case], fly: Callable[[Case], Flight], mode: str,
             progress: Callable[[Iterable[Case]], Iterable[Case]] = iter) -> list[dict[str, Any]]:
-    """Fly every case in turn; one row each."""
+    """Fly every case in turn (``fly``), then its dither alone and constant C_L in process;
+    one row each."""
     return [run_row(case, fly(case), mode) for case in progress(cases)]
 
 
 def summarise(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Per fault value: run count, delta_E mean, std (ddof 1), min, max, mean t_f, largest
-    n and end reasons. Statistics are over the finite delta_E only."""
+    """Per fault value: run count, delta_E mean, std (ddof 1), min, max, the means of the
+    dither-alone and constant-C_L gains (J), of the feedback share and of the gain over
+    constant C_L (J), mean t_f, largest n and end reasons. Statistics are over the finite
+    values only (a row without a three-way column counts as NaN there)."""
     table = []
     for value in sorted({row['value'] for row in rows}):
         mine = [row for row in rows if row['value'] == value]
@@ -161,6 +188,8 @@ def summarise(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
             'delta_E_std_J': float(np.std(gains, ddof=1)) if gains.size > 1 else 0.0,
             'delta_E_min_J': float(np.min(gains)) if gains.size else math.nan,
             'delta_E_max_J': float(np.max(gains)) if gains.size else math.nan,
+            **{mean: finite_mean([row.get(name, math.nan) for row in mine])
+               for name, mean in THREE_WAY_MEANS.items()},
             't_f_mean_s': float(np.mean([row['t_f_s'] for row in mine])),
             'n_max': float(np.max([row['n_max'] for row in mine])),
             'end_reasons': ' '.join(f'{name}:{count}' for name, count in sorted(ends.items())),
@@ -193,7 +222,8 @@ def fault_axis_label(fault: str, config: ClimbConfig) -> str:
 def plot_robustness(rows: Sequence[dict[str, Any]], path: Path, *, fault: str,
                     config: ClimbConfig, mode: str) -> Path:
     """delta_E against the fault value: each seed a dot, the mean a line with std error bars,
-    the min-max spread a band."""
+    the min-max spread a band; the means of the same runs with the dither alone and with
+    constant C_L as two more lines."""
     table = summarise(rows)
     x = np.array([row['value'] for row in table], dtype=float)
     mean = np.array([row['delta_E_mean_J'] for row in table])
@@ -205,6 +235,12 @@ def plot_robustness(rows: Sequence[dict[str, Any]], path: Path, *, fault: str,
                 marker='o', capsize=4, label='mean +- std')
     ax.scatter([row['value'] for row in rows], [row['delta_E_J'] for row in rows], s=14,
                color='black', alpha=0.6, zorder=3, label='one seed')
+    for key, color, marker, label in (
+            ('delta_E_dither_mean_J', 'tab:orange', 's', 'dither alone ($a_1$ = 0), mean'),
+            ('delta_E_constant_mean_J', 'tab:green', '^',
+             'constant $C_L$ ($a_1 = a_2$ = 0), mean')):
+        ax.plot(x, [row[key] for row in table], color=color, marker=marker, ls='--', lw=1.2,
+                label=f'{label}, {ABLATION_MODE}')
     seeds = len({row['seed'] for row in rows})
     ax.set_xlabel(fault_axis_label(fault, config))
     ax.set_ylabel(r'$\Delta E$ (J)')

@@ -1,0 +1,44 @@
+"""Flying a mixed list of climbs: grouped on the batch engine, outcomes back in the list's order,
+equal to each climb flown alone."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from soaring_sim.core.climb import fly_climb
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.fly_many import batch_ready, fly_any, fly_each, fly_many
+
+BASE = ClimbConfig(dt_s=0.005)
+MIXED = [dataclasses.replace(BASE, objective='wdot', a1=0.3),
+         dataclasses.replace(BASE, species='GHA', VW_ref_mps=8.0, z0_m=0.5, V0_mps=16.0),
+         dataclasses.replace(BASE, dt_s=0.01, CL0=0.75),
+         dataclasses.replace(BASE, objective='wdot', phi_deg=20.0)]
+"""Two objectives and two steps: three batches, interleaved in the list."""
+
+
+@pytest.mark.parametrize('engine', ['numpy', 'compiled'])
+def test_a_mixed_list_comes_back_in_order_as_each_climb_alone(engine: str) -> None:
+    flown = fly_many(MIXED, engine=engine)
+    assert len(flown) == len(MIXED)
+    for i, config in enumerate(MIXED):
+        alone = fly_climb(config)
+        E = alone.column('E')
+        assert flown.delta_E_J[i] == pytest.approx(E[-1] - E[0], rel=1e-9)
+        assert flown.t_f_s[i] == pytest.approx(alone.t_s[-1], rel=1e-12)
+        assert flown.n_max[i] == pytest.approx(alone.column('n').max(), rel=1e-9)
+        assert flown.end_reasons[i] == alone.end_reason
+    picked = flown.take(np.array([3, 0]))
+    assert picked.end_reasons == (flown.end_reasons[3], flown.end_reasons[0])
+
+
+def test_a_sensor_fault_or_another_vehicle_flies_one_at_a_time() -> None:
+    noisy = dataclasses.replace(BASE, noise_sigma=0.05, seed=3)
+    assert batch_ready(BASE) and not batch_ready(noisy)
+    with pytest.raises(ValueError, match='ideal sensor'):
+        fly_many([noisy])
+    flown = fly_any([BASE, noisy])
+    assert flown.delta_E_J.tolist() == fly_each([BASE, noisy]).delta_E_J.tolist()

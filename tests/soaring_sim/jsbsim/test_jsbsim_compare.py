@@ -1,0 +1,97 @@
+"""compare_vehicles: both vehicles flown three ways on the default climb (the ESC, its dither
+alone, constant C_L), the table's part, share and gain columns against climbs flown by hand
+with the gains set by hand, the three-way lines, the figure, and one-line refusals."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import re
+from pathlib import Path
+
+import pytest
+
+from soaring_sim.core.climb import Trajectory, fly_climb
+from soaring_sim.core.config import ClimbConfig, config_from_mapping
+from soaring_sim.jsbsim.climb_setup import climb_setup
+from soaring_sim.jsbsim.command import main
+
+VEHICLES = ('point_mass', 'jsbsim:minisgs')
+HAND_GAINS = {'ESC': {}, 'dither alone': {'a1': 0.0}, 'constant C_L': {'a1': 0.0, 'a2': 0.0}}
+"""Each part's gains, set by hand."""
+
+
+def _gain(trajectory: Trajectory) -> float:
+    E = trajectory.column('E')
+    return float(E[-1] - E[0])
+
+
+def _default_climb(vehicle: str) -> ClimbConfig:
+    return config_from_mapping(climb_setup('jsbsim:minisgs') | {'vehicle': vehicle})
+
+
+@pytest.fixture(scope='module')
+def by_hand() -> dict[tuple[str, str], Trajectory]:
+    """(vehicle, part) -> the default climb flown with that part's gains set by hand."""
+    return {(vehicle, part): fly_climb(dataclasses.replace(_default_climb(vehicle), **gains))
+            for vehicle in VEHICLES for part, gains in HAND_GAINS.items()}
+
+
+def test_each_vehicle_is_flown_three_ways(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                          by_hand: dict[tuple[str, str], Trajectory]) -> None:
+    assert main(['--out', str(tmp_path)]) == 0
+    with (tmp_path / 'comparison.csv').open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert [(r['vehicle'], r['part']) for r in rows] == [
+        (v, p) for v in VEHICLES for p in HAND_GAINS]
+    out = capsys.readouterr().out
+    for vehicle in VEHICLES:
+        gains = {part: _gain(by_hand[(vehicle, part)]) for part in HAND_GAINS}
+        mine = {r['part']: r for r in rows if r['vehicle'] == vehicle}
+        for part, gain in gains.items():
+            assert float(mine[part]['delta_E_J']) == gain
+            assert mine[part]['end_reason'] == by_hand[(vehicle, part)].end_reason
+            assert float(mine[part]['gain_over_constant_J']) == pytest.approx(
+                gain - gains['constant C_L'], rel=1e-12, abs=1e-12)
+        esc, dither, constant = gains.values()
+        share = (esc - dither) / abs(dither)
+        assert float(mine['ESC']['feedback_share']) == pytest.approx(share, rel=1e-12)
+        assert mine['dither alone']['feedback_share'] == mine['constant C_L'][
+            'feedback_share'] == ''
+        # constant C_L: the target (and, for the point mass, C_L itself) stays at C_L0
+        assert float(mine['constant C_L']['CL_target_min']) == float(
+            mine['constant C_L']['CL_target_max']) == 0.3
+        assert float(mine['ESC']['CL_target_max']) > 0.5
+        line = (f'{vehicle}: ESC {esc:.1f} J, dither alone {dither:.1f} J, constant C_L '
+                f'{constant:.1f} J, feedback share {100 * share:+.1f}%, gain over constant C_L '
+                f'{esc - constant:+.1f} J')
+        assert line in out.splitlines()
+        assert line in (tmp_path / 'comparison.md').read_text()
+    assert (tmp_path / 'comparison.png').stat().st_size > 20_000
+
+
+def test_the_inner_loop_holds_the_target_at_CL0_with_constant_CL(
+        by_hand: dict[tuple[str, str], Trajectory]) -> None:
+    """With a1 = a2 = 0 the JSBSim aircraft's C_L target never moves from C_L0 = 0.3, and its
+    elevator loop keeps the wing's C_L near it."""
+    inner = by_hand[('jsbsim:minisgs', 'constant C_L')].inner_loop
+    assert (inner['C_L_target'] == 0.3).all()
+    assert abs(inner['C_L_flown'][len(inner['C_L_flown']) // 4:] - 0.3).max() < 0.1
+
+
+@pytest.mark.parametrize(('argv', 'reason'), [
+    (['--set', 'a1=-1'], r'a1 must be'),
+    (['--set', 'nonsense'], r'KEY=VALUE'),
+    (['--vehicle', 'jsbsim:nope'], r"invalid choice: 'jsbsim:nope'"),
+])
+def test_bad_input_is_refused_in_one_line(argv: list[str], reason: str, tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    try:
+        code = main([*argv, '--out', str(tmp_path / 'never')])
+    except SystemExit as exc:  # argparse's own refusals
+        code = exc.code
+    assert code == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('compare_vehicles: '), lines
+    assert re.search(reason, lines[0]), lines[0]
+    assert not (tmp_path / 'never').exists()
