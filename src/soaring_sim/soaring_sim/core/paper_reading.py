@@ -32,7 +32,7 @@ initial state and wind; psi0 is fixed at 90 deg (a pure windward climb), phi is 
 
 FIG2_PHI_DEG: tuple[float, ...] = (0.0, 5.0, 10.0, 15.0, 20.0)
 """Roll angles of Fig. 2: the widest candidate set (``studies.calibration.search.ROLL_SETS``)
-whose best set-up meets every Fig. 2 target (``./scripts/calibrate``)."""
+whose best set-up meets every Fig. 2 target (``./scripts/calibrate --reading dither-dominated``)."""
 
 FIG2_STATES: dict[str, dict[str, float]] = {
     'WAN': {'VW_ref_mps': 10.0, 'z0_m': 1.5, 'V0_mps': 20.0, 'CL0': 1.0},
@@ -131,11 +131,13 @@ READINGS: tuple[Reading, ...] = (
               'n = 1+(max - min)/d"; species "from [Pennycuick 1982]" (so its wind, '
               'z_ref = 31.5 m, h0 = 1e-3 m)',
         default='grid values per species (`FIG2_STATES`), psi0 = 90 deg, chosen by '
-                '`./scripts/calibrate`; the paper never says Fig. 2 shares one state',
+                '`./scripts/calibrate --reading dither-dominated`; the paper never says Fig. 2 '
+                'shares one state',
         alternatives='`./scripts/calibrate --shared-state` (one state for all three); '
                      '`fig2 --set KEY=VALUE`',
         effect='per species: every Fig. 2 target met (worst error 0.78 of its tolerance); one '
-               'shared state: best 1.28 (missed) (`./scripts/calibrate`)'),
+               'shared state: best 1.28 (missed) (`./scripts/calibrate --reading '
+               'dither-dominated [--shared-state]`)'),
     Reading(
         choice='Roll angles of Fig. 2',
         words='"trajectories at different fixed roll angle phi"; "a WAN trajectory with fixed '
@@ -145,7 +147,8 @@ READINGS: tuple[Reading, ...] = (
         alternatives='`fig2 --phi-deg ...`; the other sets of '
                      '`studies.calibration.search.ROLL_SETS` (0-20 to 0-45 deg, steps 5 and 10)',
         effect='best worst-error over 0-25 deg 1.14, 0-30 deg 3.8, 0-45 deg 15 (missed): the gain '
-               'falls with the bank faster than the paper\'s ranges allow (`./scripts/calibrate`)'),
+               'falls with the bank faster than the paper\'s ranges allow (`./scripts/calibrate '
+               '--reading dither-dominated`)'),
     Reading(
         choice='ESC gains and dither frequency',
         words='"a_{i,1} and a_{i,2} are control parameters, and u_{i,1}(t), u_{i,2}(t) are '

@@ -10,7 +10,8 @@ import numpy as np
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.paper_reading import FIG2_STATES, fig2_config
 from soaring_sim.studies.calibration.search import ROLL_SETS, Grids, search, widest_met
-from soaring_sim.studies.calibration.study import fig2_errors, fig2_misfit, fig2_rows, sensitivity
+from soaring_sim.studies.calibration.study import fig2_errors, fig2_misfit, sensitivity
+from soaring_sim.studies.fig2.study import fly_in_process, plan
 
 PAPER = {'WAN': (58.0, 107.0), 'BBA': (34.0, 50.0), 'GHA': (35.0, 51.0)}
 """Fig. 2 caption, typed from the paper."""
@@ -56,8 +57,8 @@ def test_the_search_scores_as_flying_each_candidate_alone_does() -> None:
     base = dataclasses.replace(fig2_config('WAN'), **pick.gains)
 
     def worst(species: str, state: dict[str, float]) -> float:
-        rows = [r for r in fig2_rows(base, phi_deg=roll, states={species: state})
-                if r['species'] == species]
+        rows = [fly_in_process(c).row() for c in plan(base, species=[species], phi_deg=roll,
+                                                         states={species: state})]
         if any(r['end_reason'] != 'climb_end' or not 0.0 < r['CL_min'] <= r['CL_max'] < 1.5
                for r in rows):
             return math.inf

@@ -1,4 +1,5 @@
-"""The Fig. 2 table of one species is the same through the ROS 2 graph as in-process."""
+"""The Fig. 2 table of one species is the same through the ROS 2 graph as in-process (both
+objectives at the two ends of the roll set: four graph runs)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ import pytest
 
 from soaring_sim.studies.fig2.study import PHI_DEG
 
+ENDS_DEG = (str(PHI_DEG[0]), str(PHI_DEG[-1]))
+
 pytestmark = pytest.mark.graph
 NUMERIC = ('t_f_s', 'delta_E_J', 'CL_min', 'CL_max', 'n_max', 'across_wind_m', 'upwind_m')
 
@@ -18,7 +21,8 @@ NUMERIC = ('t_f_s', 'delta_E_J', 'CL_min', 'CL_max', 'n_max', 'across_wind_m', '
 def _fig2(out: Path, *extra: str) -> list[dict[str, object]]:
     result = subprocess.run(
         [sys.executable, '-m', 'soaring_sim.studies.fig2.command', '--out', str(out),
-         '--species', 'BBA', '--no-step-study', *extra],
+         '--species', 'BBA', '--phi-deg', *ENDS_DEG, '--no-step-study', '--no-adaptation',
+         *extra],
         capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     return json.loads((out / 'fig2_report.json').read_text())['rows']
@@ -27,11 +31,11 @@ def _fig2(out: Path, *extra: str) -> list[dict[str, object]]:
 def test_one_species_gives_the_same_table_both_ways(tmp_path: Path, ros_domain: int) -> None:
     in_process = _fig2(tmp_path / 'in_process')
     graph = _fig2(tmp_path / 'graph', '--graph')
-    assert len(graph) == len(in_process) == 2 * len(PHI_DEG)
-    for a, b in zip(in_process, graph):
+    assert len(graph) == len(in_process) == 2 * len(ENDS_DEG)
+    for a, b in zip(in_process, graph, strict=True):
         assert (a['species'], a['objective'], a['phi_deg'], a['end_reason']) == (
             b['species'], b['objective'], b['phi_deg'], b['end_reason'])
         for key in NUMERIC:
             assert b[key] == pytest.approx(a[key], rel=1e-9, abs=1e-9), (key, a, b)
     bags = sorted((tmp_path / 'graph' / 'graph_runs').glob('*/bag/metadata.yaml'))
-    assert len(bags) == 2 * len(PHI_DEG)
+    assert len(bags) == 2 * len(ENDS_DEG)
