@@ -58,3 +58,20 @@ def ros_domain() -> Iterator[int]:
     """A ROS_DOMAIN_ID held by this test alone, exported to the processes it starts."""
     with claimed_domain() as domain:
         yield domain
+
+
+@pytest.fixture
+def kept_figures(monkeypatch: pytest.MonkeyPatch) -> Iterator[list]:
+    """The matplotlib figures the code under test closes, kept open to be looked at (each
+    ``plt.close(fig)`` appends ``fig``); closed for real after the test."""
+    import matplotlib
+
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    close = plt.close
+    kept: list = []
+    monkeypatch.setattr(plt, 'close', kept.append)
+    yield kept
+    for figure in kept:
+        close(figure)

@@ -18,6 +18,5 @@ setup(
     description='Reading run bags into tables; comparisons with field data',
     license='Apache-2.0',
     python_requires='>=3.11',
-    entry_points={'console_scripts': ['run_table = bio_compare.run_table:main',
-                                    'compare = bio_compare.compare_cli:main']},
+    # its commands are verbs of `soaring` (soaring_sim.command): soaring compare, soaring run_table
 )

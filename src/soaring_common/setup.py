@@ -10,7 +10,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
     ],
-    install_requires=['numpy', 'PyYAML', 'rosbags>=0.11'],
+    install_requires=['numpy', 'PyYAML', 'rosbags>=0.11', 'tqdm'],
     zip_safe=True,
     maintainer='soaring developers',
     maintainer_email='dev@soaring.local',

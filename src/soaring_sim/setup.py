@@ -21,17 +21,9 @@ setup(
     license='Apache-2.0',
     python_requires='>=3.11',
     entry_points={'console_scripts': [
+        'soaring = soaring_sim.command:main',
         'dynamics_node = soaring_sim.nodes.dynamics_node:main',
         'recorder_node = soaring_sim.nodes.recorder_node:main',
-        'soaring_graph = soaring_sim.graph.command:main',
-        'fig2 = soaring_sim.studies.fig2.command:main',
-        'fig2g = soaring_sim.optimal.command:main',
-        'soaring_bag = soaring_sim.bags.command:main',
-        'calibrate_esc = soaring_sim.studies.calibration.command:main',
-        'seeking_study = soaring_sim.studies.seeking.command:main',
-        'robustness = soaring_sim.studies.robustness.command:main',
-        'sweep = soaring_sim.sweep.command:main',
-        'compare_vehicles = soaring_sim.jsbsim.command:main',
     ]},
     # Optional: the six-degree-of-freedom vehicle, and the compiled batch engine (without it
     # the sweeps fly on the numpy engine).

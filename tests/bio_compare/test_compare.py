@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from bio_compare import pennycuick, richardson
 from bio_compare.datasets import Dataset, sweep_datasets
 from bio_compare.richardson import FIELD_VW_REF_BELOW_MPS, below_reference_wind
 from soaring_sim.sweep import run_sweep
@@ -279,3 +280,101 @@ def test_a_bad_field_file_gets_one_line_naming_the_column(sweep_bag: Path,
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "'V_wf'" in lines[0], result.stderr
+
+
+def test_fig3_histograms_are_outlines_and_name_each_mean(sweep_bag: Path, tmp_path: Path,
+                                                         kept_figures: list) -> None:
+    """Each histogram panel: the reference filled pale, every dataset an outline in its own
+    line style, and a mean line per dataset whose legend entry gives its value."""
+    from bio_compare.plots import plot_fig3
+    from bio_compare.richardson import HISTOGRAM_BIN_MPS
+    by_name = {d.name: d for d in sweep_datasets(sweep_bag)}
+    datasets = [by_name['J_Wdot'], by_name['J_edot']]
+    assert plot_fig3(datasets, tmp_path / 'fig3.png').stat().st_size > 10_000
+    (fig,) = kept_figures
+    for ax, name in zip(fig.axes[1:], HISTOGRAM_BIN_MPS, strict=True):
+        outlines = [p for p in ax.patches if not p.get_fill()]
+        assert len(outlines) == 2 and len({p.get_linestyle() for p in outlines}) == 2
+        assert len([p for p in ax.patches if p.get_fill()]) >= 1  # the reference's bars
+        legend = [t.get_text() for t in ax.get_legend().get_texts()]
+        for d in datasets:
+            mean = np.mean([np.mean(d.resample(r)[name]) for r in d.resamples])
+            assert f'{d.name} mean {mean:.2f} m/s' in legend
+
+
+def test_a_regression_on_too_few_distinct_x_names_the_dataset_and_the_count() -> None:
+    one = Dataset(name='J_edot', columns={
+        'V_a': np.full(4, 17.0), 'V_g': np.arange(4.0), 'V_wf': np.full(4, 3.0),
+        'VW_ref': np.full(4, 9.0), 'species': np.full(4, 'WAN_b', dtype=object),
+        'resample': np.zeros(4, dtype=np.int64)})
+    with pytest.raises(ValueError) as caught:
+        richardson.regression(one)
+    assert str(caught.value) == ('J_edot: 4 data points with 1 distinct V_wf; a regression '
+                                 'line needs at least 2')
+    resampled = Dataset(name='J_Wdot', columns=one.columns | {
+        'V_wf': np.array([1.0, 2.0, 5.0, 6.0]), 'resample': np.array([0, 0, 1, 2])})
+    with pytest.raises(ValueError, match=r'^J_Wdot: 1 data point with 1 distinct V_wf in '
+                       r'resampling 1 \(the dataset: 4 over 3 resamplings\); a regression line '
+                       r'needs at least 2$'):
+        richardson.regression(resampled)
+    with pytest.raises(ValueError, match=r'^J_edot WAN_b: 4 data points with 1 distinct '
+                       r'V_g - V_a; a regression line needs at least 2$'):
+        pennycuick.regression(Dataset(name='J_edot WAN_b',
+                                      columns=one.columns | {'V_g': np.full(4, 20.0)}))
+
+
+def _refused(result: subprocess.CompletedProcess[str]) -> str:
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    assert 'Traceback' not in result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    return lines[0]
+
+
+def test_the_command_refuses_a_regression_on_one_distinct_V_wf(sweep_bag: Path,
+                                                                tmp_path: Path) -> None:
+    field = _field_csv(tmp_path / 'flat.csv', {'V_a': [17.0, 18.0, 19.0, 20.0],
+                                                'V_g': [9.0, 10.0, 11.0, 12.0],
+                                                'V_wf': [2.0] * 4, 'VW_ref': [8.0] * 4})
+    result = subprocess.run([*COMPARE, str(sweep_bag), '--field', str(field), '--out',
+                             str(tmp_path / 'x')], capture_output=True, text=True, timeout=120)
+    assert _refused(result) == ('soaring compare: field: 4 data points with 1 distinct V_wf; a '
+                                'regression line needs at least 2')
+
+
+def test_the_command_refuses_a_dataset_without_sampled_instants(tmp_path: Path) -> None:
+    """No climb of a sweep is kept (VW_ref below 1 m/s): the first dataset is named, with its
+    climbs, and what part of the grid the sweep flew."""
+    none_kept = SMALL | {'selection': SMALL['selection'] | {'VW_ref_below_mps': 1.0}}
+    outcome = run_sweep(sweep_config_from_mapping(none_kept), tmp_path / 'sweep', limit=4,
+                        progress=False)
+    result = subprocess.run([*COMPARE, str(outcome.bag), '--reference-dataset', 'J_Wdot',
+                             '--out', str(tmp_path / 'x')],
+                            capture_output=True, text=True, timeout=120)
+    assert _refused(result) == ('soaring compare: J_edot: no sampled instants (0 data points, '
+                                '0 of its 4 simulated climbs kept); the sweep flew the first 4 per '
+                                'species-objective: fly more of the grid (--sample N)')
+
+
+
+@pytest.mark.parametrize('mcap, problem', [
+    (True, '{bag} has no metadata.yaml (its recorder was stopped before closing it?); try '
+           '`soaring bag recover {bag}`'),
+    (False, '{bag} holds no .mcap file (not a rosbag2 MCAP bag)'),
+], ids=['mcap-without-metadata', 'no-mcap-file'])
+def test_a_folder_that_is_not_a_closed_bag_is_named_in_one_line(
+        tmp_path: Path, mcap: bool, problem: str) -> None:
+    import shutil
+
+    bag = tmp_path / 'bag'
+    if mcap:  # what a recorder killed before it closed the bag leaves
+        shutil.copytree(Path(__file__).resolve().parents[1] / 'fixtures' / 'soaring'
+                        / 'split_run', bag)
+        (bag / 'metadata.yaml').unlink()
+    else:
+        bag.mkdir()
+    result = subprocess.run([*COMPARE, str(bag), '--reference-dataset', 'J_Wdot', '--out',
+                             str(tmp_path / 'cmp')], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert lines == [f'soaring compare: {problem.format(bag=bag)}'], result.stderr

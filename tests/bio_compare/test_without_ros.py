@@ -91,7 +91,7 @@ assert run_table.main([{str(tmp_path / 'run')!r}, '--format', 'csv']) == 0
 ''')
     assert result.returncode == 0, result.stderr
     assert (out / 'fig3.png').stat().st_size > 0 and (out / 'table3.csv').exists()
-    assert 'bag,species,objective' in result.stdout and ',BBA,' in result.stdout
+    assert 'bag,vehicle,species,objective' in result.stdout and ',BBA,' in result.stdout
 
 
 @pytest.mark.parametrize('package', ['bio_compare'])

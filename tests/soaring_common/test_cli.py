@@ -4,8 +4,10 @@ the README documents for bad input), no usage block."""
 from __future__ import annotations
 
 import importlib
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -17,24 +19,24 @@ TALKER = str(FIXTURES / 'rosbag2' / 'talker')
 
 COMMANDS = [
     # (command as it names itself, module whose main() it runs, a bad command line)
-    ('soaring_graph', 'soaring_sim.graph.command', ['--phi-deg', 'abc']),
-    ('fig2', 'soaring_sim.studies.fig2.command', ['--phi-deg', 'abc']),
-    ('fig2g', 'soaring_sim.optimal.command', ['--intervals', 'abc']),
-    ('calibrate_esc', 'soaring_sim.studies.calibration.command', ['--no-such-option']),
-    ('robustness', 'soaring_sim.studies.robustness.command', ['--seeds', 'x']),
-    ('sweep', 'soaring_sim.sweep.command', ['--no-such-option']),
-    ('soaring_bag', 'soaring_sim.bags.command', ['frobnicate']),
-    ('soaring_bag play', 'soaring_sim.bags.command', ['play', TALKER, '--rate', 'abc']),
-    ('soaring_bag info', 'soaring_sim.bags.command', ['info']),
-    ('soaring_bag recover', 'soaring_sim.bags.command', ['recover']),
-    ('soaring_bag esc-loop', 'soaring_sim.bags.command', ['esc-loop', TALKER, '--rate', 'x']),
-    ('soaring_bag play (module)', 'soaring_sim.bags.play', [TALKER, '--rate', 'x']),
-    ('run_table', 'bio_compare.run_table', ['--format', 'xml', 'some_bag']),
-    ('compare', 'bio_compare.compare_cli', ['bag', '--style', 'foo', '--field', 'f.csv']),
-    ('bench_graph', 'soaring_sim.bench.graph', ['--repeats', 'x']),
-    ('bench_optimal', 'soaring_sim.bench.optimal', ['--repeats', 'x']),
-    ('bench_realtime', 'soaring_sim.bench.realtime', ['--rate-hz', 'x']),
-    ('bench_sweep', 'soaring_sim.bench.sweep', ['--climbs', 'x']),
+    ('soaring demo', 'soaring_sim.graph.command', ['--phi-deg', 'abc']),
+    ('soaring fig2', 'soaring_sim.studies.fig2.command', ['--phi-deg', 'abc']),
+    ('soaring fig2g', 'soaring_sim.optimal.command', ['--intervals', 'abc']),
+    ('soaring calibrate', 'soaring_sim.studies.calibration.command', ['--no-such-option']),
+    ('soaring robustness', 'soaring_sim.studies.robustness.command', ['--seeds', 'x']),
+    ('soaring sweep', 'soaring_sim.sweep.command', ['--no-such-option']),
+    ('soaring bag', 'soaring_sim.bags.command', ['frobnicate']),
+    ('soaring bag play', 'soaring_sim.bags.command', ['play', TALKER, '--rate', 'abc']),
+    ('soaring bag info', 'soaring_sim.bags.command', ['info']),
+    ('soaring bag recover', 'soaring_sim.bags.command', ['recover']),
+    ('soaring bag esc-loop', 'soaring_sim.bags.command', ['esc-loop', TALKER, '--rate', 'x']),
+    ('soaring bag play (module)', 'soaring_sim.bags.play', [TALKER, '--rate', 'x']),
+    ('soaring run_table', 'bio_compare.run_table', ['--format', 'xml', 'some_bag']),
+    ('soaring compare', 'bio_compare.compare_cli', ['bag', '--style', 'foo', '--field', 'f.csv']),
+    ('soaring bench_graph', 'soaring_sim.bench.graph', ['--repeats', 'x']),
+    ('soaring bench_optimal', 'soaring_sim.bench.optimal', ['--repeats', 'x']),
+    ('soaring bench_realtime', 'soaring_sim.bench.realtime', ['--rate-hz', 'x']),
+    ('soaring bench_sweep', 'soaring_sim.bench.sweep', ['--climbs', 'x']),
 ]
 
 
@@ -56,8 +58,33 @@ def test_a_bad_option_is_refused_in_one_line_with_exit_2(
     ['-m', 'soaring_sim.studies.fig2.command', '--phi-deg', 'abc'],
     ['-m', 'bio_compare.compare_cli', 'bag', '--style', 'foo', '--field', 'f.csv'],
     ['-m', 'soaring_sim.bags.command', 'play', TALKER, '--rate', 'abc'],
-], ids=['fig2', 'compare', 'soaring_bag play'])
+], ids=['fig2', 'compare', 'soaring bag play'])
 def test_the_installed_commands_refuse_in_one_line_too(argv: list[str]) -> None:
     result = subprocess.run([sys.executable, *argv], capture_output=True, text=True, timeout=60)
     assert result.returncode == DOCUMENTED_BAD_INPUT
     assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+
+
+EXIT_BROKEN_PIPE = 141
+"""The README's exit code when the reader of standard output has left (128 + SIGPIPE)."""
+
+
+@pytest.mark.parametrize('argv', [
+    ['-m', 'soaring_sim.bags.command', 'info', TALKER],
+    ['-m', 'soaring_sim.bags.command', 'recover', TALKER, '--out', '{tmp}/recovered'],
+    ['-m', 'bio_compare.run_table', str(FIXTURES / 'soaring' / 'split_run')],
+], ids=['soaring bag info', 'soaring bag recover', 'run_table'])
+def test_a_reader_that_has_left_ends_the_command_quietly(argv: list[str],
+                                                          tmp_path: Path) -> None:
+    """``CMD | head -1`` with the reader already gone: exit 141 and nothing on stderr (no
+    BrokenPipeError traceback); OneLineParser sets this up for every command. (``--help`` is
+    quiet already: argparse ignores a failed write of its help, exit 0.)"""
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        result = subprocess.run([sys.executable, *(a.format(tmp=tmp_path) for a in argv)],
+                                stdout=write_end, stderr=subprocess.PIPE, text=True,
+                                timeout=60, env=os.environ | {'PYTHONUNBUFFERED': '1'})
+    finally:
+        os.close(write_end)
+    assert result.returncode == EXIT_BROKEN_PIPE and result.stderr == '', result.stderr

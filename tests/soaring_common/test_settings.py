@@ -4,6 +4,9 @@ out by hand here), and the README's words for a range."""
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -60,6 +63,31 @@ def test_unknown_names_are_refused_by_name() -> None:
     with pytest.raises(ValueError, match='^unknown setting\\(s\\): nope, zzz$'):
         check_mapping({'p': PROBABILITY}, {'p': 0.1, 'zzz': 1, 'nope': 2})
     assert check_mapping({'p': PROBABILITY}, {'p': '0.25'}) == {'p': 0.25}
+
+
+def test_an_unknown_name_close_to_a_known_one_gets_a_suggestion() -> None:
+    known = {'p': PROBABILITY, 'steps': STEPS, 'mode': MODE}
+    with pytest.raises(ValueError, match=r'^unknown setting\(s\): nope, step \(did you mean '
+                                         r'steps\?\), zzz$'):
+        check_mapping(known, {'step': 1, 'zzz': 1, 'nope': 2})
+
+
+GRAPH = [sys.executable, '-m', 'soaring_sim.graph.command']
+
+
+@pytest.mark.parametrize('how', ['--set', '--params-file'])
+def test_a_misspelt_setting_is_refused_with_did_you_mean(how: str, tmp_path: Path) -> None:
+    """soaring demo refuses before any node starts; the fig2, robustness, sweep, ... settings
+    are checked by the same check_mapping."""
+    params = tmp_path / 'params.yaml'
+    params.write_text('a_1: 0.3\n')
+    argv = ['--set', 'a_1=0.3'] if how == '--set' else ['--params-file', str(params)]
+    result = subprocess.run([*GRAPH, *argv, '--out', str(tmp_path / 'run')],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == [
+        'soaring demo: unknown setting(s): a_1 (did you mean a1?)'], result.stderr
+    assert not (tmp_path / 'run').exists()
 
 
 def test_the_table_has_one_row_per_setting_in_the_readme_words() -> None:

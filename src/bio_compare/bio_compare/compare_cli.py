@@ -17,6 +17,7 @@ from typing import Any
 from soaring_common.cli import OneLineParser
 from soaring_common.exit_codes import EXIT_BAD_INPUT
 from soaring_common.tables import markdown_table, write_csv_and_markdown
+from soaring_sim.bags.inspect import bag_problem
 from soaring_sim.bags.run_bag import BagError
 from soaring_sim.core.sample_quantities import (
     DEFAULT_GROUND_SPEED,
@@ -35,9 +36,9 @@ from .plots import plot_fig3, plot_fig4
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
-        prog='compare', description='Compare ESC sweep datasets with field data or with each '
-        'other, as the paper does (Fig. 3/Table 3, Fig. 4/Table 4).',
-        formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split('\n\n')[1])
+        prog='soaring compare', description='Compare ESC sweep datasets with field data or with '
+        'each other, as the paper does (Fig. 3/Table 3, Fig. 4/Table 4).',
+        epilog=__doc__.split('\n\n')[1])
     parser.add_argument('bags', nargs='+', type=Path, metavar='SWEEP_BAG',
                         help='sweep bag(s) written by `sweep` (one dataset per objective)')
     parser.add_argument('--style', choices=('richardson', 'pennycuick'), default='richardson',
@@ -102,8 +103,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     after: list[str] = []
     try:
-        datasets = [d for bag in args.bags for d in sweep_datasets(
-            bag, ground_speed_as=args.ground_speed, wind_along_as=args.wind_along)]
+        datasets = [d for bag in args.bags for d in _sweep_datasets(bag, args)]
         reference, lines, means = _reference(args, datasets)
         if reference is not None:
             datasets = [d for d in datasets if d is not reference]
@@ -133,13 +133,23 @@ def main(argv: list[str] | None = None) -> int:
             plot_fig4(datasets, lines, args.out / 'fig4.png')
             _write(rows, args.out / 'table4')
     except (FieldDataError, BagError, ValueError) as exc:
-        print(f'compare: {exc}', file=sys.stderr)
+        print(f'soaring compare: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     print(_markdown(rows))
     for line in after:
         print(line)
     print(f'wrote {args.out}')
     return 0
+
+
+def _sweep_datasets(bag: Path, args: argparse.Namespace) -> list[Dataset]:
+    """The datasets of one sweep bag; a bag that cannot be read is refused in the words of
+    ``soaring bag info`` (with the ``soaring bag recover`` hint where it would help)."""
+    try:
+        return sweep_datasets(bag, ground_speed_as=args.ground_speed,
+                              wind_along_as=args.wind_along)
+    except BagError as exc:
+        raise BagError(bag_problem(bag) or str(exc)) from None
 
 
 def _reference(args: argparse.Namespace, datasets: list[Dataset]):

@@ -1,8 +1,10 @@
 """Datasets to compare: samples with (optionally) a resample index, from a sweep bag or from
-field data, under one name (``J_edot``, ``J_Wdot``, ``field``...)."""
+field data, under one name (``J_edot``, ``J_Wdot``, ``field``...), and their regression lines
+resampling by resampling (a dataset too small for one is refused in one line naming it)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,8 +17,10 @@ from soaring_sim.core.sample_quantities import (
     wind_along_flight,
 )
 from soaring_sim.sweep.bag import read_sweep
+from soaring_sim.sweep.grid_sample import GridSample, short
 
 from .field_data import FieldSamples
+from .metrics import Line, fit_line
 
 OBJECTIVE_LABEL = {'edot': 'J_edot', 'wdot': 'J_Wdot'}
 
@@ -52,23 +56,67 @@ def sweep_datasets(bag: Path, *, ground_speed_as: str = DEFAULT_GROUND_SPEED,
     """One dataset per objective of a sweep bag (its data points), with V_g and V_wf in m/s
     recomputed from the stored velocity, heading and reference wind by the definitions named
     (soaring_sim.core.sample_quantities: ``'horizontal'`` or ``'3d'`` ground speed, wind along the
-    ``'track'`` or the ``'heading'``; the defaults are Richardson et al.'s, as stored)."""
+    ``'track'`` or the ``'heading'``; the defaults are Richardson et al.'s, as stored);
+    ValueError, naming the dataset and its climbs, for an objective of the sweep with no
+    data point (no climb kept)."""
     record = read_sweep(bag)
     s = dict(record.samples)
     s['V_g'] = ground_speed(s, ground_speed_as)
     s['V_wf'] = wind_along_flight(s, wind_along_as)
-    if not len(s.get('resample', [])):
-        raise ValueError(f'{bag} holds no sampled instants (no climb was kept)')
     objectives = record.objectives('samples')
     species = record.species('samples')
     out = []
-    for objective in sorted(set(objectives.tolist())):
+    flown = sorted(set(record.meta.get('objectives', [])) | set(objectives.tolist()))
+    for objective in flown:
         keep = objectives == objective
+        if not keep.any():
+            raise ValueError(_nothing_kept(bag, record.meta, objective))
         out.append(Dataset(name=OBJECTIVE_LABEL.get(objective, objective), columns={
             'V_a': s['V_a'][keep], 'V_g': s['V_g'][keep], 'V_wf': s['V_wf'][keep],
             'VW_ref': s['VW_ref_mps'][keep], 'species': species[keep].astype(object),
             'resample': s['resample'][keep]}))
     return out
+
+
+def _nothing_kept(bag: Path, meta: dict, objective: str) -> str:
+    """The refusal of an objective without data points: its simulated and kept climbs."""
+    rows = [row for key, row in meta.get('counts', {}).items()
+            if key != 'total' and key.rsplit(' ', 1)[-1] == objective]
+    simulated = sum(int(row.get('simulated', 0)) for row in rows)
+    kept = sum(int(row.get('sampled', 0)) for row in rows)
+    part = short(meta.get('limit'), GridSample.from_dict(meta.get('sample')))
+    hint = f'; the sweep flew the {part}: fly more of the grid (--sample N)' if part else ''
+    return (f'{OBJECTIVE_LABEL.get(objective, objective)}: no sampled instants (0 data points, '
+            f'{kept:,} of its {simulated:,} simulated climbs kept){hint}')
+
+
+Columns = dict[str, np.ndarray]
+
+
+def resampled_lines(dataset: Dataset, x_name: str, x: Callable[[Columns], np.ndarray],
+                    y: Callable[[Columns], np.ndarray]) -> list[Line]:
+    """The least-squares line of ``y`` on ``x`` (functions of a resampling's columns; ``x_name``
+    names x) of each resampling of ``dataset``; ValueError in one line naming the dataset and
+    the count when one has fewer than 2 distinct x values, e.g. "J_edot: 4 data points with 1
+    distinct V_wf; a regression line needs at least 2"."""
+    resamples = dataset.resamples
+    if not resamples:
+        raise ValueError(f'{dataset.name}: 0 data points; a regression line needs at least 2 '
+                         f'distinct {x_name}')
+    lines = []
+    for r in resamples:
+        columns = dataset.resample(r)
+        xs, ys = np.asarray(x(columns), dtype=np.float64), np.asarray(y(columns), np.float64)
+        distinct = len(np.unique(xs))
+        if distinct < 2:
+            n = len(xs)
+            where = (f' in resampling {r} (the dataset: {len(dataset):,} over '
+                     f'{len(resamples)} resamplings)' if len(resamples) > 1 else '')
+            raise ValueError(f'{dataset.name}: {n:,} data point{"s" if n != 1 else ""} with '
+                             f'{distinct} distinct {x_name}{where}; a regression line needs at '
+                             'least 2')
+        lines.append(fit_line(xs, ys))
+    return lines
 
 
 def field_dataset(samples: FieldSamples, name: str = 'field') -> Dataset:

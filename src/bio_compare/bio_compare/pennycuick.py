@@ -4,16 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .datasets import Dataset
-from .metrics import Line, fit_line, mean_line, percent_error
+from .datasets import Dataset, resampled_lines
+from .metrics import Line, mean_line, percent_error
 
 
 def regression(dataset: Dataset) -> Line:
-    """V_a on (V_g - V_a), averaged over the resamplings."""
-    lines = []
-    for r in dataset.resamples:
-        s = dataset.resample(r)
-        lines.append(fit_line(s['V_g'] - s['V_a'], s['V_a']))
+    """V_a on (V_g - V_a), averaged over the resamplings (ValueError in one line naming the
+    dataset when a resampling has fewer than 2 distinct V_g - V_a)."""
+    lines = resampled_lines(dataset, 'V_g - V_a', lambda s: s['V_g'] - s['V_a'],
+                            lambda s: s['V_a'])
     return mean_line(lines, source=dataset.name)
 
 

@@ -15,6 +15,8 @@ from .datasets import Dataset  # noqa: E402
 from .metrics import Line, common_edges  # noqa: E402
 
 COLORS = ['black', 'tab:blue', 'tab:orange', 'tab:green', 'tab:red', 'tab:purple']
+STEP_STYLES = ['-', '--', '-.']
+"""Line style of each dataset's histogram outline (in turn), beside its colour."""
 
 
 def _line(ax, line: Line, x: np.ndarray, color: str, label: str) -> None:
@@ -26,7 +28,9 @@ def plot_fig3(datasets: list[Dataset], path: Path,
               widths: dict[str, float] | None = None) -> Path:
     """Scatter of V_g vs V_wf (one resampling) with mean regression lines; densities of V_a,
     V_g and VW_ref with mean lines, on bins of ``widths`` (m/s per variable; default
-    ``richardson.HISTOGRAM_BIN_MPS``). ``datasets[0]`` is the reference."""
+    ``richardson.HISTOGRAM_BIN_MPS``). ``datasets[0]`` is the reference, drawn as a pale
+    filled histogram; every dataset has its outline (own colour and line style) and a dotted
+    mean line whose value the legend gives."""
     fig = plt.figure(figsize=(13, 6.5), constrained_layout=True)
     grid = fig.add_gridspec(3, 2, width_ratios=[1.4, 1])
     ax = fig.add_subplot(grid[:, 0])
@@ -49,13 +53,19 @@ def plot_fig3(datasets: list[Dataset], path: Path,
         for i, d in enumerate(datasets):
             color = COLORS[i % len(COLORS)]
             one = d.resample(d.resamples[0])[name]
-            axh.hist(one, bins=edges, density=True, alpha=0.4, color=color, label=d.name)
+            if i == 0:
+                axh.hist(one, bins=edges, density=True, color=color, alpha=0.15)
+            axh.hist(one, bins=edges, density=True, histtype='step', color=color, lw=1.6,
+                     ls=STEP_STYLES[i % len(STEP_STYLES)],
+                     label=d.name + (' (reference)' if i == 0 else ''))
             mean = np.mean([np.mean(d.resample(r)[name]) for r in d.resamples])
-            axh.axvline(mean, color=color, ls=':', lw=1.5)
+            axh.axvline(mean, color=color, ls=':', lw=1.5,
+                        label=f'{d.name} mean {mean:.2f} m/s')
         axh.set_xlabel(f'{name} (m/s)')
         axh.set_ylabel('density')
         axh.set_title(f'({"bcd"[row]}) {name}')
-        axh.legend(fontsize=7)
+        axh.set_ylim(0.0, 1.5 * axh.get_ylim()[1])  # head room: the legend above the bars
+        axh.legend(fontsize=7, ncol=2, loc='upper left')
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

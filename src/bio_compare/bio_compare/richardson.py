@@ -7,12 +7,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .datasets import Dataset
+from .datasets import Dataset, resampled_lines
 from .histograms import Histograms, default_widths
 from .metrics import (
     Line,
     common_edges,
-    fit_line,
     l2_distance,
     mean_line,
     percent_error,
@@ -40,8 +39,9 @@ def below_reference_wind(dataset: Dataset, below_mps: float | None) -> Dataset:
 
 
 def regression(dataset: Dataset) -> Line:
-    """V_g on V_wf, averaged over the resamplings."""
-    lines = [fit_line(s['V_wf'], s['V_g']) for s in map(dataset.resample, dataset.resamples)]
+    """V_g on V_wf, averaged over the resamplings (ValueError in one line naming the dataset
+    when a resampling has fewer than 2 distinct V_wf)."""
+    lines = resampled_lines(dataset, 'V_wf', lambda s: s['V_wf'], lambda s: s['V_g'])
     return mean_line(lines, source=dataset.name)
 
 

@@ -1,4 +1,10 @@
-"""``run_table``: one row per run bag (settings and climb summary), as CSV or Markdown."""
+"""``run_table``: one row per run bag (settings and climb summary), as CSV or Markdown.
+
+The settings are those the run's nodes reported (``soaring_sim.bags.run_meta``): a setting no
+node reported shows as ``unknown``, never as a default. ``end_reason`` is the vehicle's report
+(``interrupted`` when a bag that records /run/end has none), ``interrupted`` says whether the
+run stopped before its climb ended.
+"""
 
 from __future__ import annotations
 
@@ -11,10 +17,12 @@ from soaring_common.exit_codes import EXIT_BAD_INPUT
 from soaring_common.tables import markdown_table, write_csv_rows
 from soaring_common.topics import STATE_TOPIC
 from soaring_sim.bags.run_bag import BagError, read_run
+from soaring_sim.bags.run_meta import UNKNOWN, setting_or_unknown
 from soaring_sim.core.summary import climb_summary_of
 
-COLUMNS = ('bag', 'species', 'objective', 'phi_deg', 't_f_s', 'delta_E_J', 'CL_min', 'CL_max',
-           'n_max', 'steps', 'across_wind_m', 'upwind_m')
+SETTING_COLUMNS = ('vehicle', 'species', 'objective', 'phi_deg')
+COLUMNS = ('bag', *SETTING_COLUMNS, 'end_reason', 'interrupted', 't_f_s', 'delta_E_J',
+           'CL_min', 'CL_max', 'n_max', 'steps', 'across_wind_m', 'upwind_m')
 
 
 def run_row(bag: Path) -> dict[str, Any]:
@@ -24,9 +32,12 @@ def run_row(bag: Path) -> dict[str, Any]:
     if state is None or len(state) < 2:
         raise BagError(f'{bag} has no /bird/state stream with 2 or more states')
     summary = climb_summary_of(state.columns())
-    return {'bag': str(bag), 'species': record.run.get('species', ''),
-            'objective': record.run.get('objective', ''),
-            'phi_deg': record.run.get('phi_deg', '')} | summary
+    interrupted = record.interrupted
+    return ({'bag': str(bag)}
+            | {name: setting_or_unknown(record.run, name) for name in SETTING_COLUMNS}
+            | {'end_reason': record.end_reason,
+               'interrupted': UNKNOWN if interrupted is None else interrupted}
+            | summary)
 
 
 def write_markdown(rows: list[dict[str, Any]], stream: Any) -> None:
@@ -35,14 +46,14 @@ def write_markdown(rows: list[dict[str, Any]], stream: Any) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = OneLineParser(prog='run_table', description=__doc__)
+    parser = OneLineParser(prog='soaring run_table', description=__doc__.replace('``', '`'))
     parser.add_argument('bags', nargs='+', type=Path, help='rosbag2 directories of graph runs')
     parser.add_argument('--format', choices=('csv', 'markdown'), default='markdown')
     args = parser.parse_args(argv)
     try:
         rows = [run_row(bag) for bag in args.bags]
     except BagError as exc:
-        print(f'run_table: {exc}', file=sys.stderr)
+        print(f'soaring run_table: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     if args.format == 'csv':
         write_csv_rows(rows, sys.stdout, COLUMNS)

@@ -37,7 +37,7 @@ class EscNode(RelayNode):
 
     def __init__(self) -> None:
         super().__init__(NODE_NAME, input_topic=MEASUREMENT_TOPIC, output_topic=COMMAND_TOPIC,
-                         settings=SETTINGS)
+                         settings=SETTINGS, role='esc')
         gains = EscGains(**{name: self.parameters[name] for name in GAIN_SETTINGS})
         self.law = LiftRateController(gains)
         self.wire = CommandWire()

@@ -13,9 +13,11 @@ from .topics import (  # noqa: F401  (re-exported: the contract's names live in 
     CLOCK_TOPIC,
     COMMAND_NAME,
     COMMAND_TOPIC,
+    END_TOPIC,
     INNER_LOOP_TOPIC,
     MEASUREMENT_TOPIC,
     ODOM_TOPIC,
+    SETTINGS_TOPIC,
     STATE_TOPIC,
     WORLD_FRAME,
 )

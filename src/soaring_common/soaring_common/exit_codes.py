@@ -12,3 +12,7 @@ EXIT_PEER_LOST = 3
 """A node whose peer left the graph mid-run (a run failure)."""
 EXIT_INTERRUPTED = 130
 """Ctrl-C or SIGTERM (128 + SIGINT, as a shell reports it)."""
+EXIT_BROKEN_PIPE = 141
+"""Standard output closed by its reader while the command wrote to it (``soaring bag info BAG |
+head -1``): the command ends quietly with 128 + SIGPIPE, what a shell reports for ``yes | head
+-1`` (soaring_common.cli.quiet_broken_pipe)."""

@@ -11,7 +11,7 @@ needs what rclpy does not export:
   returns ``(message, info)`` or ``None`` when nothing is queued; the subscription's
   ``msg_type``, ``raw`` and ``callback`` attributes;
 - ``rclpy_implementation.RCLError``, what ``Publisher.publish`` raises when rmw refuses a sample
-  (``soaring_bag play`` retries on it).
+  (``soaring bag play`` retries on it).
 
 They are what ``ros-jazzy-rclpy==RCLPY_VERSION`` (pinned in requirements.lock) provides. A
 missing one raises PrivateApiError at import, naming it, instead of a node misbehaving later;

@@ -19,6 +19,7 @@ from .contract import LINK_QOS_SETTINGS, link_qos
 from .hop import HOP_SETTINGS, InputMessage, input_callback, input_qos
 from .params import EXIT_INTERRUPTED, declare_settings, exit_on_help, fail
 from .settings import Setting
+from .settings_report import report_settings
 from .signals import flush_publishers, init_with_stop_request
 from .spin import spin_until
 
@@ -27,12 +28,16 @@ RELAY_SETTINGS = (*LINK_QOS_SETTINGS.values(), *HOP_SETTINGS.values())
 
 
 class RelayNode(Node):
-    """Answers every message of ``input_topic`` with ``respond(msg)`` on ``output_topic``."""
+    """Answers every message of ``input_topic`` with ``respond(msg)`` on ``output_topic``, and
+    reports its own ``settings`` (not the relay's) on /run/settings as ``role``."""
 
     def __init__(self, name: str, *, input_topic: str, output_topic: str,
-                 settings: Iterable[Setting]) -> None:
+                 settings: Iterable[Setting], role: str) -> None:
         super().__init__(name)
-        self.parameters = declare_settings(self, [*settings, *RELAY_SETTINGS])
+        own = tuple(settings)
+        self.parameters = declare_settings(self, [*own, *RELAY_SETTINGS])
+        self.settings_report = report_settings(
+            self, role, {s.name: self.parameters[s.name] for s in own})
         qos = link_qos(str(self.parameters['qos_reliability']),
                        str(self.parameters['qos_durability']), self.parameters['qos_depth'])
         self.hop_executor = str(self.parameters['hop_executor'])

@@ -12,6 +12,7 @@ hot paths (``dataclasses.replace`` per climb of a sweep), and no new dependency 
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import numbers
 from collections.abc import Iterable, Mapping
@@ -121,8 +122,21 @@ def check_mapping(settings: Mapping[str, Setting], values: Mapping[str, Any],
     """Every value checked by its setting; unknown names refused, naming them."""
     unknown = sorted(str(k) for k in set(values) - set(settings))
     if unknown:
-        raise ValueError(f'{where}unknown setting(s): {", ".join(unknown)}')
+        raise ValueError(f'{where}unknown setting(s): {with_suggestions(unknown, settings)}')
     return {name: settings[name].check(value, f'{where}{name}') for name, value in values.items()}
+
+
+def with_suggestions(unknown: Iterable[str], known: Iterable[str], quote: bool = False) -> str:
+    """Unknown names joined by commas, each followed by "(did you mean X?)" when ``known``
+    holds close names (difflib), e.g. 'a_1 (did you mean a1?), zzz'; ``quote`` writes each
+    unknown name in quotes (``'a_1'``)."""
+    choices = sorted(known)
+    parts = []
+    for name in unknown:
+        shown = repr(name) if quote else name
+        close = difflib.get_close_matches(name, choices, n=3)
+        parts.append(f'{shown} (did you mean {" or ".join(close)}?)' if close else shown)
+    return ', '.join(parts)
 
 
 def markdown_table(settings: Iterable[Setting]) -> str:

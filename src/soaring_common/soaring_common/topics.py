@@ -17,6 +17,13 @@ COMMAND_TOPIC = '/esc/command'
 INNER_LOOP_TOPIC = '/bird/inner_loop'
 """A vehicle with inner loops (the JSBSim glider): JointState of their values in ``position``,
 named by the vehicle (C_L target and flown, angle of attack, surfaces), one per state."""
+SETTINGS_TOPIC = '/run/settings'
+"""std_msgs/String, latched (transient local): one JSON report per node of the settings it flies
+with (``soaring_common.run_settings``); the recorder records it and writes the run's settings
+from it."""
+END_TOPIC = '/run/end'
+"""std_msgs/String, latched: the vehicle's JSON report of how its run ended (``reason``,
+``steps``, ``t_f_s``; reason ``interrupted`` when stopped by a signal)."""
 COMMAND_NAME = 'C_L'
 """/esc/command is a JointState with name [C_L] and velocity [dC_L/dt in 1/s]."""
 WORLD_FRAME = 'world'

@@ -28,7 +28,7 @@ class SensorNode(RelayNode):
 
     def __init__(self) -> None:
         super().__init__(NODE_NAME, input_topic=STATE_TOPIC, output_topic=MEASUREMENT_TOPIC,
-                         settings=SETTINGS)
+                         settings=SETTINGS, role='sensor')
         values = self.parameters
         self.objective = values['objective']
         self.sensor = FaultySensor(SensorFaults.from_mapping(values),

@@ -1,7 +1,9 @@
-"""soaring_bag info on real ros2-recorded bags, the project's own, and bad files."""
+"""soaring bag info on real ros2-recorded bags, the project's own, and bad files."""
 
 from __future__ import annotations
 
+import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -11,7 +13,7 @@ from mcap.reader import make_reader
 
 from conftest import FIXTURES
 from soaring_sim.bags.inspect import format_info, summarize
-from soaring_sim.bags.run_bag import BagError
+from soaring_sim.bags.run_bag import BagError, BagRecorder, reliable_qos
 
 ROSBAG2 = FIXTURES / 'rosbag2'
 INFO = [sys.executable, '-m', 'soaring_sim.bags.command', 'info']
@@ -99,3 +101,63 @@ def test_a_consistent_split_bag_needs_no_note() -> None:
     assert summary.message_count == count == 1415 and summary.disagreements() == []
     assert len(summary.files) == 4 and 'Files start' not in format_info(summary)
 
+
+
+def _one_line(stderr: str) -> str:
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1, stderr
+    return lines[0]
+
+
+def test_info_on_a_truncated_bag_warns_in_one_line_what_it_can_read(tmp_path: Path) -> None:
+    source = FIXTURES / 'soaring' / 'split_run'
+    bag = tmp_path / 'cut'
+    shutil.copytree(source, bag)  # metadata.yaml kept: only the last file is cut short
+    last = bag / 'split_run_3.mcap'
+    with last.open('rb') as handle:
+        chunk = make_reader(handle).get_summary().chunk_indexes[-1]
+    with last.open('r+b') as handle:  # inside its last chunk, as a full disk would leave it
+        handle.truncate(chunk.chunk_start_offset + chunk.chunk_length // 2)
+    complete = 0
+    for path in sorted(source.glob('split_run_[012].mcap')):
+        with path.open('rb') as handle:
+            complete += make_reader(handle).get_summary().statistics.message_count
+    result = subprocess.run([*INFO, str(bag)], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert 'Messages:          1415' in result.stdout  # what metadata.yaml says, still shown
+    line = _one_line(result.stderr)
+    assert line.startswith(f'soaring bag info: cannot read {last}: truncated'), line
+    assert f'try `soaring bag recover {bag}`' in line
+    assert f"metadata.yaml's; {complete} of its 1415 messages can be read" in line
+
+
+def test_an_empty_run_bag_says_no_messages_instead_of_a_start(tmp_path: Path) -> None:
+    bag = tmp_path / 'empty'  # a graph interrupted during start-up: topics, no message
+    recorder = BagRecorder(bag, {})
+    recorder.add_topic('/bird/state', 'sensor_msgs/msg/JointState',
+                       reliable_qos(depth=10, transient_local=False))
+    recorder.close()
+    for target in (bag, bag / 'empty.mcap'):  # metadata.yaml, then the MCAP summary alone
+        result = subprocess.run([*INFO, str(target)], capture_output=True, text=True,
+                                timeout=60)
+        assert result.returncode == 0 and result.stderr == '', result.stderr
+        assert 'Start:             no messages' in result.stdout
+        assert 'End:               no messages' in result.stdout
+        assert '2262' not in result.stdout and '1970' not in result.stdout
+
+
+@pytest.mark.parametrize('unbuffered, code', [('1', 141), ('', 0)],
+                         ids=['a-write-fails-141', 'only-the-last-flush-fails-own-code'])
+def test_a_reader_that_leaves_ends_info_quietly(unbuffered: str, code: int) -> None:
+    """The reader has gone before info writes: a failed write exits 141 (128 + SIGPIPE, as a
+    shell reports ``yes | head -1``), output only flushed at exit keeps the command's code; no
+    traceback, no "Exception ignored" either way."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        result = subprocess.run([*INFO, str(ROSBAG2 / 'wbag')], stdout=write_end,
+                                stderr=subprocess.PIPE, text=True, timeout=60,
+                                env=os.environ | {'PYTHONUNBUFFERED': unbuffered})
+    finally:
+        os.close(write_end)
+    assert result.returncode == code and result.stderr == '', result.stderr

@@ -1,4 +1,4 @@
-"""soaring_bag play: real ros2-recorded bags (one of them split into five files) and the
+"""soaring bag play: real ros2-recorded bags (one of them split into five files) and the
 project's own split run bag republished over DDS to a subscriber here."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""soaring_bag recover: a bag whose recorder was killed, and a truncated file, read back."""
+"""soaring bag recover: a bag whose recorder was killed, and a truncated file, read back."""
 
 from __future__ import annotations
 
@@ -127,3 +127,26 @@ def _chunk_compression(path: Path) -> set[str]:
     with path.open('rb') as handle:
         return {c.compression for c in make_reader(handle).get_summary().chunk_indexes}
 
+
+
+MCAP_MAGIC = b'\x89MCAP0\r\n'
+
+
+@pytest.mark.parametrize('content, where, reason', [
+    (np.random.default_rng(21).bytes(5000), 'file', 'is not an MCAP file'),
+    (np.random.default_rng(21).bytes(5000), 'directory', 'is not an MCAP file'),
+    (MCAP_MAGIC + np.random.default_rng(21).bytes(5000), 'directory', 'holds no complete message'),
+], ids=['random-bytes-file', 'directory-of-random-bytes', 'magic-then-random-bytes'])
+def test_recover_refuses_a_file_with_nothing_recoverable_and_writes_nothing(
+        content: bytes, where: str, reason: str, tmp_path: Path) -> None:
+    garbage = tmp_path / 'bag' / 'bag.mcap'
+    garbage.parent.mkdir()
+    garbage.write_bytes(content)
+    target = garbage if where == 'file' else garbage.parent
+    result = subprocess.run([*RECOVER, str(target)], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2, result.stdout + result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith('soaring bag recover: nothing to recover: ') and reason in lines[0]
+    assert 'recovered' not in result.stdout
+    assert not list(tmp_path.rglob('*.recovered')), 'a refused recovery must leave no bag'

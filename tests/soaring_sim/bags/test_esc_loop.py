@@ -11,32 +11,12 @@ import pytest
 from mcap.reader import make_reader
 
 from conftest import FIXTURES
-from soaring_sim.bags.esc_loop import compare_commands
-from soaring_sim.bags.run_bag import read_run
 
 pytestmark = pytest.mark.graph
 
 
-def test_replayed_measurements_give_the_recorded_commands(tmp_path: Path,
-                                                         ros_domain: int) -> None:
-    run = tmp_path / 'run'
-    flown = subprocess.run([sys.executable, '-m', 'soaring_sim.graph.command', '--out', str(run),
-                            '--species', 'BBA', '--set', 'noise_sigma=0.05', '--set', 'seed=4'],
-                           capture_output=True, text=True, timeout=120)
-    assert flown.returncode == 0, flown.stderr
-    out = tmp_path / 'loop'
-    result = subprocess.run([sys.executable, '-m', 'soaring_sim.bags.command', 'esc-loop',
-                             str(run / 'bag'), '--out', str(out), '--rate', '4'],
-                            capture_output=True, text=True, timeout=120)
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert 'commands identical' in result.stdout
-    comparison = compare_commands(run / 'bag', out / 'bag')
-    assert comparison.matched == comparison.original_count > 100
-    assert comparison.max_abs_difference <= 1e-12
-    replayed = read_run(out / 'bag')
-    # only the replayed measurements and the new commands crossed the graph
-    assert {t for t, n in replayed.counts.items() if n} == {'/sensor/measurement',
-                                                           '/esc/command'}
+# The replay of a healthy run, its commands identical, is tested on the README's hand-run
+# recipe: tests/soaring_sim/graph/test_hand_run.py.
 
 
 def test_esc_loop_refuses_a_bag_without_run_settings(tmp_path: Path) -> None:
@@ -73,7 +53,7 @@ def test_esc_loop_refuses_a_damaged_bag_with_exit_2(how: str, tmp_path: Path,
     result = subprocess.run(loop, capture_output=True, text=True, timeout=120)
     assert result.returncode == 2, result.stdout + result.stderr
     lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith('soaring_bag esc-loop: '), result.stderr
+    assert len(lines) == 1 and lines[0].startswith('soaring bag esc-loop: '), result.stderr
     assert 'cannot read' in lines[0]
 
 
@@ -84,3 +64,16 @@ def test_esc_loop_refuses_an_existing_output_with_exit_2(tmp_path: Path) -> None
                              str(tmp_path / 'o')], capture_output=True, text=True, timeout=60)
     assert result.returncode == 2 and 'already exists' in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_esc_loop_names_a_bag_without_metadata_and_offers_recover(tmp_path: Path) -> None:
+    bag = tmp_path / 'bag'  # what a recorder killed before it closed the bag leaves
+    shutil.copytree(FIXTURES / 'soaring' / 'split_run', bag)
+    (bag / 'metadata.yaml').unlink()
+    result = subprocess.run([sys.executable, '-m', 'soaring_sim.bags.command', 'esc-loop',
+                             str(bag), '--out', str(tmp_path / 'o')],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert lines == [f'soaring bag esc-loop: {bag} has no metadata.yaml (its recorder was '
+                     f'stopped before closing it?); try `soaring bag recover {bag}`'], lines

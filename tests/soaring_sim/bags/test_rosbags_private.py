@@ -37,7 +37,7 @@ def _clock_cdr(sec: int) -> bytes:
 
 def _messages_on_disk(mcap: Path) -> list[int]:
     """Log times of the messages a reader finds in the file as it is now (no footer yet: read
-    records until the data stops, as ``soaring_bag recover`` does)."""
+    records until the data stops, as ``soaring bag recover`` does)."""
     times = []
     with mcap.open('rb') as handle:
         try:

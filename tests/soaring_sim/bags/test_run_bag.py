@@ -11,7 +11,7 @@ import pytest
 import yaml
 from mcap.reader import make_reader
 
-from bag_factory import write_run_bag
+from bag_factory import REPORT_MESSAGES, write_run_bag
 from conftest import FIXTURES
 from soaring_sim.bags.inspect import summarize
 from soaring_sim.bags.run_bag import (
@@ -109,7 +109,8 @@ def test_bags_are_zstd_compressed_by_default_and_read_back_either_way(tmp_path: 
         record = read_run(tmp_path / bag)  # rosbags' AnyReader
         np.testing.assert_array_equal(record.streams['/bird/state'].position[:, :8],
                                       trajectory.x)
-        assert summarize(tmp_path / bag).message_count == 3 * len(trajectory.t_s)
+        assert summarize(tmp_path / bag).message_count == (3 * len(trajectory.t_s)
+                                                            + REPORT_MESSAGES)
 
 
 @pytest.mark.parametrize('limit', [{'max_bag_size_bytes': 60_000},
@@ -139,7 +140,7 @@ def test_a_split_bag_holds_the_same_messages_in_several_complete_files(
         else:
             assert entry['duration']['nanoseconds'] < limit['max_bag_duration_ns']
         total += stats.message_count
-    assert total == info['message_count'] == 3 * len(trajectory.t_s)
+    assert total == info['message_count'] == 3 * len(trajectory.t_s) + REPORT_MESSAGES
     assert _mcap_messages(tmp_path / 'split') == _mcap_messages(tmp_path / 'whole')
     split, whole = read_run(tmp_path / 'split'), read_run(tmp_path / 'whole')
     assert split.counts == whole.counts and split.run == whole.run

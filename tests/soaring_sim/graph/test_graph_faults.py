@@ -3,6 +3,7 @@ with a one-line reason, and the bag still reads back."""
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import signal
@@ -13,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from bio_compare.run_table import run_row
 from graph_helpers import GRAPH_COMMAND, finish, kill_session, start_graph, wait_for_steps
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
 from soaring_sim.bags.run_bag import read_run
@@ -38,6 +40,16 @@ def test_graph_command_refuses_bad_input_in_one_line(setting: str, reason: str,
     assert len(lines) == 1, result.stderr
     assert re.search(reason, lines[0]), lines[0]
     assert not (tmp_path / 'run' / 'bag').exists()
+
+
+@pytest.mark.parametrize('timeout', ['-5', '0', 'nan', 'soon'])
+def test_a_bad_timeout_is_refused_before_any_node_starts(timeout: str, tmp_path: Path) -> None:
+    result = subprocess.run([*GRAPH_COMMAND, '--out', str(tmp_path / 'run'), '--timeout-s',
+                             timeout], capture_output=True, text=True, timeout=10)
+    assert result.returncode == EXIT_BAD_INPUT, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('soaring demo: argument --timeout-s: '), lines
+    assert not (tmp_path / 'run').exists()
 
 
 @pytest.mark.parametrize(('module', 'parameter', 'named'), [
@@ -100,6 +112,13 @@ def test_ctrl_c_on_the_graph_command_leaves_a_readable_bag(tmp_path: Path,
     # The lockstep loop has at most one step in flight; the recorder takes all the rest.
     for topic in ('/sensor/measurement', '/esc/command', '/clock'):
         assert record.counts[topic] >= len(states) - 1, (topic, record.counts)
+    # Not listed as if it had finished: the summary and the bag's row both say interrupted.
+    summary = json.loads((out / 'summary.json').read_text())
+    assert summary['end_reason'] == 'interrupted' and summary['interrupted'] is True, summary
+    assert summary['steps'] == len(states) - 1, summary  # steps between the states kept
+    row = run_row(out / 'bag')
+    assert row['end_reason'] == 'interrupted' and row['interrupted'] is True, row
+    assert row['species'] == 'WAN' and row['vehicle'] == 'point_mass', row
 
 
 def _is_zombie(pid: int) -> bool:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -41,7 +42,22 @@ def graph_out(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
                                  '--out', str(out), '--set', 'noise_sigma=0'],
                                 capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
+    (out.parent / 'stderr.txt').write_text(result.stderr)
     yield out
+
+
+def test_the_command_names_each_stage_on_stderr_as_it_starts(graph_out: Path) -> None:
+    """stderr is a pipe here: one whole line per stage, in order (the launcher's progress)."""
+    stderr = (graph_out.parent / 'stderr.txt').read_text()
+    said = [line for line in stderr.splitlines() if line.startswith('graph: ')]
+    assert '\r' not in stderr
+    assert said[0] == f'graph: starting the recorder ({graph_out / "bag"}) ...', stderr
+    assert said[1].startswith('graph: waiting for the sensor and the ESC'), stderr
+    assert said[2].startswith('graph: flying WAN J_edot phi=10 deg (lockstep; 4 nodes'), stderr
+    assert re.match(r'graph: flown \(climb_end, [\d.]+ s simulated in [\d.]+ s\)', said[3]), stderr
+    assert said[3].endswith(('; closing the bag ...', ')')), stderr
+    assert said[4:] == [f'graph: reading the bag ({graph_out / "bag"}) ...',
+                        f'graph: writing {graph_out}/summary.json and climb.png ...'], stderr
 
 
 def test_graph_matches_in_process_loop_to_round_off(graph_out: Path) -> None:
@@ -78,7 +94,8 @@ def test_bag_metadata_is_rosbag2_v9_mcap_with_run_settings(graph_out: Path) -> N
     run = json.loads(info['custom_data'][RUN_KEY])
     assert set(RUN_KEYS) <= set(run)
     assert (run['species'], run['m_kg'], run['S_m2'], run['AR']) == ('WAN', 8.73, 0.611, 15.0)
-    assert set(run['esc_gains']) == {'omega_radps', 'a1', 'a2'}
+    assert set(run['esc_gains']) == {'omega_radps', 'a1', 'a2', 'dither_phase_deg'}
+    assert run['settings_unknown'] == [] and len(run['settings_reported_by']) == 3
     qos = {t['topic_metadata']['name']: t['topic_metadata']['offered_qos_profiles']
            for t in info['topics_with_message_count']}
     assert all(profiles for profiles in qos.values())
@@ -95,7 +112,9 @@ def test_bag_reads_back_with_the_mcap_reader(graph_out: Path) -> None:
             assert schema is not None and schema.encoding == 'ros2msg'
             assert message.log_time == message.publish_time
     summary = json.loads((graph_out / 'summary.json').read_text())
-    assert dict(counts) == {topic: summary['steps'] + 1 for topic in TOPICS}
+    # every state's five messages, the three nodes' settings reports and the vehicle's end
+    assert dict(counts) == {topic: summary['steps'] + 1 for topic in TOPICS} | {
+        '/run/settings': 3, '/run/end': 1}
 
 
 def test_outputs_hold_summary_and_figure(graph_out: Path) -> None:

@@ -92,6 +92,33 @@ def test_bad_input_is_refused_in_one_line(argv: list[str], reason: str, tmp_path
         code = exc.code
     assert code == 2
     lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith('compare_vehicles: '), lines
+    assert len(lines) == 1 and lines[0].startswith('soaring compare_vehicles: '), lines
     assert re.search(reason, lines[0]), lines[0]
     assert not (tmp_path / 'never').exists()
+
+
+def test_the_figure_keeps_each_vehicle_one_colour_and_the_targets_on_top(
+        tmp_path: Path, kept_figures: list,
+        by_hand: dict[tuple[str, str], Trajectory]) -> None:
+    """C_L: each target dashed above every flown curve; alpha and elevator (JSBSim only) in
+    the JSBSim colour, told apart by line style; every curve named in its panel's legend."""
+    from soaring_sim.core.ablation import PART_LABELS
+    from soaring_sim.jsbsim.plot import VEHICLE_COLOURS, plot_comparison
+    flights = {v: {part: by_hand[(v, label)] for part, label in PART_LABELS.items()}
+               for v in VEHICLES}
+    assert plot_comparison(flights, tmp_path / 'c.png').stat().st_size > 20_000
+    (fig,) = kept_figures
+    cl_panel, angle_panel = fig.axes[1], fig.axes[2]
+    by_label = {line.get_label(): line for line in cl_panel.get_lines()}
+    assert set(by_label) == {f'{v} {kind}' for v in VEHICLES for kind in ('flown', 'target')}
+    top_flown = max(by_label[f'{v} flown'].get_zorder() for v in VEHICLES)
+    for vehicle in VEHICLES:
+        target = by_label[f'{vehicle} target']
+        assert target.get_zorder() > top_flown and target.get_linestyle() == '--'
+    angles = {line.get_label(): line for line in angle_panel.get_lines()}
+    assert set(angles) == {'jsbsim:minisgs alpha', 'jsbsim:minisgs elevator'}
+    assert {line.get_color() for line in angles.values()} == {VEHICLE_COLOURS[1]}
+    assert len({line.get_linestyle() for line in angles.values()}) == 2
+    for ax in (cl_panel, angle_panel):
+        assert [t.get_text() for t in ax.get_legend().get_texts()] == [
+            line.get_label() for line in ax.get_lines()]

@@ -110,7 +110,7 @@ def test_a_missing_jsbsim_is_one_line_for_the_command_and_the_node(tmp_path: Pat
     graph = subprocess.run([*GRAPH, '--vehicle', VEHICLE, '--out', str(tmp_path / 'never')],
                            capture_output=True, text=True, timeout=60, env=env)
     assert graph.returncode == DOCUMENTED_BAD_INPUT
-    assert graph.stderr.strip() == ('soaring_graph: JSBSim is not installed '
+    assert graph.stderr.strip() == ('soaring demo: JSBSim is not installed '
                                     '(pip install jsbsim==1.3.3)')
     with claimed_domain():
         node = subprocess.run([sys.executable, '-m', 'soaring_sim.nodes.dynamics_node',

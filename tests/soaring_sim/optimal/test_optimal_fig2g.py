@@ -54,14 +54,14 @@ def test_fig2g_refuses_bad_arguments_in_one_line(tmp_path, capsys, argv, reason)
         main(['--out', str(tmp_path / 'never'), *argv])
     assert exit_.value.code == 2
     err = capsys.readouterr().err
-    assert err.startswith(f'fig2g: {reason}') and err.count('\n') == 1, err
+    assert err.startswith(f'soaring fig2g: {reason}') and err.count('\n') == 1, err
     assert not (tmp_path / 'never').exists()
 
 
 def test_fig2g_refuses_bad_settings_in_one_line(tmp_path, capsys) -> None:
     assert main(['--out', str(tmp_path / 'never'), '--species', 'XYZ']) == 2
     err = capsys.readouterr().err
-    assert err.startswith("fig2g: unknown species 'XYZ'") and err.count('\n') == 1
+    assert err.startswith("soaring fig2g: unknown species 'XYZ'") and err.count('\n') == 1
     assert not (tmp_path / 'never').exists()
 
 

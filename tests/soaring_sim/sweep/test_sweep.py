@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -19,6 +20,7 @@ import yaml
 from soaring_sim.core.batch import fly_batch
 from soaring_sim.core.climb import END_REASONS, fly_climb
 from soaring_sim.sweep import (
+    GridSample,
     SweepError,
     chunk_path,
     dask_client,
@@ -29,6 +31,7 @@ from soaring_sim.sweep import (
     run_sweep,
 )
 from soaring_sim.sweep.bag import CLIMB_FIELDS, SAMPLE_FIELDS, SWEEP_KEY
+from soaring_sim.sweep.chunks import climb_ids
 from soaring_sim.sweep.config import SweepConfig, load_sweep_config, sweep_config_from_mapping
 from soaring_sim.sweep.step_study import grid_points, point_config
 from sweep_helpers import TINY_SWEEP as TINY
@@ -156,6 +159,102 @@ def test_a_directory_of_another_config_is_refused(tiny: SweepConfig, tmp_path: P
         run_sweep(other, tmp_path, progress=False)
 
 
+def test_a_grid_sample_is_seeded_spread_and_the_same_in_every_group(tiny: SweepConfig) -> None:
+    chunks = plan_chunks(tiny, sample=GridSample(50, seed=3))
+    assert [(c.group, len(c)) for c in chunks] == [(g, n) for g in range(4) for n in (40, 10)]
+    combos = [np.concatenate([c.indices() for c in chunks if c.group == g]) for g in range(4)]
+    assert all(np.array_equal(combos[0], other) for other in combos[1:])
+    assert len(set(combos[0].tolist())) == 50 and np.all(np.diff(combos[0]) > 0)
+    assert combos[0].max() >= 60  # a spread of the 81 combinations, not the first 50
+    np.testing.assert_array_equal(climb_ids(tiny, chunks[2]), 81 + chunks[2].indices())
+    assert plan_chunks(tiny, sample=GridSample(50, seed=3)) == chunks  # the seed fixes it
+    assert plan_chunks(tiny, sample=GridSample(50, seed=4)) != chunks
+    assert len({c.name(tiny) for c in chunks}) == len(chunks)
+    assert chunks[0].name(tiny) == 'BBA-edot-sample-0000000-0000040'
+    with pytest.raises(ValueError, match='either a limit or a grid sample'):
+        plan_chunks(tiny, 20, GridSample(50))
+
+
+def test_a_sampled_climb_is_the_climb_of_the_full_sweep(tiny: SweepConfig, reference: Path,
+                                                       tmp_path: Path) -> None:
+    """Every climb field and every data point of a sample's climbs are those the full sweep
+    gives the same ids; its counts are those of the full sweep's climbs of those ids."""
+    sample = GridSample(30, seed=7)
+    outcome = run_sweep(tiny, tmp_path, sample=sample, progress=False)
+    part, full = read_sweep(outcome.bag), read_sweep(reference)
+    ids = np.concatenate([g * 81 + sample.combos(81) for g in range(4)])
+    np.testing.assert_array_equal(part.climbs['climb_id'], ids)
+    rows = np.searchsorted(full.climbs['climb_id'], ids)
+    for name in CLIMB_FIELDS:
+        np.testing.assert_array_equal(part.climbs[name], full.climbs[name][rows], err_msg=name)
+    mine = np.isin(full.samples['climb_id'], ids)
+    assert mine.sum() > 0
+    for name in SAMPLE_FIELDS:
+        np.testing.assert_array_equal(part.samples[name], full.samples[name][mine],
+                                      err_msg=name)
+    total = part.meta['counts']['total']
+    assert total['simulated'] == 120
+    assert total['sampled'] == len(set(full.samples['climb_id'][mine].tolist()))
+    assert total['net_gain'] == int((full.climbs['delta_E_J'][rows] > 0).sum())
+    assert part.meta['sample'] == {'climbs': 30, 'seed': 7}
+    assert part.meta['flown'].startswith('a sample of 30 of the 81 combinations')
+
+
+def test_a_sampled_sweep_resumes_and_its_directory_takes_no_other(tiny: SweepConfig,
+                                                                  tmp_path: Path) -> None:
+    sample = GridSample(50, seed=1)
+    first = run_sweep(tiny, tmp_path, sample=sample, max_chunks=3, progress=False)
+    assert first.bag is None and len(first.flown) == 3
+    second = run_sweep(tiny, tmp_path, sample=sample, progress=False)
+    assert len(second.flown) == 5 and second.bag is not None
+    _assert_same_bag(run_sweep(tiny, tmp_path / 'once', sample=sample, progress=False).bag,
+                     second.bag)
+    for other, flown in ((GridSample(50, seed=2), 'a sample of 50 climbs per species-objective '
+                          '(seed 2)'), (None, 'the grid in order (a whole or --limit sweep)')):
+        with pytest.raises(SweepError, match=re.escape(
+                'holds chunks of a sample of 50 climbs per species-objective (seed 1), not of '
+                f'{flown}; choose another --out')):
+            run_sweep(tiny, tmp_path, sample=other, progress=False)
+    run_sweep(tiny, tmp_path / 'whole', max_chunks=1, progress=False)
+    with pytest.raises(SweepError, match='holds chunks of the grid in order'):
+        run_sweep(tiny, tmp_path / 'whole', sample=sample, progress=False)
+
+
+def test_the_command_flies_a_sample_and_says_so(tmp_path: Path) -> None:
+    config = tmp_path / 'tiny.yaml'
+    config.write_text(yaml.safe_dump(TINY))
+    out = tmp_path / 'out'
+    done = _cli(str(config), '--out', str(out), '--no-dask', '--sample', '30',
+                '--sample-seed', '2', '--feedback-sample', '5')
+    assert done.returncode == 0, done.stderr
+    named = 'a sample of 30 of the 81 combinations per species-objective (uniform without ' \
+            'replacement, seed 2'
+    assert f'120 climbs, {named}' in done.stdout
+    assert f'these counts are of {named}' in done.stdout
+    assert 'this sample alone ("about": times 2.7, its estimate over the whole grid)' in \
+        done.stdout and 'over the grid (' in done.stdout
+    assert 'what the feedback adds: 5 random climbs of those flown' in done.stdout
+    summary = json.loads((out / 'summary.json').read_text())
+    assert summary['sample'] == {'climbs': 30, 'seed': 2} and summary['limit'] is None
+    assert summary['counts']['total']['simulated'] == 120
+    again = _cli(str(config), '--out', str(out), '--no-dask', '--sample', '30')
+    assert again.returncode == 2 and len(again.stderr.strip().splitlines()) == 1
+    assert 'holds chunks of a sample of 30 climbs per species-objective (seed 2), not of a ' \
+           'sample of 30 climbs per species-objective (seed 0)' in again.stderr
+    other = tmp_path / 'other.yaml'
+    other.write_text(yaml.safe_dump(TINY | {'name': 'other', 'species': ['WAN_a']}))
+    both = _cli(str(other), '--out', str(tmp_path / 'other'), '--no-dask', '--limit', '20',
+                '--feedback-sample', '0', '--with-sweep', str(out))
+    assert both.returncode == 0, both.stderr
+    assert ('both sweeps together (other [first 20 per species-objective] + tiny [sample of '
+            '30 per species-objective, seed 2])') in both.stdout
+    for args, message in ((('--sample', '30', '--limit', '20'), 'not allowed with argument'),
+                          (('--sample-seed', '3'), '--sample-seed applies to --sample only')):
+        refused = _cli(str(config), '--out', str(tmp_path / 'x'), '--no-dask', *args)
+        assert refused.returncode == 2 and message in refused.stderr, refused.stderr
+        assert len(refused.stderr.strip().splitlines()) == 1
+
+
 def _cli(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, '-m', 'soaring_sim.sweep.command', *args],
                           capture_output=True, text=True, timeout=120)
@@ -171,7 +270,9 @@ def test_the_command_sweeps_and_prints_counts(tmp_path: Path) -> None:
     assert 'every reading' in done.stdout and '* complete/draw_then_filter' in done.stdout
     summary = json.loads((tmp_path / 'out' / 'summary.json').read_text())
     assert summary['counts']['total']['simulated'] == 80
-    assert 'what the feedback adds: 2,000 random climbs' in done.stdout
+    assert 'what the feedback adds: 20 random climbs of those flown' in done.stdout
+    assert 'the first 20 of the 81 combinations per species-objective in grid order' in \
+        done.stdout and 'this part of the grid alone (not scaled)' in done.stdout
     assert [s['sample']['climbs'] for s in summary['feedback_sample']] == [20] * 4
     assert SWEEP_KEY in (tmp_path / 'out' / 'bag' / 'metadata.yaml').read_text()
     other = tmp_path / 'other.yaml'
@@ -179,7 +280,8 @@ def test_the_command_sweeps_and_prints_counts(tmp_path: Path) -> None:
     both = _cli(str(other), '--out', str(tmp_path / 'other'), '--no-dask', '--limit', '20',
                 '--with-sweep', str(tmp_path / 'out'))
     assert both.returncode == 0, both.stderr
-    assert 'both sweeps together (other + tiny)' in both.stdout
+    assert ('both sweeps together (other [first 20 per species-objective] + tiny [first 20 '
+            'per species-objective])') in both.stdout
     refused = _cli(str(other), '--out', str(tmp_path / 'other'), '--no-dask', '--limit', '20',
                    '--with-sweep', str(tmp_path / 'absent'))
     assert refused.returncode == 2 and 'no ' in refused.stderr and 'summary.json' in \

@@ -1,9 +1,9 @@
-"""``soaring_bag``: info, play, recover and esc-loop for rosbag2 MCAP bags.
+"""``soaring bag``: info, play, recover and esc-loop for rosbag2 MCAP bags.
 
-    soaring_bag info BAG
-    soaring_bag play BAG [--rate 2] [--topics /a /b] [--remap /a:=/b] [--start-offset 1.5]
-    soaring_bag recover BAG [--out NEW_BAG]
-    soaring_bag esc-loop RUN_BAG [--out DIR]
+    soaring bag info BAG
+    soaring bag play BAG [--rate 2] [--topics /a /b] [--remap /a:=/b] [--start-offset 1.5]
+    soaring bag recover BAG [--out NEW_BAG]
+    soaring bag esc-loop RUN_BAG [--out DIR]
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags import play as play_module
 from soaring_sim.bags.esc_loop import compare_commands, replay_into_esc
-from soaring_sim.bags.inspect import format_info, summarize
+from soaring_sim.bags.inspect import damage_warning, format_info, summarize
 from soaring_sim.bags.recover import recover
 from soaring_sim.bags.run_bag import BagError
 from soaring_sim.graph.supervisor import GraphError
@@ -28,22 +28,19 @@ EXIT_FAILED = EXIT_RUN_FAILED
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
-        prog='soaring_bag', description='Inspect, play, recover rosbag2 MCAP bags, and replay '
-        "a run's measurements into a fresh ESC node.",
-        formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split('\n\n')[1])
+        prog='soaring bag', description='Inspect, play, recover rosbag2 MCAP bags, and replay '
+        "a run's measurements into a fresh ESC node.", epilog=__doc__.split('\n\n')[1])
     verbs = parser.add_subparsers(dest='verb', required=True, metavar='VERB')
     info = verbs.add_parser('info', help='topics, types, counts, start and duration')
     info.add_argument('bag', type=Path, help='bag directory (or one .mcap file)')
-    play = verbs.add_parser('play', help='republish the stored bytes with their timing',
-                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    play = verbs.add_parser('play', help='republish the stored bytes with their timing')
     play_module.add_play_arguments(play)
     rec = verbs.add_parser('recover', help='rewrite a bag whose writer was killed')
     rec.add_argument('bag', type=Path, help='bag directory (or one .mcap file)')
     rec.add_argument('--out', type=Path, help='new bag (default: BAG.recovered)')
     loop = verbs.add_parser('esc-loop', help="replay a run's /sensor/measurement into a new "
-                            'ESC node and compare its commands with the recorded ones',
-                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    loop.add_argument('bag', type=Path, help='a run bag recorded by soaring_graph')
+                            'ESC node and compare its commands with the recorded ones')
+    loop.add_argument('bag', type=Path, help='a run bag recorded by soaring demo')
     loop.add_argument('--out', type=Path, default=Path('runs/esc_loop'),
                       help='directory of the new bag and logs')
     loop.add_argument('--rate', type=float, default=1.0, help='playback speed factor')
@@ -55,7 +52,11 @@ def main(argv: list[str] | None = None) -> int:
     interrupt_on_signals()
     try:
         if args.verb == 'info':
-            print(format_info(summarize(args.bag)))
+            summary = summarize(args.bag)
+            print(format_info(summary))
+            if summary.damage:  # metadata.yaml read, but a file is truncated or damaged
+                print(f'soaring bag info: {damage_warning(summary)}', file=sys.stderr)
+                return EXIT_BAD_INPUT
             return 0
         if args.verb == 'play':
             return play_module.run(args)
@@ -74,13 +75,13 @@ def main(argv: list[str] | None = None) -> int:
             print(comparison.line())
             return 0 if comparison.identical else 1
     except (BagError, ValueError) as exc:
-        print(f'soaring_bag {args.verb}: {exc}', file=sys.stderr)
+        print(f'soaring bag {args.verb}: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     except GraphError as exc:
-        print(f'soaring_bag {args.verb}: {exc}', file=sys.stderr)
+        print(f'soaring bag {args.verb}: {exc}', file=sys.stderr)
         return EXIT_FAILED
     except KeyboardInterrupt:
-        print(f'soaring_bag {args.verb}: interrupted', file=sys.stderr)
+        print(f'soaring bag {args.verb}: interrupted', file=sys.stderr)
         return EXIT_INTERRUPTED
     return EXIT_BAD_INPUT
 

@@ -13,6 +13,7 @@ import numpy as np
 from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
 from soaring_common.exit_codes import EXIT_BAD_INPUT
 from soaring_sim.bags.run_bag import BagError, read_custom_run, read_run
+from soaring_sim.bags.run_meta import GAIN_NAMES, require, unknown_settings
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.graph.launcher import (
     READY_TIMEOUT_S,
@@ -47,12 +48,20 @@ class LoopComparison:
 
 
 def run_config(bag: Path) -> ClimbConfig:
-    """The ClimbConfig a run bag was recorded with (its custom_data)."""
+    """The ClimbConfig the replayed ESC needs: the gains the run's ESC reported (its
+    custom_data); BagError naming them when the bag does not say them (a foreign graph, or an
+    ESC that made no report), never the defaults."""
     run = read_custom_run(bag)
     if not run:
-        raise BagError(f'{bag} carries no run settings (custom_data {"soaring.run"!r})')
+        raise BagError(f'{bag}: settings unknown: the bag carries no run settings '
+                       f'(custom_data {"soaring.run"!r}), so the ESC\'s gains are not known')
+    try:
+        gains = require(run, GAIN_NAMES, "the ESC's gains", bag)
+    except ValueError as exc:
+        raise BagError(str(exc)) from None
     fields = {f.name for f in dataclasses.fields(ClimbConfig)}
-    return config_from_mapping({k: v for k, v in run.items() if k in fields})
+    known = {k: v for k, v in run.items() if k in fields and k not in unknown_settings(run)}
+    return config_from_mapping(known | gains)
 
 
 def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
@@ -84,7 +93,7 @@ def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
 def _player_refusal(name: str, code: int, last_line: str) -> BagError | None:
     """The player refused the bag (a damaged file): bad input, not a graph failure."""
     if name == 'player' and code == EXIT_BAD_INPUT:
-        return BagError(last_line.removeprefix('soaring_bag play: '))
+        return BagError(last_line.removeprefix('soaring bag play: '))
     return None
 
 

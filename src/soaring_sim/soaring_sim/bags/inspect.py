@@ -16,8 +16,13 @@ from typing import Any
 
 import yaml
 from mcap.reader import make_reader
+from mcap.records import Channel, Message
 
+from soaring_sim.bags.messages import RecordScan
 from soaring_sim.bags.run_bag import BagError, error_line
+
+MCAP_MAGIC = b'\x89MCAP0\r\n'
+"""The 8 bytes an MCAP file starts and, once its writer has closed it, ends with."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -47,6 +52,9 @@ class BagSummary:
     custom_data: dict[str, str] = field(default_factory=dict)
     file_stats: list[FileStats] | None = None
     """Each MCAP file's own statistics (None when a file has no readable summary)."""
+    damage: str = ''
+    """Why a file named by metadata.yaml has no readable summary ('' when every file has one):
+    the counts are then metadata.yaml's alone."""
 
     @property
     def size_bytes(self) -> int:
@@ -148,24 +156,100 @@ def _from_metadata(bag: Path, path: Path) -> BagSummary:
     for path in files:
         try:
             summary_of_file = _read_summary(path, bag)
-        except BagError:  # a damaged file: play reads its messages up to the damage
-            return summary
+        except BagError as exc:  # a damaged file: play reads its messages up to the damage
+            return replace(summary, damage=str(exc))
         stats.append(_stats_of(path, summary_of_file.statistics))
     return replace(summary, file_stats=stats)
 
 
-def _read_summary(path: Path, bag: Path) -> Any:
-    """The MCAP summary section of one file; BagError (one line) when it is missing or bad."""
+def not_mcap(path: Path) -> str:
+    """Why ``path`` holds no MCAP data at all, e.g. 'is empty' ('' when it starts with the
+    MCAP magic)."""
     try:
         with path.open('rb') as handle:
+            head = handle.read(len(MCAP_MAGIC))
+    except OSError as exc:
+        return f'cannot be opened ({exc.strerror})'
+    if not head:
+        return 'is empty'
+    return '' if head == MCAP_MAGIC else 'is not an MCAP file (no MCAP magic at its start)'
+
+
+def _closed(path: Path) -> bool:
+    """Whether an MCAP file ends with the magic its writer writes when it closes the file."""
+    with path.open('rb') as handle:
+        size = handle.seek(0, 2)
+        if size < 2 * len(MCAP_MAGIC):
+            return False
+        handle.seek(size - len(MCAP_MAGIC))
+        return handle.read() == MCAP_MAGIC
+
+
+def _read_summary(path: Path, bag: Path) -> Any:
+    """The MCAP summary section of one file; BagError (one line) when it is missing or bad."""
+    reason = not_mcap(path)
+    if reason:
+        raise BagError(f'cannot read {path}: it {reason}')
+    try:
+        if not _closed(path):
+            raise BagError(f'cannot read {path}: truncated (it ends before the MCAP footer: its '
+                           f'writer did not close it); try `soaring bag recover {bag}`')
+        with path.open('rb') as handle:
             summary = make_reader(handle).get_summary()
+    except BagError:
+        raise
     except Exception as exc:  # noqa: BLE001 (McapError, struct.error, ZstdError, OSError, ...)
-        raise BagError(f'cannot read {path}: {error_line(exc)} (truncated? try '
-                       f'`soaring_bag recover {bag}`)') from None
+        raise BagError(f'cannot read {path}: {error_line(exc)} (damaged? try '
+                       f'`soaring bag recover {bag}`)') from None
     if summary is None or summary.statistics is None:
         raise BagError(f'{path} has no MCAP summary (truncated? try '
-                       f'`soaring_bag recover {bag}`)')
+                       f'`soaring bag recover {bag}`)')
     return summary
+
+
+def bag_problem(bag: Path) -> str:
+    """Why rosbags could not open ``bag``, in the words of info and play, with the
+    ``soaring bag recover`` hint where a recovery would help ('' when no reason is found): no
+    such path, no .mcap file, an MCAP file that is not one, truncated or damaged, or no
+    metadata.yaml beside sound files (what a recorder stopped before closing leaves)."""
+    bag = Path(bag)
+    try:
+        for path in mcap_files(bag):
+            _read_summary(path, bag)
+    except BagError as exc:
+        return str(exc)
+    if bag.is_dir() and not (bag / 'metadata.yaml').exists():
+        return (f'{bag} has no metadata.yaml (its recorder was stopped before closing it?); '
+                f'try `soaring bag recover {bag}`')
+    return ''
+
+
+def readable_messages(path: Path) -> int:
+    """Messages of one MCAP file that can be read: its statistics' count, or, when it has no
+    readable summary, those read in file order before the first damaged record (what
+    ``soaring bag recover`` copies)."""
+    try:
+        return _read_summary(path, path.parent).statistics.message_count
+    except BagError:
+        pass
+    channels: set[int] = set()
+    count = 0
+    for record in RecordScan(path):
+        if isinstance(record, Channel):
+            channels.add(record.id)
+        elif isinstance(record, Message) and record.channel_id in channels:
+            count += 1
+    return count
+
+
+def damage_warning(summary: BagSummary) -> str:
+    """One line for a bag whose metadata.yaml was read but one of whose files is damaged: the
+    damage, the recover hint, and what can be read ('' when nothing is damaged)."""
+    if not summary.damage:
+        return ''
+    readable = sum(readable_messages(path) for path in summary.files)
+    return (f"{summary.damage} (the counts above are metadata.yaml's; {readable} of its "
+            f'{summary.message_count} messages can be read)')
 
 
 def _stats_of(path: Path, stats: Any) -> FileStats:
@@ -211,6 +295,9 @@ def format_info(summary: BagSummary) -> str:
         return (f'{when:%b %d %Y %H:%M:%S}.{t_ns % 1_000_000_000 // 1_000_000:03d} UTC '
                 f'({t_ns // 1_000_000_000}.{t_ns % 1_000_000_000:09d})')
 
+    def span(t_ns: int) -> str:  # an empty bag's metadata.yaml starts at 2**63 - 1 ns
+        return stamp(t_ns) if summary.message_count else 'no messages'
+
     width = max([len(t.name) for t in summary.topics] + [5])
     type_width = max([len(t.type) for t in summary.topics] + [4])
     lines = [
@@ -218,8 +305,8 @@ def format_info(summary: BagSummary) -> str:
         f'Bag size:          {_size(summary.size_bytes)}',
         f'Storage id:        {summary.storage}',
         f'Duration:          {_seconds(summary.duration_ns)}',
-        f'Start:             {stamp(summary.start_ns)}',
-        f'End:               {stamp(summary.start_ns + summary.duration_ns)}',
+        f'Start:             {span(summary.start_ns)}',
+        f'End:               {span(summary.start_ns + summary.duration_ns)}',
         f'Messages:          {summary.message_count}',
     ]
     disagree = summary.disagreements()

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from mcap.reader import make_reader
+from mcap.stream_reader import StreamReader
 
 from soaring_sim.bags.run_bag import BagError, error_line
 
@@ -44,7 +45,31 @@ def _iter_file(path: Path, topics: set[str] | None,
     except Exception as exc:  # noqa: BLE001 (a damaged record: McapError, struct.error,
         # ZstdError from a corrupt compressed chunk, ...; the consumer's errors never land here)
         raise BagError(f'cannot read {path}: {error_line(exc)} '
-                       '(damaged or truncated? try `soaring_bag recover`)') from None
+                       '(damaged or truncated? try `soaring bag recover`)') from None
+
+
+class RecordScan:
+    """The records of one MCAP file in file order (inside its chunks too, their CRCs checked),
+    up to its first damaged record; ``stopped_by`` then says why ('' when the file ended
+    cleanly). Only reading errors stop the scan: the consumer's own propagate."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.stopped_by = ''
+
+    def __iter__(self) -> Iterator[Any]:
+        with self.path.open('rb') as handle:
+            records = iter(StreamReader(handle, validate_crcs=True).records)
+            while True:
+                try:
+                    record = next(records)
+                except StopIteration:
+                    return
+                except Exception as exc:  # noqa: BLE001 a damaged record: McapError,
+                    # struct.error (cut inside a chunk), ZstdError (a corrupt chunk), ...
+                    self.stopped_by = error_line(exc)
+                    return
+                yield record
 
 
 def message_class(type_name: str) -> Any | None:

@@ -156,8 +156,7 @@ def _publish(pub, data: bytes, stop) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
-        prog='soaring_bag play', description='Republish a rosbag2 MCAP bag with its timing.',
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        prog='soaring bag play', description='Republish a rosbag2 MCAP bag with its timing.')
     add_play_arguments(parser)
     return parser
 
@@ -179,7 +178,7 @@ def add_play_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of ``soaring_bag play`` (and ``python -m``)."""
+    """Entry point of ``soaring bag play`` (and ``python -m``)."""
     args = build_parser().parse_args(argv)
     return run(args)
 
@@ -189,15 +188,15 @@ def run(args: argparse.Namespace) -> int:
         plan = make_plan(args.bag, topics=args.topics, remaps=args.remap, rate=args.rate,
                          start_offset_s=args.start_offset)
     except (BagError, ValueError) as exc:
-        print(f'soaring_bag play: {exc}', file=sys.stderr)
+        print(f'soaring bag play: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     unknown = ', '.join(f'{t} ({ty})' for t, ty in plan.unknown_types.items())
     if not plan.types:
-        print(f'soaring_bag play: nothing to play: no topic of a type installed here '
+        print(f'soaring bag play: nothing to play: no topic of a type installed here '
               f'({unknown})', file=sys.stderr)
         return EXIT_BAD_INPUT
     if unknown:
-        print(f'soaring_bag play: skipping topics of types not installed here: {unknown}',
+        print(f'soaring bag play: skipping topics of types not installed here: {unknown}',
               file=sys.stderr)
     stop = init_with_stop_request([])
     node = PlayerNode(plan)
@@ -206,24 +205,24 @@ def run(args: argparse.Namespace) -> int:
             if node.wait_for_subscribers(args.wait_for_subscribers, args.wait_timeout, stop):
                 time.sleep(SETTLE_S)
             else:
-                print(f'soaring_bag play: fewer than {args.wait_for_subscribers} subscriber(s) '
+                print(f'soaring bag play: fewer than {args.wait_for_subscribers} subscriber(s) '
                       f'after {args.wait_timeout:g} s; playing anyway', file=sys.stderr)
-        print(f'soaring_bag play: playing {len(plan.types)} topic(s) at rate {plan.rate:g}',
+        print(f'soaring bag play: playing {len(plan.types)} topic(s) at rate {plan.rate:g}',
               file=sys.stderr, flush=True)
         sent = play(plan, node, stop)
         for pub in node.pubs.values():
             pub.wait_for_all_acked(Duration(seconds=2.0))
     except BagError as exc:  # a file damaged past its summary: what came before has played
-        print(f'soaring_bag play: {exc}', file=sys.stderr)
+        print(f'soaring bag play: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     except SubscribersTooSlow as exc:
-        print(f'soaring_bag play: {exc}', file=sys.stderr)
+        print(f'soaring bag play: {exc}', file=sys.stderr)
         return EXIT_RUN_FAILED
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
     counts = ', '.join(f'{plan.remap[t]} {n}' for t, n in sent.items())
-    print(f'soaring_bag play: published {counts}', file=sys.stderr)
+    print(f'soaring bag play: published {counts}', file=sys.stderr)
     return EXIT_INTERRUPTED if stop.requested else 0
 
 

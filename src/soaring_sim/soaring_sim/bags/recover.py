@@ -4,18 +4,18 @@ settings come back from the recorder's sidecar file)."""
 
 from __future__ import annotations
 
+import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from mcap.records import Channel, Message, Schema
-from mcap.stream_reader import StreamReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
-from rosbags.rosbag2.errors import WriterError
 from rosbags.rosbag2.metadata import parse_qos
 
-from soaring_sim.bags.inspect import mcap_files
-from soaring_sim.bags.run_bag import RUN_KEY, RUN_SIDECAR, TYPESTORE, BagError, error_line
+from soaring_sim.bags.inspect import mcap_files, not_mcap
+from soaring_sim.bags.messages import RecordScan
+from soaring_sim.bags.run_bag import RUN_KEY, RUN_SIDECAR, TYPESTORE, BagError
 
 UNKNOWN_HASH = 'RIHS01_' + '0' * 64
 
@@ -36,11 +36,15 @@ class Recovery:
 
 
 def recover(bag: Path, out: Path | None = None) -> Recovery:
-    """Read ``bag``'s MCAP records in file order up to the first damaged one; write ``out``."""
+    """Read ``bag``'s MCAP records in file order up to the first damaged one; write ``out``.
+    BagError (and no ``out``) when no file holds a message that can be read."""
     files = mcap_files(bag)
     out = Path(out) if out is not None else Path(f'{Path(bag).as_posix().rstrip("/")}.recovered')
     if out.exists():
         raise BagError(f'{out} already exists; choose another --out')
+    reasons = [f'{path} {reason}' for path in files if (reason := not_mcap(path))]
+    if len(reasons) == len(files):
+        raise BagError(f'nothing to recover: {"; ".join(reasons)}')
     writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
     writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
     sidecar = Path(bag) / RUN_SIDECAR if Path(bag).is_dir() else None
@@ -57,6 +61,10 @@ def recover(bag: Path, out: Path | None = None) -> Recovery:
                                  or result.stopped_by)
     finally:
         writer.close()
+    if not result.total and result.stopped_by:
+        shutil.rmtree(out)  # made here, and nothing in it
+        raise BagError(f'nothing to recover: {bag} holds no complete message (stopped at a '
+                       f'damaged record: {result.stopped_by})')
     return result
 
 
@@ -64,28 +72,23 @@ def _copy_records(path: Path, writer: Writer, counts: dict[str, int],
                   connections: dict[tuple[str, str, str], object]) -> str:
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
-    with path.open('rb') as handle:
-        try:
-            for record in StreamReader(handle, validate_crcs=True).records:
-                if isinstance(record, Schema):
-                    schemas[record.id] = record
-                elif isinstance(record, Channel):
-                    channels[record.id] = record
-                elif isinstance(record, Message):
-                    channel = channels.get(record.channel_id)
-                    if channel is None:
-                        continue
-                    schema = schemas.get(channel.schema_id)
-                    key = (channel.topic, schema.name if schema else '', channel.message_encoding)
-                    if key not in connections:
-                        connections[key] = _connection(writer, channel, schemas)
-                    writer.write(connections[key], record.log_time, record.data)
-                    counts[channel.topic] = counts.get(channel.topic, 0) + 1
-        except (BagError, WriterError):
-            raise
-        except Exception as exc:  # noqa: BLE001 a damaged record: McapError, struct.error
-            return error_line(exc)  # (cut inside a chunk), ZstdError (a corrupt chunk), ...
-    return ''
+    scan = RecordScan(path)
+    for record in scan:
+        if isinstance(record, Schema):
+            schemas[record.id] = record
+        elif isinstance(record, Channel):
+            channels[record.id] = record
+        elif isinstance(record, Message):
+            channel = channels.get(record.channel_id)
+            if channel is None:
+                continue
+            schema = schemas.get(channel.schema_id)
+            key = (channel.topic, schema.name if schema else '', channel.message_encoding)
+            if key not in connections:
+                connections[key] = _connection(writer, channel, schemas)
+            writer.write(connections[key], record.log_time, record.data)
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    return scan.stopped_by
 
 
 def _connection(writer: Writer, channel: Channel, schemas: dict[int, Schema]):

@@ -31,7 +31,9 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 from rosbags.typesys import Stores, get_typestore
 
+from soaring_common.run_settings import SETTINGS_MSGTYPE, parse_report
 from soaring_common.simtime import NS_PER_S, stamp_ns_of
+from soaring_common.topics import END_TOPIC, SETTINGS_TOPIC
 from soaring_sim.bags.rosbags_private import (
     McapFileWriter,
     custom_data,
@@ -44,7 +46,7 @@ from soaring_sim.core.model import FloatArray
 RUN_KEY = 'soaring.run'
 RUN_SIDECAR = 'soaring_run.json'
 """The run settings are also written beside the MCAP file when the bag opens: metadata.yaml only
-appears at close, and ``soaring_bag recover`` restores them from here after a crash."""
+appears at close, and ``soaring bag recover`` restores them from here after a crash."""
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 STAMPED_TYPES = frozenset(
     {'sensor_msgs/msg/JointState', 'nav_msgs/msg/Odometry', 'rosgraph_msgs/msg/Clock'}
@@ -192,6 +194,7 @@ class BagRecorder:
                  max_bag_size_bytes: int = 0, max_bag_duration_ns: int = 0) -> None:
         if path.exists():
             raise BagError(f'bag {path} already exists')
+        self._path = path
         if max_bag_size_bytes or max_bag_duration_ns:
             self._writer: Writer = SplitWriter(path, max_bag_size_bytes=max_bag_size_bytes,
                                                max_bag_duration_ns=max_bag_duration_ns)
@@ -206,6 +209,13 @@ class BagRecorder:
             (path / RUN_SIDECAR).write_text(custom_data[RUN_KEY])
         self._connections: dict[str, Any] = {}
         self.counts: dict[str, int] = {}
+
+    def set_custom_data(self, key: str, value: str) -> None:
+        """Set (or replace) one custom_data entry before close; the run's entry is also written
+        to the sidecar at once, so that a killed recorder's bag keeps it."""
+        self._writer.set_custom_data(key, value)
+        if key == RUN_KEY:
+            (self._path / RUN_SIDECAR).write_text(value)
 
     def add_topic(self, topic: str, msgtype: str, qos: Qos) -> None:
         """Register a topic once, before its first message."""
@@ -256,11 +266,30 @@ class JointStream:
 
 @dataclass(kw_only=True)
 class RunRecord:
-    """What a run bag holds: its settings and each JointState topic as arrays."""
+    """What a run bag holds: its settings, each JointState topic as arrays, the nodes'
+    settings reports and the vehicle's end report (None when the bag has none: an interrupted
+    run, or a bag of a graph that sends none, ``end_topic`` False)."""
 
     run: dict[str, Any]
     streams: dict[str, JointStream] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
+    reports: list[dict[str, Any]] = field(default_factory=list)
+    end: dict[str, Any] | None = None
+    end_topic: bool = False
+
+    @property
+    def end_reason(self) -> str:
+        """How the run ended: the vehicle's reason; 'interrupted' when a bag that records
+        /run/end has none (the vehicle never said); 'unknown' for a bag without the topic."""
+        if self.end is not None:
+            return str(self.end.get('reason', 'unknown'))
+        return 'interrupted' if self.end_topic else 'unknown'
+
+    @property
+    def interrupted(self) -> bool | None:
+        """Whether the run stopped before its climb ended (None: the bag cannot say)."""
+        reason = self.end_reason
+        return None if reason == 'unknown' else reason in ('interrupted', 'failed')
 
 
 def read_custom_run(bag: Path) -> dict[str, Any]:
@@ -277,12 +306,18 @@ def read_run(bag: Path) -> RunRecord:
         for connection in reader.connections:
             record.counts[connection.topic] = record.counts.get(connection.topic, 0)
         joint = [c for c in reader.connections if c.msgtype == 'sensor_msgs/msg/JointState']
+        texts = {c.id: c.topic for c in reader.connections
+                 if c.topic in (SETTINGS_TOPIC, END_TOPIC) and c.msgtype == SETTINGS_MSGTYPE}
+        record.end_topic = END_TOPIC in texts.values()
         try:
             for connection, _, raw in reader.messages(connections=reader.connections):
                 record.counts[connection.topic] += 1
                 if connection in joint:
                     msg = reader.deserialize(raw, connection.msgtype)
                     rows.setdefault(connection.topic, []).append(msg)
+                elif connection.id in texts:
+                    _take_report(record, connection.topic,
+                                 reader.deserialize(raw, connection.msgtype).data)
         except Exception as exc:  # a damaged chunk or message, whatever rosbags calls it
             raise BagError(f'cannot read bag {bag}: {one_line(exc)}') from None
         for topic, msgs in rows.items():
@@ -293,6 +328,19 @@ def read_run(bag: Path) -> RunRecord:
                 velocity=_rows(m.velocity for m in msgs),
             )
         return record
+
+
+def _take_report(record: RunRecord, topic: str, text: str) -> None:
+    """A /run/settings or /run/end message into ``record`` (a malformed one is left out)."""
+    try:
+        if topic == SETTINGS_TOPIC:
+            record.reports.append(parse_report(text))
+            return
+        end = json.loads(text)
+    except ValueError:
+        return
+    if isinstance(end, dict):
+        record.end = end
 
 
 def _rows(arrays: Any) -> FloatArray:
@@ -316,7 +364,9 @@ def _run_from_reader(reader: AnyReader) -> dict[str, Any]:
 
 
 class _open_reader:
-    """AnyReader as a context manager whose failures are one-line BagErrors."""
+    """AnyReader as a context manager whose failures are one-line BagErrors, worded as
+    ``soaring bag info`` and ``play`` word them (with the ``soaring bag recover`` hint where a
+    recovery would help: a truncated file, or no metadata.yaml), rosbags' own words otherwise."""
 
     def __init__(self, bag: Path) -> None:
         self.bag = Path(bag)
@@ -329,7 +379,10 @@ class _open_reader:
             self.reader = AnyReader([self.bag], default_typestore=TYPESTORE)
             self.reader.open()
         except Exception as exc:  # rosbags raises several unrelated types for bad files
-            raise BagError(f'cannot read bag {self.bag}: {one_line(exc)}') from None
+            from soaring_sim.bags.inspect import bag_problem  # (inspect imports this module)
+
+            raise BagError(bag_problem(self.bag)
+                           or f'cannot read bag {self.bag}: {one_line(exc)}') from None
         return self.reader
 
     def __exit__(self, *exc: object) -> None:

@@ -16,7 +16,6 @@ command (which also waits for the sensor-ESC link to be discovered). The alterna
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import sys
 import time
@@ -46,8 +45,7 @@ def in_process_steps_per_s(config: ClimbConfig, min_wall_s: float = 2.0) -> floa
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = OneLineParser(prog='bench_graph', description=__doc__,
-                           formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = OneLineParser(prog='soaring bench_graph', description=__doc__)
     parser.add_argument('--compare', nargs='*', choices=sorted(ALTERNATIVES),
                         default=list(ALTERNATIVES), metavar='NAME',
                         help=f'alternatives to measure against the default '
@@ -63,12 +61,12 @@ def main(argv: list[str] | None = None) -> int:
                         help='real-time factor the default graph should reach (default 8)')
     args = parser.parse_args(argv)
     if args.repeats < 1:
-        print('bench_graph: --repeats must be >= 1', file=sys.stderr)
+        print('soaring bench_graph: --repeats must be >= 1', file=sys.stderr)
         return 2
     try:
         config = config_from_mapping({'dt_s': args.dt_s})
     except ValueError as exc:
-        print(f'bench_graph: {exc}', file=sys.stderr)
+        print(f'soaring bench_graph: {exc}', file=sys.stderr)
         return 2
     setups = {'default': DEFAULT} | {name: ALTERNATIVES[name] for name in args.compare}
     rates: dict[str, list[float]] = {name: [] for name in setups}
@@ -77,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             run = graph_run(config, setups[name], args.run_for_s)
         except GraphError as exc:
-            print(f'bench_graph: graph failed ({name}): {exc}', file=sys.stderr)
+            print(f'soaring bench_graph: graph failed ({name}): {exc}', file=sys.stderr)
             return 3
         if name == 'default':
             placement = placement or run.placement

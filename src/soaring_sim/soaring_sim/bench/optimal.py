@@ -8,7 +8,6 @@ The paper's GPOPS-II took 20-30 s per trajectory.
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import sys
 import time
@@ -22,8 +21,7 @@ PAPER_GPOPS_S = (20.0, 30.0)
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = OneLineParser(prog='bench_optimal', description=__doc__.split('\n')[0],
-                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = OneLineParser(prog='soaring bench_optimal', description=__doc__.split('\n')[0])
     parser.add_argument('--repeats', type=int, default=3, help='solves per t_f_max')
     add_ocp_arguments(parser)
     parser.add_argument('--target-s', type=float, default=2.0,
@@ -37,7 +35,7 @@ def main(argv: list[str] | None = None) -> int:
         config = config_from_mapping({'species': args.species, 'phi_deg': args.phi_deg})
         from soaring_sim.optimal.climb_ocp import N_INTERVALS, solve_climb
     except (ValueError, ImportError) as exc:
-        print(f'bench_optimal: {exc}', file=sys.stderr)
+        print(f'soaring bench_optimal: {exc}', file=sys.stderr)
         return 2
     n = getattr(args, 'intervals', None) or N_INTERVALS
     esc_walls = []

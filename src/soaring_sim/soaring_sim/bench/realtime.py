@@ -43,8 +43,7 @@ START_UP_ALLOWANCE_S = 120.0
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog='bench_realtime', description=__doc__,
-                           formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = OneLineParser(prog='soaring bench_realtime', description=__doc__)
     parser.add_argument('--rate-hz', type=float, default=500.0,
                         help='steps per wall second; the step is 1 / rate (default 500)')
     parser.add_argument('--duration-s', type=float, default=60.0,
@@ -98,11 +97,11 @@ def main(argv: list[str] | None = None) -> int:
         if not (math.isfinite(args.duration_s) and args.duration_s > 0.0):
             raise ValueError(f'--duration-s must be > 0, got {args.duration_s!r}')
     except ValueError as exc:
-        print(f'bench_realtime: {exc}', file=sys.stderr)
+        print(f'soaring bench_realtime: {exc}', file=sys.stderr)
         return 2
     if args.compare:
         return compare(config, args)
-    print(f'bench_realtime: flying {config.species} J_{config.objective} at '
+    print(f'soaring bench_realtime: flying {config.species} J_{config.objective} at '
           f'{config.rate_hz:g} Hz for {args.duration_s:g} s ...', flush=True)
     load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
@@ -111,10 +110,10 @@ def main(argv: list[str] | None = None) -> int:
             run = run_graph(config, out, timeout_s=args.duration_s + START_UP_ALLOWANCE_S,
                             progress=False, node_params={'run_for_s': args.duration_s})
         except GraphError as exc:
-            print(f'bench_realtime: graph failed: {exc}', file=sys.stderr)
+            print(f'soaring bench_realtime: graph failed: {exc}', file=sys.stderr)
             return 3
     if run.interrupted or 'latency_ms_p99' not in run.done:
-        print('bench_realtime: the run did not finish', file=sys.stderr)
+        print('soaring bench_realtime: the run did not finish', file=sys.stderr)
         return 3
     for line in report_lines(run.done, target_missed_pct=args.target_missed_pct,
                              target_p99_ms=args.target_p99_ms):
@@ -127,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
 def compare(config: ClimbConfig, args: argparse.Namespace) -> int:
     """The default and ``args.compare`` in rounds: missed deadlines and p99 latency of each."""
     if args.repeats < 1:
-        print('bench_realtime: --repeats must be >= 1', file=sys.stderr)
+        print('soaring bench_realtime: --repeats must be >= 1', file=sys.stderr)
         return 2
     setups = {'default': DEFAULT} | {name: HOP_ALTERNATIVES[name] for name in args.compare}
     missed: dict[str, list[float]] = {name: [] for name in setups}
@@ -137,11 +136,11 @@ def compare(config: ClimbConfig, args: argparse.Namespace) -> int:
             run = graph_run(config, setups[name], args.duration_s,
                             timeout_s=args.duration_s + START_UP_ALLOWANCE_S)
         except GraphError as exc:
-            print(f'bench_realtime: graph failed ({name}): {exc}', file=sys.stderr)
+            print(f'soaring bench_realtime: graph failed ({name}): {exc}', file=sys.stderr)
             return 3
         done = run.done
         if 'latency_ms_p99' not in done:
-            print(f'bench_realtime: the {name} run did not finish', file=sys.stderr)
+            print(f'soaring bench_realtime: the {name} run did not finish', file=sys.stderr)
             return 3
         missed[name].append(100.0 * done['missed_deadlines'] / done['steps'])
         p99[name].append(done['latency_ms_p99'])

@@ -18,7 +18,6 @@ sampled every 0.2 s with psutil, and the largest single process (ru_maxrss).
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import resource
@@ -165,8 +164,7 @@ def _size_mb(path: Path) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = OneLineParser(prog='bench_sweep', description=__doc__,
-                           formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = OneLineParser(prog='soaring bench_sweep', description=__doc__)
     parser.add_argument('--climbs', type=int, default=None,
                         help='climbs of the engine comparison per config (default: its chunk '
                              'size)')

@@ -39,7 +39,7 @@ FIG2_STATES: dict[str, dict[str, float]] = {
     'BBA': {'VW_ref_mps': 8.0, 'z0_m': 0.5, 'V0_mps': 16.0, 'CL0': 1.0},
     'GHA': {'VW_ref_mps': 8.0, 'z0_m': 0.5, 'V0_mps': 16.0, 'CL0': 1.0},
 }
-# calibrate_esc --reading dither-dominated: roll 0-20/5 deg, omega 10, a1 0.05, a2 1, worst 0.782
+# soaring calibrate --reading dither-dominated: roll 0-20/5, omega 10, a1 0.05, a2 1, worst 0.782
 """Initial state and reference wind of each species' Fig. 2 climbs, Table 2 grid values chosen
 by ``./scripts/calibrate --reading dither-dominated`` (the same for every roll angle and both
 objectives of a species): the default regime's."""
@@ -60,7 +60,7 @@ ESC_REGIMES: dict[str, EscRegime] = {r.name: r for r in (
         name='dither-dominated', gains={'omega_radps': 10.0, 'a1': 0.05, 'a2': 1.0},
         states=FIG2_STATES,
         summary='the default: meets every Fig. 2 target, by the dither (the feedback moves the '
-                'featured climb by -0.4%); `calibrate --reading dither-dominated`'),
+                'featured climb by -0.4%); `soaring calibrate --reading dither-dominated`'),
     EscRegime(
         name='wdot-seeking', gains={'omega_radps': 2.0, 'a1': 1.024, 'a2': 0.32},
         states={'WAN': {'VW_ref_mps': 14.0, 'z0_m': 2.5, 'V0_mps': 20.0, 'CL0': 1.0},
@@ -68,9 +68,9 @@ ESC_REGIMES: dict[str, EscRegime] = {r.name: r for r in (
                 'GHA': {'VW_ref_mps': 16.0, 'z0_m': 2.0, 'V0_mps': 16.0, 'CL0': 1.0}},
         summary='seeks with J_Wdot on the featured climb (adapts from C_L0 0.5-1.5, the '
                 'feedback adds from C_L0 0.5); meets the Fig. 2 numbers from these states, but '
-                'its feedback costs energy there; `calibrate --floor-objectives wdot`'),
+                'its feedback costs energy there; `soaring calibrate --floor-objectives wdot`'),
 )}
-"""The ESC regimes one switch away (``fig2 --regime``, ``soaring_graph --regime``): README,
+"""The ESC regimes one switch away (``soaring fig2 --regime``, ``soaring demo --regime``): README,
 "What the ESC's feedback does"."""
 DEFAULT_REGIME = 'dither-dominated'
 
@@ -134,7 +134,7 @@ READINGS: tuple[Reading, ...] = (
                 '`./scripts/calibrate --reading dither-dominated`; the paper never says Fig. 2 '
                 'shares one state',
         alternatives='`./scripts/calibrate --shared-state` (one state for all three); '
-                     '`fig2 --set KEY=VALUE`',
+                     '`soaring fig2 --set KEY=VALUE`',
         effect='per species: every Fig. 2 target met (worst error 0.78 of its tolerance); one '
                'shared state: best 1.28 (missed) (`./scripts/calibrate --reading '
                'dither-dominated [--shared-state]`)'),
@@ -144,7 +144,7 @@ READINGS: tuple[Reading, ...] = (
               'phi = 10 deg"; Table 2: phi0 from -45 to 45 deg',
         default='0, 5, 10, 15, 20 deg (`FIG2_PHI_DEG`): the widest candidate set through 0 and '
                 'the featured 10 deg whose best set-up meets every target',
-        alternatives='`fig2 --phi-deg ...`; the other sets of '
+        alternatives='`soaring fig2 --phi-deg ...`; the other sets of '
                      '`studies.calibration.search.ROLL_SETS` (0-20 to 0-45 deg, steps 5 and 10)',
         effect='best worst-error over 0-25 deg 1.14, 0-30 deg 3.8, 0-45 deg 15 (missed): the gain '
                'falls with the bank faster than the paper\'s ranges allow (`./scripts/calibrate '
@@ -158,7 +158,7 @@ READINGS: tuple[Reading, ...] = (
                 '`dither-dominated` regime), grid values chosen by `./scripts/calibrate '
                 '--reading dither-dominated` among tunings whose dither completes at least 5 '
                 'periods in the 3.26 s climb',
-        alternatives='`--regime wdot-seeking` (fig2, soaring_graph, demo); `--set '
+        alternatives='`--regime wdot-seeking` (fig2, soaring demo, demo); `--set '
                      'omega_radps=... --set a1=... --set a2=...`; the ESC node\'s parameters',
         effect='`./scripts/seeking`: over 2,805 tunings (omega 0.5-128 rad/s, a1 1e-3-16, a2 '
                '0.01-10) none seeks with J_edot with a dither inside the C_L range; with '
@@ -172,7 +172,7 @@ READINGS: tuple[Reading, ...] = (
                 'the dither (feedback share -2.2% to +2.7% on every Fig. 2 climb); no tuning '
                 'that seeks with J_edot exists to take its place',
         alternatives='`--regime wdot-seeking` (omega 2, a1 1.024, a2 0.32 and its own grid '
-                     'states: seeks with J_Wdot on the featured climb); `calibrate '
+                     'states: seeks with J_Wdot on the featured climb); `soaring calibrate '
                      '--floor-objectives wdot` chooses it',
         effect='wdot-seeking meets every Fig. 2 number (worst error 0.88) but not by the ESC: '
                'its feedback costs 18-45% against the dither alone at its states, where '
@@ -253,7 +253,7 @@ READINGS: tuple[Reading, ...] = (
         words='"computed as in [Richardson et al. 2018]"; Richardson et al. (2018, Movement '
               'Ecology 6:3), Fig. 7: "ground speed (magnitude of ground velocity)" from GPS',
         default='horizontal: sqrt(xdot^2 + ydot^2)',
-        alternatives='`compare --ground-speed 3d` (the norm of the inertial velocity)',
+        alternatives='`soaring compare --ground-speed 3d` (the norm of the inertial velocity)',
         effect='the 3-D norm averages about 0.5 m/s more at sampled instants'),
     Reading(
         choice='Wind in the direction of flight V_wf',
@@ -261,7 +261,7 @@ READINGS: tuple[Reading, ...] = (
               '"flight direction relative to the wind direction"',
         default='VW_ref times the cosine of the ground track to the wind: '
                 '-VW_ref ydot / sqrt(xdot^2 + ydot^2)',
-        alternatives='`compare --wind-along heading` (-VW_ref sin(psi), the air-relative '
+        alternatives='`soaring compare --wind-along heading` (-VW_ref sin(psi), the air-relative '
                      'heading)',
         effect='the two differ by about 3 m/s at sampled instants, more than the 2 m/s grid '
                'step'),
@@ -276,7 +276,7 @@ READINGS: tuple[Reading, ...] = (
         words='"we isolate the data-points for which V_Wref < 15 m/s, since about 97.5% of the '
               'data falls within this range"',
         default='applied to the ESC climbs and to the field samples',
-        alternatives='`compare --field-vwref-below none`',
+        alternatives='`soaring compare --field-vwref-below none`',
         effect='`./scripts/compare` prints how many field samples the cut keeps'),
     Reading(
         choice='How the Fig. 2g optima were posed',
@@ -285,7 +285,7 @@ READINGS: tuple[Reading, ...] = (
               'a higher Delta E but using unfeasible values of C_L_max and C_L_min"',
         default='`caption`: t_f free below t_f_max, straight-line guess over [0, t_f_max], '
                 'C_L unbounded, IPOPT (a local solver)',
-        alternatives='`fig2g --reading esc-warm` (ESC warm start, C_L in [0, 1.5]) or '
+        alternatives='`soaring fig2g --reading esc-warm` (ESC warm start, C_L in [0, 1.5]) or '
                      '`fixed-tf` (t_f = t_f_max)',
         effect='`./scripts/fig2g` prints, per caption statement, which reading reproduces it'),
     Reading(
@@ -315,10 +315,11 @@ READINGS: tuple[Reading, ...] = (
         default='bins of 1 m/s for V_a and V_g, 2 m/s for VW_ref, edges on multiples of the '
                 'width (`bio_compare.histograms.BIN_WIDTH_MPS`); L2 `density`: '
                 'sqrt(sum((p - q)^2 w)) of the normalised densities',
-        alternatives='`compare --bin-width-mps V_a=0.5,V_g=1,VW_ref=2` (or one width for all: '
-                     '`--bin-width-mps 0.5`); `compare --l2 probability` (sqrt(sum((P - Q)^2)) '
-                     'of per-bin probabilities), `density-values` (the densities without the '
-                     'width), `cdf` (sqrt(sum((F - G)^2 w)) of the cumulative histograms)',
+        alternatives='`soaring compare --bin-width-mps V_a=0.5,V_g=1,VW_ref=2` (or one width '
+                     'for all: `--bin-width-mps 0.5`); `soaring compare --l2 probability` '
+                     '(sqrt(sum((P - Q)^2)) of per-bin probabilities), `density-values` (the '
+                     'densities without the width), `cdf` (sqrt(sum((F - G)^2 w)) of the '
+                     'cumulative histograms)',
         effect='J_edot against J_Wdot of the Richardson sweep, L2 of V_a / V_g / VW_ref at the'
                ' default bins: density 0.044 / 0.031 / 0.0071, probability 0.044 / 0.031 / '
                '0.0101, density-values 0.044 / 0.031 / 0.0050 (the three agree wherever w = 1 '

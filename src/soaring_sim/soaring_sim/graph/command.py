@@ -1,4 +1,4 @@
-"""``soaring_graph``: fly one windward climb through the ROS 2 graph, record it, and summarise it.
+"""``soaring demo``: fly one windward climb through the ROS 2 graph, record it, and summarise it.
 
 Writes into --out: bag/ (rosbag2, MCAP), summary.json, climb.png, params.yaml and logs/.
 """
@@ -15,7 +15,7 @@ from typing import Any
 
 import yaml
 
-from soaring_common.cli import OneLineParser, parse_assignments
+from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments, positive_float
 from soaring_common.contract import STATE_TOPIC
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
@@ -29,8 +29,10 @@ from soaring_sim.core.version import code_version
 from soaring_sim.graph.launcher import GraphInterrupted, run_graph_and_read
 from soaring_sim.graph.supervisor import GraphError
 from soaring_sim.jsbsim.climb_setup import climb_setup
+from soaring_sim.nodes.realtime_clock import REALTIME_TARGET_SETTINGS, realtime_misses
 
 EXIT_GRAPH_FAILED = 3
+INITIAL_STATE_FIELDS = ('VW_ref_mps', 'z0_m', 'V0_mps', 'gamma0_deg', 'psi0_deg', 'CL0')
 REALTIME_FIELDS = ('dt_s', 'rate_hz', 'missed_deadlines', 'stale_steps', 'commands_received',
                    'lateness_ms_max', 'latency_ms_p50', 'latency_ms_p99', 'latency_ms_max')
 """What a real-time run's dynamics node reports that summary.json passes on (see
@@ -39,7 +41,7 @@ soaring_sim.nodes.realtime_clock); dt_s replaces the configured one, which real 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
-        prog='soaring_graph',
+        prog='soaring demo',
         description='Fly one ESC windward climb through the ROS 2 graph (dynamics, sensor, ESC '
                     'and recorder as separate processes, lockstep or, with --set mode=realtime, '
                     'on the wall clock at rate_hz), record it to an MCAP rosbag2 bag and '
@@ -56,8 +58,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--objective', choices=('edot', 'wdot'), help='J measured (default edot)')
     parser.add_argument('--phi-deg', type=float, help='fixed roll angle in deg (default 10)')
     parser.add_argument('--regime', choices=tuple(ESC_REGIMES), default=DEFAULT_REGIME,
-                        help='the ESC tuning and the species\' Fig. 2 state it was calibrated '
-                             'with (soaring_sim.core.paper_reading.ESC_REGIMES); --set overrides')
+                        help='the ESC tuning (soaring_sim.core.paper_reading.ESC_REGIMES); '
+                             '--set overrides')
+    parser.add_argument('--fig2-start', action='store_true',
+                        help='start from the species\' Fig. 2 grid state in the regime '
+                             '(VW_ref, z0, V0, C_L0) instead of the settings\' defaults '
+                             f'({start_text(ClimbConfig())}), as ./scripts/fig2 does; '
+                             'without it every species starts as dynamics_node does by hand; '
+                             '--set overrides')
     parser.add_argument('--set', dest='settings', action='append', default=[], metavar='KEY=VALUE',
                         help='any other climb setting; repeatable')
     parser.add_argument('--params-file', type=Path,
@@ -67,16 +75,18 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--no-pin', action='store_true',
                         help='let the OS place the nodes (default in lockstep: dynamics, sensor '
                              'and ESC on one CPU, the recorder on the others)')
-    parser.add_argument('--timeout-s', type=float, default=600.0,
-                        help='give up on a graph run after this wall time (default 600)')
+    parser.add_argument('--timeout-s', type=positive_float, default=600.0,
+                        help='give up on a graph run after this wall time, s (default 600)')
+    add_setting_options(parser, REALTIME_TARGET_SETTINGS.values(), 'real time: ')
     return parser
 
 
 def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
     """Merge --params-file, then --set, then the named options (later wins), over the starting
     point: the regime's gains, then a JSBSim vehicle's climb set-up
-    (soaring_sim.jsbsim.climb_setup), else the species' Fig. 2 grid state in the regime
-    (soaring_sim.core.paper_reading.fig2_state) where one is named."""
+    (soaring_sim.jsbsim.climb_setup), and with ``--fig2-start`` the species' Fig. 2 grid state
+    in the regime (soaring_sim.core.paper_reading.fig2_state). Without it a species starts from
+    the settings' defaults, as it does by every other door (dynamics_node, fly_climb)."""
     values: dict[str, Any] = {}
     if args.params_file is not None:
         values |= _read_settings_file(args.params_file)
@@ -90,7 +100,9 @@ def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
     vehicle = str(values.get('vehicle', 'point_mass'))
     if vehicle != 'point_mass':
         return gains | climb_setup(vehicle) | values
-    return gains | fig2_state(str(values.get('species', 'WAN')), regime) | values
+    start = (fig2_state(str(values.get('species', 'WAN')), regime)
+             if getattr(args, 'fig2_start', False) else {})
+    return gains | start | values
 
 
 def _read_settings_file(path: Path) -> dict[str, Any]:
@@ -116,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
         config = config_from_mapping(settings_from_args(args))
         check_vehicle(config)  # JSBSim missing or no such aircraft: refused before any node
     except ValueError as exc:
-        print(f'soaring_graph: {exc}', file=sys.stderr)
+        print(f'soaring demo: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     # rosbags and matplotlib load only once the settings are known to be good, so that bad
     # input is refused in well under a second, even on a loaded machine.
@@ -125,27 +137,31 @@ def main(argv: list[str] | None = None) -> int:
     name = config.species if config.vehicle == 'point_mass' else config.vehicle.replace(':', '-')
     out = args.out or Path('runs') / f'{name}-{config.objective}-{datetime.now():%Y%m%d-%H%M%S}'
     if (out / 'bag').exists():
-        print(f'soaring_graph: {out / "bag"} already exists; choose another --out',
+        print(f'soaring demo: {out / "bag"} already exists; choose another --out',
               file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
         if args.in_process:
             columns, wall_s, extra = _fly_in_process(config)
         else:
-            columns, wall_s, extra = _fly_graph(config, out, args.timeout_s,
-                                                pin_cpus=not args.no_pin)
+            columns, wall_s, extra = _fly_graph(
+                config, out, args.timeout_s, pin_cpus=not args.no_pin,
+                targets={name: getattr(args, name) for name in REALTIME_TARGET_SETTINGS})
     except GraphError as exc:
-        print(f'soaring_graph: graph failed: {exc}', file=sys.stderr)
+        print(f'soaring demo: graph failed: {exc}', file=sys.stderr)
         return EXIT_GRAPH_FAILED
     except BagError as exc:
-        print(f'soaring_graph: {exc}', file=sys.stderr)
+        print(f'soaring demo: {exc}', file=sys.stderr)
         return EXIT_GRAPH_FAILED
     except _Interrupted as exc:
-        print(f'soaring_graph: interrupted; partial bag kept at {exc}', file=sys.stderr)
+        kept = _write_interrupted(config, out, Path(str(exc)))
+        print(f'soaring demo: interrupted; partial bag kept at {exc} ({kept})',
+              file=sys.stderr)
         return EXIT_INTERRUPTED
     summary = _write_outputs(config, out, columns, wall_s, extra)
     print(f'{config.species} ({config.vehicle}) {config.objective} phi={config.phi_deg:g} deg '
           f'-> {out}')
+    print(f'start: {start_text(config)}')
     print(format_summary(summary))
     return 0
 
@@ -153,7 +169,9 @@ def main(argv: list[str] | None = None) -> int:
 _Interrupted = GraphInterrupted
 
 
-def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bool = True):
+def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bool = True,
+               targets: dict[str, float] | None = None):
+    targets = targets or {n: s.default for n, s in REALTIME_TARGET_SETTINGS.items()}
     run, record = run_graph_and_read(config, out, timeout_s=timeout_s, pin_cpus=pin_cpus)
     columns = record.streams[STATE_TOPIC].columns()
     wall_s = float(run.done.get('wall_s', float('nan')))
@@ -163,7 +181,48 @@ def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bo
              'cpus': run.placement.describe() if run.placement else 'not pinned'}
     if config.mode == 'realtime':
         extra |= {key: run.done.get(key) for key in REALTIME_FIELDS}
+        misses = realtime_misses(run.done, **targets)
+        extra |= {'realtime_targets': targets, 'realtime_missed_targets': misses}
+        if misses:
+            print(f'soaring demo: warning: the real-time run {"; ".join(misses)}',
+                  file=sys.stderr)
     return columns, wall_s, extra
+
+
+def _write_interrupted(config: ClimbConfig, out: Path, bag: Path) -> str:
+    """summary.json (and climb.png when there are 2 or more states) of an interrupted run,
+    end_reason 'interrupted'; what was kept, in words."""
+    from soaring_sim.bags.run_bag import BagError, read_run
+
+    extra = {'mode': f'{config.mode} graph', 'end_reason': 'interrupted', 'interrupted': True,
+             'bag': str(bag)}
+    try:
+        record = read_run(bag)
+        stream = record.streams.get(STATE_TOPIC)
+    except BagError:
+        record, stream = None, None
+    if stream is None or len(stream) < 2:
+        out.mkdir(parents=True, exist_ok=True)
+        summary = {'species': config.species, 'vehicle': config.vehicle,
+                   'objective': config.objective, 'phi_deg': config.phi_deg, 'steps': 0,
+                   'initial_state': initial_state_of(config), 'code_version': code_version(),
+                   'message_counts': record.counts if record else {}} | extra
+        (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+        return 'no states: summary.json only'
+    _write_outputs(config, out, stream.columns(), float('nan'),
+                   extra | {'message_counts': record.counts})
+    return f'{len(stream)} states: summary.json and climb.png'
+
+
+def start_text(config: ClimbConfig) -> str:
+    """The start flown, one line: 'VW_ref 10 m/s, z0 1.5 m, V0 20 m/s, ...'."""
+    return (f'VW_ref {config.VW_ref_mps:g} m/s, z0 {config.z0_m:g} m, V0 {config.V0_mps:g} m/s, '
+            f'gamma0 {config.gamma0_deg:g} deg, psi0 {config.psi0_deg:g} deg, C_L0 {config.CL0:g}')
+
+
+def initial_state_of(config: ClimbConfig) -> dict[str, float]:
+    """The start a climb flies from (the wind too), as summary.json shows it."""
+    return {name: getattr(config, name) for name in INITIAL_STATE_FIELDS}
 
 
 def _fly_in_process(config: ClimbConfig):
@@ -177,11 +236,12 @@ def _write_outputs(config: ClimbConfig, out: Path, c: dict[str, Any], wall_s: fl
                    extra: dict[str, Any]) -> dict[str, Any]:
     from soaring_sim.graph.climb_figure import plot_climb
 
+    print(f'graph: writing {out}/summary.json and climb.png ...', file=sys.stderr, flush=True)
     out.mkdir(parents=True, exist_ok=True)
     climb = climb_summary_of(c)
     summary = {'species': config.species, 'vehicle': config.vehicle,
-               'objective': config.objective,
-               'phi_deg': config.phi_deg} | climb | {
+               'objective': config.objective, 'phi_deg': config.phi_deg,
+               'initial_state': initial_state_of(config)} | climb | {
         'wall_s': wall_s, 'rtf': climb['t_f_s'] / wall_s if wall_s > 0 else float('nan'),
         'dt_s': config.dt_s, 'code_version': code_version()} | extra
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')

@@ -12,6 +12,7 @@ import json
 import os
 import signal
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -85,7 +86,10 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
     """Fly ``config`` through the ROS 2 graph, recording to ``out_dir/bag``.
 
     ``node_params`` are further ROS parameters for the nodes (e.g. the dynamics node's
-    ``run_for_s``); a node ignores those it does not declare. ``pin_cpus``: in lockstep, the
+    ``run_for_s``); a node ignores those it does not declare. ``progress``: name each stage on
+    stderr as it starts, one line each ('graph: starting the recorder ...', 'waiting for the
+    sensor and the ESC ...', 'flying ...', 'flown (...); closing the bag ...'; off for a study
+    flying many climbs). ``pin_cpus``: in lockstep, the
     loop's nodes on one CPU and the recorder on the others (``soaring_sim.graph.cpus``), where
     there are two or more. Real time is left to the OS: pinned, its 500 Hz benchmark missed
     more deadlines (0.76% against 0.02%), the vehicle's off-loop work then competing with the
@@ -106,14 +110,16 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
                                {'bag_path': str(bag), 'required_state_subscribers': 2}
                                | (node_params or {}))
     sup = Supervisor(log_dir, ros_environment())
-    say = (lambda text: print(text, file=sys.stderr, flush=True)) if progress else (lambda _: None)
+    say = _sayer(progress)
     try:
         # The recorder is off the lockstep critical path and its QoS buffers what it has not
         # taken yet, so it yields the CPU to the loop on a 2-core machine.
+        say(f'starting the recorder ({bag}) ...')
         niceness = RECORDER_NICENESS_REALTIME if config.mode == 'realtime' else RECORDER_NICENESS
         sup.start('recorder', node_command('recorder', params), niceness=niceness,
                   cpus=cpus_of('recorder'))
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
+        say('waiting for the sensor and the ESC (until the recorder sees them) ...')
         for name in ('wind_sensor', 'esc_controller'):
             sup.start(name, node_command(name, params), cpus=cpus_of(name))
         # The vehicle starts only once the recorder has discovered the sensor and the ESC, so
@@ -124,13 +130,22 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         partial = log_dir / 'pids.json.part'  # renamed into place, so readers never see half
         partial.write_text(json.dumps({n: p.pid for n, p in sup.procs.items()}))
         partial.replace(log_dir / 'pids.json')
-        say(f'graph: {len(sup.procs)} nodes started (logs and pids.json in {log_dir}'
-            + (f'; {placement.describe()})' if placement else ')'))
-        sup.wait_all(timeout_s, lead='dynamics')
+        vehicle = '' if config.vehicle == 'point_mass' else f' ({config.vehicle})'
+        say(f'flying {config.species}{vehicle} J_{config.objective} phi={config.phi_deg:g} deg '
+            f'({config.mode}; {len(sup.procs)} nodes, logs and pids.json in {log_dir}'
+            + (f'; {placement.describe()}) ...' if placement else ') ...'))
+        closing: list[str] = []
+
+        def lead_done() -> None:
+            closing.append(_flown(sup.log_text('dynamics')))
+            say(f'{closing[0]}; closing the bag ...')
+        sup.wait_all(timeout_s, lead='dynamics', lead_done=lead_done)
+        if not closing:  # the recorder had closed the bag by the time the vehicle was seen done
+            say(_flown(sup.log_text('dynamics')))
     except KeyboardInterrupt:
         for sig in (signal.SIGINT, signal.SIGTERM):  # a second signal must not cut the close
             signal.signal(sig, signal.SIG_IGN)
-        say('graph: interrupted; stopping nodes and closing the bag')
+        say('interrupted; stopping nodes and closing the bag')
         # A terminal's Ctrl-C reaches every node; they are signalled only if it did not. The
         # recorder goes last, so that it takes every message the others published.
         sup.stop([n for n in sup.procs if n != 'recorder'], wait_first_s=1.0)
@@ -141,9 +156,31 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         sup.stop([n for n in ('dynamics', 'wind_sensor', 'esc_controller', 'recorder')
                   if n in sup.procs])
         raise
-    done_lines = [ln for ln in sup.log_text('dynamics').splitlines() if ln.startswith(DONE_PREFIX)]
-    done = json.loads(done_lines[-1][len(DONE_PREFIX):]) if done_lines else {}
-    return GraphRun(bag=bag, exit_codes=sup.codes(), done=done, placement=placement)
+    return GraphRun(bag=bag, exit_codes=sup.codes(), done=_done(sup.log_text('dynamics')),
+                    placement=placement)
+
+
+def _sayer(progress: bool) -> Callable[[str], None]:
+    """``text -> 'graph: text'`` on stderr, one line, when ``progress``; else nothing."""
+    if not progress:
+        return lambda _text: None
+    return lambda text: print(f'graph: {text}', file=sys.stderr, flush=True)
+
+
+def _done(dynamics_log: str) -> dict[str, Any]:
+    """What the dynamics node reported at the end (its last ``DONE_PREFIX`` line), or {}."""
+    lines = [ln for ln in dynamics_log.splitlines() if ln.startswith(DONE_PREFIX)]
+    return json.loads(lines[-1][len(DONE_PREFIX):]) if lines else {}
+
+
+def _flown(dynamics_log: str) -> str:
+    """'flown (reason, t_f s simulated in wall s)' from the dynamics node's done line."""
+    try:
+        done = _done(dynamics_log)
+        return (f'flown ({done["reason"]}, {done["t_f_s"]:.3g} s simulated in '
+                f'{done["wall_s"]:.3g} s)')
+    except (ValueError, KeyError, TypeError):
+        return 'flown'
 
 
 class GraphInterrupted(KeyboardInterrupt):
@@ -167,6 +204,7 @@ def run_graph_and_read(config: ClimbConfig, out_dir: Path, *, measurements: bool
     run = run_graph(config, out_dir, **run_options)
     if run.interrupted:
         raise GraphInterrupted(run.bag)
+    _sayer(run_options.get('progress', True))(f'reading the bag ({run.bag}) ...')
     record = read_run(run.bag)
     states = record.streams.get(STATE_TOPIC)
     if measurements:

@@ -32,7 +32,8 @@ def _readers() -> str:
     names = {'dynamics_node': PLANT_FIELDS,
              'sensor_node': [s.name for s in SENSOR_SETTINGS],
              'esc_node': [s.name for s in ESC_SETTINGS],
-             'recorder_node': 'all of them (stored in the bag\'s custom_data)'}
+             'recorder_node': 'none of them: it records what the three nodes report on '
+                              '/run/settings and writes that into the bag\'s custom_data'}
     lines = ['Which node reads which (ROS parameters of the same names):', '']
     for node, read in names.items():
         text = read if isinstance(read, str) else ', '.join(f'`{n}`' for n in read)

@@ -87,13 +87,15 @@ class Supervisor:
         return {name: proc.poll() for name, proc in self.procs.items()}
 
     def wait_all(self, timeout_s: float, *, lead: str | None = None, what: str = 'run',
-                 refusal: Refusal | None = None) -> None:
+                 refusal: Refusal | None = None,
+                 lead_done: Callable[[], None] | None = None) -> None:
         """Return when every process has exited cleanly; raise GraphError naming one that
         failed (or ``refusal``'s error for it), or when ``timeout_s`` has passed.
 
         With a ``lead`` process (the vehicle), the others may exit only after it: they get
         STOP_GRACE_S to finish by themselves once it is done, and are then stopped; one that
-        exits first is a failure.
+        exits first is a failure. ``lead_done`` is called once, when the lead has exited
+        cleanly and others are still running.
         """
         deadline = time.monotonic() + timeout_s
         drain_deadline: float | None = None
@@ -109,6 +111,8 @@ class Supervisor:
                 return
             if lead is not None and codes[lead] == 0 and drain_deadline is None:
                 drain_deadline = time.monotonic() + STOP_GRACE_S
+                if lead_done is not None:
+                    lead_done()
             elif lead is not None and codes[lead] is None:
                 early = [n for n, c in codes.items() if c == 0]
                 if early:

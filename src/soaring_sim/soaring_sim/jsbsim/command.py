@@ -19,7 +19,7 @@ from soaring_sim.core.species import VEHICLES
 from soaring_sim.jsbsim.climb_setup import climb_setup
 from soaring_sim.jsbsim.compare import TABLE_COLUMNS, Flights, ablation_of, compare, comparison_rows
 
-PROG = 'compare_vehicles'
+PROG = 'soaring compare_vehicles'
 JSBSIM_VEHICLES = tuple(v for v in VEHICLES if v != 'point_mass')
 
 

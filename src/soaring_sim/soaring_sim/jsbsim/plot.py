@@ -1,6 +1,7 @@
 """The comparison figure: the same climb flown by the point mass and by the JSBSim aircraft;
 the energy panel shows each vehicle's three flights (ESC, dither alone, constant C_L), the
-others the ESC flights."""
+others the ESC flights. Colour is the vehicle in every panel; line style tells the rest (the
+part flown, C_L target against flown, alpha against elevator)."""
 
 from __future__ import annotations
 
@@ -11,31 +12,40 @@ import numpy as np
 from soaring_sim.core.ablation import PART_LABELS
 from soaring_sim.jsbsim.compare import Flights, inner_loop_of
 
-PANELS = [('t (s)', 'E - E0 (J)'), ('t (s)', 'C_L: target (dashed), flown'),
+VEHICLE_COLOURS = ('tab:blue', 'tab:orange')
+PANELS = [('t (s)', 'E - E0 (J)'), ('t (s)', 'C_L: flown (wide), target (dashed)'),
           ('t (s)', 'alpha, elevator (deg)'), ('t (s)', 'load factor n'),
           ('y upwind (m)', 'z (m)'), ('x across wind (m)', 'y upwind (m)')]
 PART_STYLES = {'esc': '-', 'dither': '--', 'constant': ':'}
 """Line style of each part's energy curve."""
+ANGLE_STYLES = {'alpha_rad': ('-', 'alpha'), 'elevator_rad': ('-.', 'elevator')}
+"""Line style and name of each angle of the JSBSim inner loop."""
 
 
 def plot_comparison(flights: Flights, path: Path) -> Path:
-    """Energy of all flights; C_L target against flown, alpha and elevator, load factor, and
-    the path of the ESC flights."""
+    """Energy of all flights; C_L flown (wide, pale) under its target (dashed, on top), alpha
+    (solid) and elevator (dash-dot) of the vehicles that report them, load factor, and the path
+    of the ESC flights; one colour per vehicle throughout."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(3, 2, figsize=(11, 10))
-    for colour, (name, parts) in zip(('tab:blue', 'tab:orange'), flights.items(), strict=False):
+    for i, (colour, (name, parts)) in enumerate(zip(VEHICLE_COLOURS, flights.items(),
+                                                    strict=False)):
         for part, tr in parts.items():
             E = tr.column('E')
             axes[0, 0].plot(tr.t_s, E - E[0], PART_STYLES[part], color=colour,
                             label=f'{name} {PART_LABELS[part]}: {E[-1] - E[0]:.1f} J')
         tr = parts['esc']
         inner, t = inner_loop_of(tr), tr.t_s
-        axes[0, 1].plot(t, inner['C_L_target'], '--', color=colour, label=f'{name} target')
-        axes[0, 1].plot(t, inner['C_L_flown'], color=colour, label=f'{name} flown')
-        if 'alpha_rad' in inner:
-            axes[1, 0].plot(t, np.degrees(inner['alpha_rad']), label=f'{name} alpha')
-            axes[1, 0].plot(t, np.degrees(inner['elevator_rad']), label=f'{name} elevator')
+        axes[0, 1].plot(t, inner['C_L_flown'], color=colour, lw=4, alpha=0.35,
+                        label=f'{name} flown')
+        # interleaved dashes: where the two targets coincide both colours still show
+        axes[0, 1].plot(t, inner['C_L_target'], ls=(4 * i, (4, 4)), color=colour, lw=1.4,
+                        zorder=3, label=f'{name} target')
+        for key, (style, angle) in ANGLE_STYLES.items():
+            if key in inner:
+                axes[1, 0].plot(t, np.degrees(inner[key]), style, color=colour,
+                                label=f'{name} {angle}')
         axes[1, 1].plot(t, tr.column('n'), color=colour, label=name)
         axes[2, 0].plot(tr.x[:, 1], tr.x[:, 2], color=colour, label=name)
         axes[2, 1].plot(tr.x[:, 0], tr.x[:, 1], color=colour, label=name)
@@ -46,6 +56,10 @@ def plot_comparison(flights: Flights, path: Path) -> Path:
         ax.legend(fontsize=7)
     axes[0, 0].set_title('ESC (solid), dither alone (dashed), constant C_L (dotted)',
                          fontsize=9)
+    axes[1, 0].set_title('alpha (solid), elevator (dash-dot)', fontsize=9)
+    low, high = axes[0, 1].get_ylim()  # head room: the legend above the curves, not on them
+    axes[0, 1].set_ylim(low, high + 0.4 * (high - low))
+    axes[0, 1].legend(fontsize=7, ncol=2, loc='upper center')
     fig.suptitle('The same climb and ESC: point mass against JSBSim (other panels: the ESC '
                  'flights)')
     fig.tight_layout()

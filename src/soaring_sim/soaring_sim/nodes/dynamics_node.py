@@ -36,10 +36,12 @@ from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 
 from soaring_common.contract import (
     CLOCK_TOPIC,
     COMMAND_TOPIC,
+    END_TOPIC,
     INNER_LOOP_TOPIC,
     LINK_QOS,
     ODOM_TOPIC,
@@ -55,6 +57,7 @@ from soaring_common.params import (
     fail,
 )
 from soaring_common.settings import Setting
+from soaring_common.settings_report import SETTINGS_QOS, report_settings
 from soaring_common.signals import flush_publishers, init_with_stop_request
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
 from soaring_common.spin import spin_until
@@ -108,6 +111,8 @@ class DynamicsNode(Node):
         super().__init__(NODE_NAME)
         values = declare_settings(self, SETTINGS)
         node_values = {name: values.pop(name) for name in NODE_SETTINGS}
+        self.settings_report = report_settings(self, 'vehicle', values)
+        self.end_pub = self.create_publisher(String, END_TOPIC, SETTINGS_QOS)
         self.required_subscribers = node_values['required_state_subscribers']
         self.command_timeout_s = node_values['command_timeout_s']
         self.config = stepping_config(config_from_mapping(values))
@@ -235,12 +240,18 @@ class DynamicsNode(Node):
         return {'mode': self.config.mode, 'dt_s': self.vehicle.dt_s,
                 'laps': self.laps} | self.driver.report()
 
+    def report_end(self, reason: str, **details: Any) -> None:
+        """Say on /run/end (latched) how the run ended: ``reason`` (a climb end, run_for_s,
+        ``interrupted`` or ``failed``), the steps flown and t_f."""
+        end = {'reason': reason, 'steps': self.k, 't_f_s': stamp_seconds(self.stamp_ns)}
+        self.end_pub.publish(String(data=json.dumps(end | details)))
+
     def flush(self) -> None:
         """Publish what is held back, then wait until every subscriber has acknowledged what
         was published."""
         self.driver.publish_trailing()
         flush_publishers([p for p in (self.clock_pub, self.state_pub, self.odom_pub,
-                                      self.inner_pub) if p is not None])
+                                      self.inner_pub, self.end_pub) if p is not None])
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -263,10 +274,14 @@ def main(argv: list[str] | None = None) -> None:
             print(f'{STOPPED_PREFIX}{json.dumps(node.report() | {"steps": node.k})}', flush=True)
         print(f'{NODE_NAME}: interrupted at step {node.k}', file=sys.stderr, flush=True)
         node.flush()
+        node.report_end('interrupted')
+        flush_publishers([node.end_pub])
         node.destroy_node()
         rclpy.try_shutdown()
         sys.exit(EXIT_INTERRUPTED)
     if node.error is not None:
+        node.report_end('failed', error=node.error)
+        flush_publishers([node.end_pub])
         fail(NODE_NAME, node.error, EXIT_PEER_LOST)
     finished = time.monotonic()
     wall_s = finished - started
@@ -276,6 +291,8 @@ def main(argv: list[str] | None = None) -> None:
     node.flush()
     t_f = stamp_seconds(node.stamp_ns)
     reason = node.end_reason
+    node.report_end(str(reason))
+    flush_publishers([node.end_pub])
     node.get_logger().info(f'climb ended ({reason}) after {node.k} steps, t_f = {t_f:.3f} s')
     done = {'reason': reason, 'steps': node.k, 't_f_s': t_f, 'wall_s': wall_s,
             'first_step_s': wall_s - stepping_s,

@@ -22,7 +22,32 @@ from typing import Any
 
 import numpy as np
 
+from soaring_common.settings import Setting
 from soaring_sim.core.config import ClimbConfig, validate
+
+REALTIME_TARGET_SETTINGS: dict[str, Setting] = {s.name: s for s in (
+    Setting(name='max_missed_pct', kind=float, default=0.1, unit='%', low=0.0,
+            doc='share of steps whose deadline a real-time run may miss before it warns'),
+    Setting(name='max_p99_latency_ms', kind=float, default=2.0, unit='ms', low=0.0,
+            low_open=True, doc='p99 command latency above which a real-time run warns'),
+)}
+"""What a real-time run is held to (soaring demo warns, bench_realtime gives a verdict)."""
+
+
+def realtime_misses(done: dict[str, Any], *, max_missed_pct: float,
+                    max_p99_latency_ms: float) -> list[str]:
+    """What a real-time run's report (the dynamics node's figures) misses of its targets, one
+    phrase each ([] when it meets them)."""
+    steps = max(1, int(done.get('steps') or 0))
+    missed_pct = 100.0 * float(done.get('missed_deadlines') or 0) / steps
+    p99 = float(done.get('latency_ms_p99', math.nan))
+    out = []
+    if missed_pct > max_missed_pct:
+        out.append(f'missed {missed_pct:.2f}% of its deadlines (target <= {max_missed_pct:g}%)')
+    if not (math.isfinite(p99) and p99 < max_p99_latency_ms):
+        out.append(f'p99 command latency {p99:.3g} ms (target < {max_p99_latency_ms:g} ms)')
+    return out
+
 
 MAX_PENDING = 10_000
 """States remembered while awaiting their command (oldest forgotten first)."""

@@ -1,7 +1,11 @@
 """The recorder: raw subscriptions to the run's topics, written to an MCAP rosbag2 bag.
 
 What is stored is the serialized message exactly as it crossed DDS, timestamped with the
-message's own stamp (simulation time). The run's settings go into custom_data['soaring.run'].
+message's own stamp (simulation time). The run's settings are learned from the nodes that fly
+it: each reports its own on the latched /run/settings (recorded, stamped 0), and the recorder
+writes their union into custom_data['soaring.run'] (``bags.run_meta``), naming what no node
+reported; it keeps no settings of its own but the bag's. The vehicle's /run/end says how the run
+ended (recorded, stamped with the last state's time).
 The bag is closed (metadata.yaml written) once every publisher it was recording has left the
 graph. Ctrl-C or SIGTERM asks it to finish: it goes on taking what is in flight until its
 publishers are gone (at most DRAIN_MAX_S), so an interrupted run loses nothing it published; a
@@ -14,26 +18,33 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import rclpy
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 
 from soaring_common.contract import (
     CLOCK_TOPIC,
     COMMAND_TOPIC,
+    END_TOPIC,
     INNER_LOOP_TOPIC,
     LINK_DEPTH,
     LINK_QOS,
     MEASUREMENT_TOPIC,
     ODOM_TOPIC,
+    SETTINGS_TOPIC,
     STATE_TOPIC,
 )
 from soaring_common.params import EXIT_INTERRUPTED, declare_settings, exit_on_help, fail
+from soaring_common.run_settings import parse_report
 from soaring_common.settings import Setting
+from soaring_common.settings_report import RECORDER_SETTINGS_QOS, SETTINGS_QOS
 from soaring_common.signals import StopRequest
 from soaring_common.spin import spin_until
 from soaring_sim.bags.run_bag import (
@@ -43,8 +54,7 @@ from soaring_sim.bags.run_bag import (
     cdr_leading_stamp_ns,
     reliable_qos,
 )
-from soaring_sim.core.config import CLIMB_SETTINGS, ClimbConfig, config_from_mapping
-from soaring_sim.core.version import code_version
+from soaring_sim.bags.run_meta import run_metadata
 
 NODE_NAME = 'recorder'
 TOPICS = {
@@ -54,6 +64,16 @@ TOPICS = {
     MEASUREMENT_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
     COMMAND_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
 }
+"""The run's links, each in the bag from the start."""
+REPORT_TOPICS = {SETTINGS_TOPIC: (String, 'std_msgs/msg/String'),
+                 END_TOPIC: (String, 'std_msgs/msg/String')}
+"""The nodes' reports: what they fly with, and how the run ended."""
+LATE_TOPICS = {INNER_LOOP_TOPIC: (JointState, 'sensor_msgs/msg/JointState')}
+"""Topics only a vehicle with inner loops publishes (the JSBSim glider): subscribed once the
+vehicle's report names such a vehicle (the link is transient-local, so its history from step 0
+arrives then) and in the bag from their first message. An idle subscription from the start cost
+the recorder enough, for a point-mass run at 5,000 steps/s, to fall hundreds of messages
+behind."""
 IDLE_BEFORE_CLOSE_S = 0.5
 IDLE_AFTER_SIGNAL_S = 0.2
 DRAIN_MAX_S = 2.0
@@ -76,8 +96,9 @@ BAG_SETTINGS: dict[str, Setting] = {s.name: s for s in (
             doc='start a new MCAP file once the current one spans this much log (simulation) '
                 'time, as ros2 bag record --max-bag-duration (0: no limit)'),
 )}
-SETTINGS = (*CLIMB_SETTINGS.values(), *BAG_SETTINGS.values())
-SUMMARY = 'records the five topics of a run, raw, to a rosbag2 MCAP bag'
+SETTINGS = tuple(BAG_SETTINGS.values())
+SUMMARY = ('records the run\'s five topics and its nodes\' /run/settings and /run/end reports, '
+           'raw, to a rosbag2 MCAP bag; the run\'s settings come from those reports')
 
 
 def bag_options(values: dict[str, object]) -> dict[str, object]:
@@ -90,17 +111,6 @@ def bag_options(values: dict[str, object]) -> dict[str, object]:
             'max_bag_duration_ns': round(values['max_bag_duration'] * 1e9)}
 
 
-def run_metadata(config: ClimbConfig) -> dict[str, object]:
-    """The JSON object stored under custom_data['soaring.run']."""
-    airframe = config.airframe()
-    return config.as_dict() | {
-        'm_kg': airframe.m_kg, 'S_m2': airframe.S_m2, 'AR': airframe.AR,
-        'VW_ref': config.VW_ref_mps, 'z_ref': config.z_ref_m, 'h0': config.h0_m,
-        'esc_gains': {'omega_radps': config.omega_radps, 'a1': config.a1, 'a2': config.a2},
-        'code_version': code_version(),
-    }
-
-
 class RecorderNode(Node):
     """Writes every message of TOPICS (and /bird/inner_loop for a JSBSim vehicle) to the bag at
     ``bag_path``."""
@@ -108,24 +118,31 @@ class RecorderNode(Node):
     def __init__(self, stop: StopRequest) -> None:
         super().__init__(NODE_NAME)
         self.stop = stop
-        values = declare_settings(self, SETTINGS)
-        bag = {name: values.pop(name) for name in BAG_SETTINGS}
-        storage = bag_options(bag)
-        config = config_from_mapping(values)
-        qos = reliable_qos(depth=LINK_DEPTH, transient_local=True)
+        storage = bag_options(declare_settings(self, SETTINGS))
+        self.reports: list[dict[str, Any]] = []
         try:
-            self.bag = BagRecorder(Path(str(bag['bag_path'])),
-                                   {RUN_KEY: json.dumps(run_metadata(config))}, **storage)
+            self.bag = BagRecorder(Path(str(self.get_parameter('bag_path').value)),
+                                   {RUN_KEY: json.dumps(run_metadata([]))}, **storage)
         except BagError as exc:
             raise ValueError(str(exc)) from None
         self.subs = []
         self.topics = dict(TOPICS)
-        if config.vehicle != 'point_mass':  # its inner loops are part of the run
-            self.topics[INNER_LOOP_TOPIC] = (JointState, 'sensor_msgs/msg/JointState')
+        self.latest_stamp_ns = 0
+        link = reliable_qos(depth=LINK_DEPTH, transient_local=True)
         for topic, (msg_type, type_name) in self.topics.items():
-            self.bag.add_topic(topic, type_name, qos)
+            self.bag.add_topic(topic, type_name, link)
             self.subs.append(self.create_subscription(
                 msg_type, topic, self._writer_for(topic), LINK_QOS, raw=True))
+        reports = reliable_qos(depth=SETTINGS_QOS.depth, transient_local=True)
+        for topic, (msg_type, type_name) in REPORT_TOPICS.items():
+            self.bag.add_topic(topic, type_name, reports)
+            self.subs.append(self.create_subscription(
+                msg_type, topic, self._report_writer_for(topic), RECORDER_SETTINGS_QOS,
+                raw=True))
+        self.link_qos = link
+        self.resubscribe = False
+        """A subscription was added: the spin loop must take it among its hot ones."""
+        self.topics |= REPORT_TOPICS
         self.seen_publisher = False
         self.announced: set[str] = set()
         self.last_message = time.monotonic()
@@ -137,8 +154,50 @@ class RecorderNode(Node):
     def _writer_for(self, topic: str):
         def write(data: bytes) -> None:
             self.last_message = time.monotonic()
-            self.bag.write(topic, cdr_leading_stamp_ns(data), data)
+            stamp = cdr_leading_stamp_ns(data)
+            self.latest_stamp_ns = max(self.latest_stamp_ns, stamp)
+            self.bag.write(topic, stamp, data)
         return write
+
+    def _late_writer_for(self, topic: str, type_name: str, qos: Any):
+        def write(data: bytes) -> None:
+            if topic not in self.bag.counts:
+                self.bag.add_topic(topic, type_name, qos)
+                self.topics[topic] = LATE_TOPICS[topic]
+            self._writer_for(topic)(data)
+        return write
+
+    def _report_writer_for(self, topic: str):
+        def write(data: bytes) -> None:
+            self.last_message = time.monotonic()
+            # a settings report belongs to the start of the run, the end to its last state
+            stamp = 0 if topic == SETTINGS_TOPIC else self.latest_stamp_ns
+            self.bag.write(topic, stamp, data)
+            if topic == SETTINGS_TOPIC:
+                self.learn(deserialize_message(data, String).data)
+        return write
+
+    def learn(self, text: str) -> None:
+        """Take one node's settings report into the bag's run settings."""
+        try:
+            self.reports.append(parse_report(text))
+        except ValueError as exc:
+            self.get_logger().warning(str(exc))
+            return
+        meta = run_metadata(self.reports)
+        self.bag.set_custom_data(RUN_KEY, json.dumps(meta))
+        if meta.get('vehicle', 'point_mass') != 'point_mass':
+            self.subscribe_late()
+
+    def subscribe_late(self) -> None:
+        """Subscribe to LATE_TOPICS (once)."""
+        for topic, (msg_type, type_name) in LATE_TOPICS.items():
+            if any(sub.topic_name == topic for sub in self.subs):
+                continue
+            self.subs.append(self.create_subscription(
+                msg_type, topic, self._late_writer_for(topic, type_name, self.link_qos),
+                LINK_QOS, raw=True))
+            self.resubscribe = True
 
     def watch_publishers(self) -> None:
         """Report each topic's first publisher; close once all are gone and all is quiet."""
@@ -178,7 +237,12 @@ def main(argv: list[str] | None = None) -> None:
         fail(NODE_NAME, f'bad parameter: {exc}')
     print(f'{NODE_NAME}: ready', flush=True)
     try:
-        spin_until(node, node.subs, node.done, batch_s=BATCH_S)
+        while True:  # spun again, with its new subscription, when one was added
+            spin_until(node, list(node.subs), lambda: node.done() or node.resubscribe,
+                       batch_s=BATCH_S)
+            if node.done():
+                break
+            node.resubscribe = False
     finally:
         StopRequest.ignore_further()
         node.bag.close()

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from soaring_common import progress as bars
 from soaring_common.cli import OneLineParser, finite_float, parse_assignments, whole_number
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
 from soaring_common.signals import interrupt_on_signals
@@ -25,7 +26,7 @@ from soaring_sim.core.version import code_version
 from soaring_sim.optimal.ocp_args import add_ocp_arguments
 from soaring_sim.optimal.readings import DEFAULT_READING, READINGS, T_F_MIN_S
 
-PROG = 'fig2g'
+PROG = 'soaring fig2g'
 EXIT_SOLVE_FAILED = EXIT_RUN_FAILED
 ALL_READINGS = 'all'
 MIN_INTERVALS = 4
@@ -47,8 +48,7 @@ def _bound_s(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog=PROG, description=DESCRIPTION,
-                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser = OneLineParser(prog=PROG, description=DESCRIPTION)
     parser.add_argument('--out', type=Path, default=Path('runs/optimal'),
                         help='output directory (figures, tables, report)')
     parser.add_argument('--reading', choices=[*READINGS, ALL_READINGS], default=ALL_READINGS,
@@ -85,6 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         from soaring_sim.optimal import climb_ocp
         from soaring_sim.optimal.fig2g import (
             GAP_COLUMNS,
+            SPECIES,
             TABLE_COLUMNS,
             markdown_table,
             run_study,
@@ -101,16 +102,21 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
 
     def progress(line: str) -> None:
-        print(line, file=sys.stderr, flush=True)
+        bars.say(line)
 
     source = 'paper_reading.fig2_config'
     figures = {name: 'fig2g.png' if i == 0 else f'fig2g_{name}.png'
                for i, name in enumerate(readings)}
+    gap_solves = 0 if args.no_species else len(SPECIES) * len(readings)
+    progress(f'{PROG}: {config.species} at phi {config.phi_deg:g} deg ({source}), {n} '
+             f'intervals, readings {", ".join(readings)}')
+    # at most: each fixed bound and the ESC's t_f per reading, then the species' gaps
+    solves = bars.bar(desc=f'{PROG}: solving', unit='solve', total=len(readings) * (
+        len(set(args.t_f_max_s)) + 1) + gap_solves)
     try:
-        progress(f'{PROG}: {config.species} at phi {config.phi_deg:g} deg ({source}), {n} '
-                 f'intervals, readings {", ".join(readings)}')
         study = run_study(config, readings=readings, fixed_t_f_max_s=args.t_f_max_s,
-                          n_intervals=n, progress=progress)
+                          n_intervals=n, progress=progress, solved=solves.update)
+        solves.total = solves.n + gap_solves  # the ESC's t_f may be one of the fixed bounds
         write_table(study.rows, TABLE_COLUMNS, args.out / 'fig2g_table.csv',
                     args.out / 'fig2g_table.md')
         for name, file_name in figures.items():
@@ -119,15 +125,19 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_species:
             progress('species gaps at t_f_max = t_f_ESC (phi and --set as above)')
             gaps = species_gaps(lambda name: config_for(name, args.phi_deg, overrides),
-                                readings=readings, n_intervals=n, progress=progress)
+                                readings=readings, n_intervals=n, progress=progress,
+                                solved=solves.update)
             write_table(gaps, GAP_COLUMNS, args.out / 'fig2g_species.csv',
                         args.out / 'fig2g_species.md')
     except KeyboardInterrupt:
+        solves.close()
         print(f'{PROG}: interrupted', file=sys.stderr)
         return EXIT_INTERRUPTED
     except (RuntimeError, ValueError) as exc:
+        solves.close()
         print(f'{PROG}: solve failed: {exc}', file=sys.stderr)
         return EXIT_SOLVE_FAILED
+    solves.close()
     verdicts = caption_verdicts(study.rows, readings, study.esc.t_f_s, study.esc.delta_E_J,
                                 (config.CL_min, config.CL_max))
     report = {'code_version': code_version(), 'config': config.as_dict(),

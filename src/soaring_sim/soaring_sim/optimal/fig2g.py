@@ -120,8 +120,10 @@ class Fig2gStudy:
 
 def run_study(config: ClimbConfig, *, readings: Sequence[str] = (DEFAULT_READING,),
               fixed_t_f_max_s: Sequence[float] = FIXED_T_F_MAX_S,
-              n_intervals: int = N_INTERVALS, progress: Progress = print) -> Fig2gStudy:
-    """Fly the ESC climb, then solve the optimum for each reading and t_f_max of the plan."""
+              n_intervals: int = N_INTERVALS, progress: Progress = print,
+              solved: Callable[[], None] = lambda: None) -> Fig2gStudy:
+    """Fly the ESC climb, then solve the optimum for each reading and t_f_max of the plan
+    (``progress`` takes a line per climb and solve, ``solved`` is called after each solve)."""
     esc = fly_esc(config)
     progress(f'ESC climb: t_f {esc.t_f_s:.4g} s, delta_E {esc.delta_E_J:.4g} J '
              f'({esc.trajectory.end_reason}, {esc.wall_s:.3f} s wall); '
@@ -137,15 +139,18 @@ def run_study(config: ClimbConfig, *, readings: Sequence[str] = (DEFAULT_READING
             rows.append(optimum_row(config, optimum, esc.delta_E_J,
                                     esc.ablation.constant_J))
             progress(_line(optimum))
+            solved()
     return Fig2gStudy(config=config, esc=esc, optima=optima, rows=rows + [esc.row()])
 
 
 def species_gaps(config_for: ConfigFor, species: Sequence[str] = SPECIES, *,
                  readings: Sequence[str] = (DEFAULT_READING,), n_intervals: int = N_INTERVALS,
-                 progress: Progress = print) -> list[dict[str, Any]]:
+                 progress: Progress = print,
+                 solved: Callable[[], None] = lambda: None) -> list[dict[str, Any]]:
     """Per species and reading: the optimal gain at t_f_max = that species' ESC t_f against
     the ESC gain (J and %) and against constant C_L (J), with the ESC climb's three-way
-    columns (THREE_WAY_COLUMNS)."""
+    columns (THREE_WAY_COLUMNS); ``progress`` takes a line per solve, ``solved`` is called
+    after each."""
     rows = []
     for name in species:
         config = config_for(name)
@@ -165,6 +170,7 @@ def species_gaps(config_for: ConfigFor, species: Sequence[str] = SPECIES, *,
             progress(f'{name} [{reading}]: ESC {esc.delta_E_J:.4g} J in {esc.t_f_s:.4g} s, '
                      f'optimum {optimum.delta_E_J:.4g} J in {s.t_f_s:.4g} s (gap {gap:+.4g} J, '
                      f'{rows[-1]["gap_pct"]:+.3g}%), IPOPT {s.status}')
+            solved()
     return rows
 
 

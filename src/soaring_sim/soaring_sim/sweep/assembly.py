@@ -31,14 +31,17 @@ from soaring_sim.sweep.bag import (
 from soaring_sim.sweep.bag import SAMPLE_FIELDS as BAG_SAMPLE_FIELDS
 from soaring_sim.sweep.chunks import Chunk, chunk_path, read_chunk
 from soaring_sim.sweep.config import SweepConfig, count_lines
+from soaring_sim.sweep.grid_sample import GridSample, describe
 from soaring_sim.sweep.selection import Counts, add_counts, chunk_counts, empty_counts, stage_masks
 
 STAMPS = 'climb id in us; resample r of a climb at +(r + 1) ns'
 
 
 def write_bag(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk],
-              limit: int | None) -> tuple[Counts, dict[str, int]]:
-    """Assemble the finished ``chunks`` into ``out_dir/bag``; the counts and messages per
+              limit: int | None, sample: GridSample | None = None
+              ) -> tuple[Counts, dict[str, int]]:
+    """Assemble the finished ``chunks`` (of the grid, its first ``limit`` combinations or a
+    grid ``sample``, as in custom_data) into ``out_dir/bag``; the counts and messages per
     topic."""
     staging = out_dir / '.bag.partial'  # the bag is built in staging/bag (so its MCAP file
     shutil.rmtree(staging, ignore_errors=True)  # is bag.mcap), then moved into place
@@ -50,8 +53,7 @@ def write_bag(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk],
     for chunk in chunks:
         arrays = read_chunk(chunk_path(out_dir, config, chunk), config, chunk)
         species, objective = groups[chunk.group]
-        initial = config.setting_values(chunk.group, np.arange(chunk.start, chunk.stop),
-                                        INITIAL_FIELDS)
+        initial = config.setting_values(chunk.group, chunk.indices(), INITIAL_FIELDS)
         masks = stage_masks(config, arrays, initial['VW_ref_mps'])
         add_counts(counts, f'{species} {objective}',
                    chunk_counts(config, arrays, initial['VW_ref_mps']))
@@ -59,6 +61,8 @@ def write_bag(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk],
     ids = {'species': list(config.species), 'objectives': list(config.objectives)}
     writer.close({'config': config.as_dict(), **ids, 'end_reasons': list(END_REASONS),
                   'code_version': code_version(), 'counts': counts, 'limit': limit,
+                  'sample': None if sample is None else sample.as_dict(),
+                  'flown': describe(config.combinations(), limit, sample),
                   'grid': count_lines(config), 'combinations': config.combinations(),
                   'simulations': config.simulations(), 'stamps': STAMPS})
     bag = out_dir / 'bag'

@@ -1,10 +1,12 @@
 """Chunks of a sweep: the plan, flying one with the batch engine, and its file.
 
-A chunk is one species-objective and a contiguous range of its combination indices; its climbs
-keep their global ids (see soaring_sim.sweep.config), so a climb's result and its sampled
-instants do not depend on the chunking, the worker or the order. A finished chunk is the file
-``DIR/chunks/<name>.npz``, written to a temporary name and then renamed (``os.replace``), so a
-file that exists is whole; ``DIR/sweep.json`` names the config the chunks belong to.
+A chunk is one species-objective and a contiguous range of its combination indices, or, in a
+sweep of a grid sample (soaring_sim.sweep.grid_sample), a contiguous range of the sample's sorted
+combination indices; its climbs keep their global ids (see soaring_sim.sweep.config), so a
+climb's result and its sampled instants do not depend on the chunking, the sample, the worker
+or the order. A finished chunk is the file ``DIR/chunks/<name>.npz``, written to a temporary
+name and then renamed (``os.replace``), so a file that exists is whole; ``DIR/sweep.json`` names
+the config the chunks belong to and the grid sample, if any.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +29,7 @@ from soaring_sim.core.batch import (
 from soaring_sim.core.compiled import fly_batch_with
 from soaring_sim.core.version import code_version
 from soaring_sim.sweep.config import SweepConfig
+from soaring_sim.sweep.grid_sample import GridSample
 
 FILTERS = {'all': all_instants, 'upwind': upwind_instants,
            'airspeed_floor': airspeed_floor_instants}
@@ -43,33 +46,53 @@ class SweepError(Exception):
 
 @dataclass(frozen=True)
 class Chunk:
-    """Combinations start..stop-1 of group ``group`` (index into SweepConfig.groups())."""
+    """Combinations start..stop-1 of group ``group`` (index into SweepConfig.groups()); in a
+    sampled sweep, ``combos`` holds the combination indices and start..stop are their places
+    in the sample."""
 
     group: int
     start: int
     stop: int
+    combos: tuple[int, ...] | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return self.stop - self.start
 
+    def indices(self) -> np.ndarray:
+        """The chunk's combination indices (int64)."""
+        if self.combos is None:
+            return np.arange(self.start, self.stop, dtype=np.int64)
+        return np.asarray(self.combos, dtype=np.int64)
+
     def name(self, config: SweepConfig) -> str:
         species, objective = config.groups()[self.group]
-        return f'{species}-{objective}-{self.start:07d}-{self.stop:07d}'
+        sampled = '' if self.combos is None else 'sample-'
+        return f'{species}-{objective}-{sampled}{self.start:07d}-{self.stop:07d}'
 
 
-def plan_chunks(config: SweepConfig, limit: int | None = None) -> list[Chunk]:
+def plan_chunks(config: SweepConfig, limit: int | None = None,
+                sample: GridSample | None = None) -> list[Chunk]:
     """Every chunk of the sweep, group by group; with ``limit``, only the first ``limit``
-    combinations of each group (the chunks before the cut are those of the full sweep)."""
-    total = config.combinations() if limit is None else min(limit, config.combinations())
+    combinations of each group (the chunks before the cut are those of the full sweep); with
+    ``sample``, the sample's combinations of each group (the same in every group), in chunks
+    of ``chunk_size`` of them. ValueError for both."""
     size = config.chunk_size
+    groups = range(len(config.groups()))
+    if sample is not None:
+        if limit is not None:
+            raise ValueError('a sweep takes either a limit or a grid sample, not both')
+        combos = sample.combos(config.combinations()).tolist()
+        return [Chunk(g, start, min(start + size, len(combos)),
+                      tuple(combos[start:start + size]))
+                for g in groups for start in range(0, len(combos), size)]
+    total = config.combinations() if limit is None else min(limit, config.combinations())
     return [Chunk(g, start, min(start + size, total))
-            for g in range(len(config.groups())) for start in range(0, total, size)]
+            for g in groups for start in range(0, total, size)]
 
 
 def climb_ids(config: SweepConfig, chunk: Chunk) -> np.ndarray:
     """Global ids of a chunk's climbs."""
-    offset = chunk.group * config.combinations()
-    return np.arange(offset + chunk.start, offset + chunk.stop, dtype=np.int64)
+    return chunk.group * config.combinations() + chunk.indices()
 
 
 DEFAULT_ENGINE = 'compiled'
@@ -85,7 +108,7 @@ def fly_chunk(config: SweepConfig, chunk: Chunk,
     spec = SampleSpec(resamples=config.resamples, seed=config.sample_seed,
                       every_steps=config.every_steps, keep=FILTERS[config.selection.sample_filter],
                       order=config.sample_order)
-    configs = config.climb_configs(chunk.group, chunk.start, chunk.stop)
+    configs = config.climb_configs_at(chunk.group, chunk.indices())
     floor = np.full(len(ids), config.floor_mps(species))
     result = fly_batch_with(engine, configs, climb_ids=ids, samples=spec, sample_floor_mps=floor,
                             threads=1)
@@ -122,10 +145,12 @@ def read_chunk(path: Path, config: SweepConfig, chunk: Chunk) -> dict[str, np.nd
     return arrays
 
 
-def prepare_dir(out_dir: Path, config: SweepConfig) -> None:
-    """Create ``out_dir`` or check that its chunks belong to this config (SweepError)."""
+def prepare_dir(out_dir: Path, config: SweepConfig, sample: GridSample | None = None) -> None:
+    """Create ``out_dir`` or check that its chunks belong to this config and this grid sample
+    (None: the grid in order, whole or a ``limit``'s prefix) (SweepError)."""
     manifest = out_dir / MANIFEST
     settings = config.as_dict()
+    wanted = None if sample is None else sample.as_dict()
     if manifest.exists():
         try:
             stored = json.loads(manifest.read_text())
@@ -134,12 +159,21 @@ def prepare_dir(out_dir: Path, config: SweepConfig) -> None:
         if stored.get('config') != json.loads(json.dumps(settings)):
             raise SweepError(f'{out_dir} holds chunks of another sweep config; '
                              'choose another --out')
+        if stored.get('sample') != wanted:
+            raise SweepError(f'{out_dir} holds chunks of {_flown(stored.get("sample"))}, not of '
+                             f'{_flown(wanted)}; choose another --out')
         return
     (out_dir / 'chunks').mkdir(parents=True, exist_ok=True)
     partial = manifest.with_name(f'.{MANIFEST}.partial')
-    partial.write_text(json.dumps({'config': settings, 'code_version': code_version()},
-                                  indent=2) + '\n')
+    partial.write_text(json.dumps({'config': settings, 'sample': wanted,
+                                   'code_version': code_version()}, indent=2) + '\n')
     os.replace(partial, manifest)
+
+
+def _flown(sample: dict[str, int] | None) -> str:
+    if sample is None:
+        return 'the grid in order (a whole or --limit sweep)'
+    return f'a sample of {sample["climbs"]:,} climbs per species-objective (seed {sample["seed"]})'
 
 
 def missing_chunks(out_dir: Path, config: SweepConfig, chunks: Sequence[Chunk]) -> list[Chunk]:

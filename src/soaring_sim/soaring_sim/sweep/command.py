@@ -1,13 +1,21 @@
 """``sweep``: fly a Table 2 sweep on the batch engine (Dask by default) and write its bag.
 
     sweep configs/pennycuick.yaml --out runs/pennycuick
-    sweep configs/richardson.yaml --out runs/richardson --limit 2000 --no-dask
+    sweep configs/richardson.yaml --out runs/quick --sample 2000 --no-dask
 
 Prints the grid's combinations and simulations beside the paper's, flies the chunks the output
 directory lacks (a killed sweep resumes from its finished chunks), then prints the counts kept
 at each selection stage, every reading's counts against the paper's 10,691 (with
 ``--with-sweep OTHER_DIR``, those of both sweeps together) and writes DIR/bag and
 DIR/summary.json.
+
+``--sample N`` flies N combinations of each species-objective drawn uniformly without
+replacement (``--sample-seed``, default 0; the same combinations for every species-objective),
+a spread of the grid for a quick look, and its counts against the paper are also given scaled
+to the whole grid; ``--limit N`` flies the first N in grid order (C order, the last axis
+fastest), which share the first axes' values (soaring_sim.sweep.grid_sample says why a random
+draw and not a stride). Either way the climbs keep their grid ids: a climb flown in a sample or
+a prefix is the same climb, with the same sampled instants, as in the full sweep.
 """
 
 from __future__ import annotations
@@ -35,6 +43,14 @@ from soaring_sim.sweep.chunks import DEFAULT_ENGINE
 from soaring_sim.sweep.config import SweepConfig, count_lines, load_sweep_config
 from soaring_sim.sweep.feedback_sample import SAMPLE_CLIMBS, SAMPLE_SEED, feedback_sample
 from soaring_sim.sweep.feedback_sample import lines as feedback_lines
+from soaring_sim.sweep.grid_sample import (
+    DEFAULT_SEED,
+    GridSample,
+    describe,
+    scale,
+    short,
+    subset_size,
+)
 from soaring_sim.sweep.run import (
     SweepError,
     SweepOutcome,
@@ -46,7 +62,7 @@ from soaring_sim.sweep.run import (
 )
 from soaring_sim.sweep.selection import combined_table, config_variant, count_table
 
-PROG = 'sweep'
+PROG = 'soaring sweep'
 EXIT_RUN_FAILED = 3
 DESCRIPTION = ('Fly every combination of a sweep config (supplement Table 2) with the batch '
                'engine, in chunks on a Dask cluster (default: one worker per core here), keep '
@@ -56,7 +72,7 @@ EPILOG = """\
 examples:
   sweep configs/pennycuick.yaml --out runs/pennycuick
   sweep configs/richardson.yaml --out runs/richardson --workers 2
-  sweep configs/richardson.yaml --out runs/quick --limit 500 --no-dask
+  sweep configs/richardson.yaml --out runs/quick --sample 2000 --no-dask
   sweep configs/pennycuick.yaml --out runs/pennycuick --scheduler tcp://10.0.0.5:8786
   sweep configs/pennycuick.yaml --out runs/pennycuick --with-sweep runs/richardson
 
@@ -67,8 +83,7 @@ crash): finished chunks are kept and not flown again; the bag is rebuilt from th
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog=PROG, description=textwrap.fill(DESCRIPTION), epilog=EPILOG,
-                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = OneLineParser(prog=PROG, description=textwrap.fill(DESCRIPTION), epilog=EPILOG)
     parser.add_argument('config', type=Path, metavar='CONFIG.yaml', help='the sweep config')
     parser.add_argument('--out', type=Path, default=None, metavar='DIR',
                         help='output directory (default: runs/sweep-<config name>); an '
@@ -85,9 +100,23 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--engine', choices=ENGINES, default=DEFAULT_ENGINE,
                         help='batch engine: compiled (numba, the default; numpy where numba '
                              'is missing) or numpy (the reference); the results are equal')
-    parser.add_argument('--limit', type=whole_number(1), default=None, metavar='N',
-                        help='only the first N combinations of each species-objective, '
-                             'for a quick look')
+    part = parser.add_mutually_exclusive_group()
+    part.add_argument('--sample', type=whole_number(1), default=None, metavar='N',
+                      help='a quick look: N combinations of each species-objective drawn '
+                           'uniformly without replacement with --sample-seed (the same '
+                           'combinations for every species-objective; a random draw, not a '
+                           'stride, which would alias with the grid axes), with their grid '
+                           'ids, so each is the same climb as in the full sweep; the counts '
+                           "say they are a sample's and give its estimate over the whole "
+                           'grid; DIR then holds this sample only')
+    part.add_argument('--limit', type=whole_number(1), default=None, metavar='N',
+                      help='only the first N combinations of each species-objective in grid '
+                           'order (the last axis fastest: they share the first axes\' values, '
+                           'e.g. VW_ref = 3 m/s for the first 19,440 of Richardson\'s, so not '
+                           'a look at the grid: use --sample)')
+    parser.add_argument('--sample-seed', type=whole_number(0), default=None, metavar='S',
+                        help=f'seed of --sample\'s draw (numpy default_rng; default '
+                             f'{DEFAULT_SEED})')
     parser.add_argument('--max-chunks', type=whole_number(1), default=None, metavar='N',
                         help='fly at most N chunks in this run, then stop (resume later)')
     parser.add_argument('--feedback-sample', type=whole_number(0), default=SAMPLE_CLIMBS,
@@ -108,11 +137,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.workers is not None and (args.scheduler or args.no_dask):
         print(f'{PROG}: --workers applies to the local cluster only', file=sys.stderr)
         return EXIT_BAD_INPUT
+    if args.sample_seed is not None and args.sample is None:
+        print(f'{PROG}: --sample-seed applies to --sample only', file=sys.stderr)
+        return EXIT_BAD_INPUT
+    args.grid_sample = (None if args.sample is None else
+                        GridSample(args.sample, DEFAULT_SEED if args.sample_seed is None
+                                   else args.sample_seed))
     try:
         config = load_sweep_config(args.config)
         out = args.out or Path('runs') / f'sweep-{config.name}'
         others = [_other_sweep(path) for path in args.with_sweep]
-        prepare_dir(out, config)
+        prepare_dir(out, config, args.grid_sample)
     except (ValueError, SweepError) as exc:
         print(f'{PROG}: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -121,21 +156,22 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     for line in count_lines(config):
         print(line)
-    chunks = plan_chunks(config, args.limit)
+    chunks = plan_chunks(config, args.limit, args.grid_sample)
     todo = missing_chunks(out, config, chunks)
     climbs = sum(len(c) for c in chunks)
     where = ('this process' if args.no_dask else f'the cluster of scheduler {args.scheduler}'
              if args.scheduler else f'a local cluster of {args.workers or os.cpu_count()} '
              'workers')
-    limit = f' (first {args.limit:,} combinations each)' if args.limit else ''
-    print(f'{climbs:,} climbs{limit} in {len(chunks)} chunks; {len(chunks) - len(todo)} '
+    flown = describe(config.combinations(), args.limit, args.grid_sample)
+    part = f', {flown},' if flown else ''
+    print(f'{climbs:,} climbs{part} in {len(chunks)} chunks; {len(chunks) - len(todo)} '
           f'already in {out / "chunks"}; flying {min(len(todo), args.max_chunks or len(todo))} '
           f'in {where}', flush=True)
     started = time.perf_counter()
     try:
         with _client(args, bool(todo)) as client:
-            outcome = run_sweep(config, out, limit=args.limit, client=client,
-                                max_chunks=args.max_chunks, engine=args.engine)
+            outcome = run_sweep(config, out, limit=args.limit, sample=args.grid_sample,
+                                client=client, max_chunks=args.max_chunks, engine=args.engine)
     except KeyboardInterrupt:
         left = len(missing_chunks(out, config, chunks))
         print(f'{PROG}: interrupted; {len(chunks) - left} of {len(chunks)} chunks are kept in '
@@ -151,11 +187,13 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _other_sweep(path: Path) -> tuple[str, dict[str, int], int]:
-    """(name, 'total' counts, resamples) of the finished sweep in ``path`` (ValueError)."""
+    """(name, 'total' counts, resamples) of the finished sweep in ``path`` (ValueError); the
+    name says if that sweep flew a grid sample or a limit."""
     summary = path / 'summary.json'
     try:
         data = json.loads(summary.read_text())
-        other = (str(data['config']['name']), dict(data['counts']['total']),
+        part = short(data.get('limit'), GridSample.from_dict(data.get('sample')))
+        other = (_named(str(data['config']['name']), part), dict(data['counts']['total']),
                  int(data['config']['samples']['resamples']))
         combined_table([other], chosen='')  # refuses counts of another code version
         return other
@@ -165,6 +203,11 @@ def _other_sweep(path: Path) -> tuple[str, dict[str, int], int]:
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise ValueError(f'--with-sweep {path}: cannot use {summary}: {one_line(exc)}') \
             from None
+
+
+def _named(name: str, part: str | None) -> str:
+    """A sweep's name in the combined table, with the part of its grid it flew."""
+    return name if part is None else f'{name} [{part}]'
 
 
 @contextmanager
@@ -203,21 +246,28 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
         print(f'flew {len(outcome.flown)} chunks ({flown:,} climbs) in {outcome.fly_s:.1f} s'
               f'{rate}')
     if outcome.counts is None:
-        left = len(missing_chunks(out, config, plan_chunks(config, args.limit)))
+        left = len(missing_chunks(out, config, plan_chunks(config, args.limit,
+                                                           args.grid_sample)))
         print(f'{left} chunks left; run the same command to resume')
         return 0
-    for line in count_table(config, outcome.counts):
+    combinations = config.combinations()
+    for line in count_table(config, outcome.counts,
+                            flown=describe(combinations, args.limit, args.grid_sample),
+                            scale=scale(combinations, args.limit, args.grid_sample)):
         print(line)
     if others:
-        for line in combined_table([(config.name, outcome.counts['total'], config.resamples),
+        name = _named(config.name, short(args.limit, args.grid_sample))
+        for line in combined_table([(name, outcome.counts['total'], config.resamples),
                                     *others], config_variant(config)):
             print(line)
     feedback = None
     if args.feedback_sample:
         began = time.perf_counter()
-        feedback = feedback_sample(config, limit=args.limit, size=args.feedback_sample,
-                                   engine=resolve_engine(args.engine))
-        print(f'what the feedback adds: {args.feedback_sample:,} random climbs per '
+        feedback = feedback_sample(config, limit=args.limit, sample=args.grid_sample,
+                                   size=args.feedback_sample, engine=resolve_engine(args.engine))
+        size = min(args.feedback_sample, subset_size(combinations, args.limit, args.grid_sample))
+        of = '' if args.limit is None and args.grid_sample is None else ' of those flown'
+        print(f'what the feedback adds: {size:,} random climbs{of} per '
               f'species-objective (seed {SAMPLE_SEED}), each also flown with its dither alone '
               f'and with constant C_L ({time.perf_counter() - began:.1f} s):')
         for line in feedback_lines(feedback):
@@ -226,6 +276,8 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
     print(f'wrote {outcome.bag} ({", ".join(f"{t} {n:,}" for t, n in messages.items())} '
           f'messages) in {outcome.bag_s:.1f} s; total {wall_s:.1f} s')
     summary = {'config': config.as_dict(), 'grid': count_lines(config), 'limit': args.limit,
+               'sample': None if args.grid_sample is None else args.grid_sample.as_dict(),
+               'flown': describe(config.combinations(), args.limit, args.grid_sample),
                'counts': outcome.counts, 'messages': messages, 'fly_s': outcome.fly_s,
                'climbs_flown': flown, 'bag_s': outcome.bag_s, 'wall_s': wall_s,
                'engine': resolve_engine(args.engine), 'feedback_sample': feedback,

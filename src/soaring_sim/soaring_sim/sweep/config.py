@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from soaring_common.settings import Setting
+from soaring_common.settings import Setting, with_suggestions
 from soaring_sim.core.batch import SAMPLE_ORDERS, SHARED_FIELDS, shared_settings
 from soaring_sim.core.config import CLIMB_SETTINGS, OBJECTIVES, ClimbConfig, config_from_mapping
 from soaring_sim.core.species import get_airframe
@@ -159,8 +159,12 @@ class SweepConfig:
 
     def climb_configs(self, group: int, start: int, stop: int) -> list[ClimbConfig]:
         """Configs of combinations start..stop-1 of one group (checked at load, so not again)."""
+        return self.climb_configs_at(group, np.arange(start, stop))
+
+    def climb_configs_at(self, group: int, combos: np.ndarray) -> list[ClimbConfig]:
+        """Configs of the given combinations of one group, in their order."""
         base = self.base_config(group)
-        columns = self.axis_values(np.arange(start, stop))
+        columns = self.axis_values(combos)
         names = list(columns)
         rows = zip(*(columns[n].tolist() for n in names))
         configs = []
@@ -256,7 +260,8 @@ def _known(data: Mapping[str, Any], allowed: set[str], where: str,
            hint: str | None = None) -> None:
     unknown = sorted(str(k) for k in set(data) - allowed)
     if unknown:
-        raise ValueError(f'{where}: unknown key(s) {", ".join(map(repr, unknown))} '
+        named = with_suggestions(unknown, allowed, quote=True)
+        raise ValueError(f'{where}: unknown key(s) {named} '
                          f'({hint or "known: " + ", ".join(sorted(allowed))})')
 
 

@@ -1,7 +1,8 @@
 """What the feedback does in a sweep: a random sample of its climbs flown three ways.
 
 ``SAMPLE_CLIMBS`` climbs of each species-objective group, drawn uniformly without replacement
-(seeded), are flown with the ESC, with its dither alone (a1 = 0) and with constant C_L
+(seeded) among those the sweep flew (the whole grid, its first ``limit`` combinations or its
+grid sample), are flown with the ESC, with its dither alone (a1 = 0) and with constant C_L
 (``core.ablation``); the summary gives the feedback share's quartiles, the fraction of climbs
 whose share reaches the floor, how often and by how much the ESC beats constant C_L, over the
 whole sample and over its dataset candidates (complete, gaining, n below the sweep's limit).
@@ -17,28 +18,29 @@ import numpy as np
 from soaring_sim.core.ablation import DEFAULT_FLOORS, Ablation, Floors, ablate
 from soaring_sim.core.fly_many import fly_many
 from soaring_sim.sweep.config import SweepConfig
+from soaring_sim.sweep.grid_sample import GridSample, sample_indices
+
+__all__ = ['SAMPLE_CLIMBS', 'SAMPLE_SEED', 'feedback_sample', 'lines', 'sample_indices',
+           'summarise']
 
 SAMPLE_CLIMBS = 2000
 SAMPLE_SEED = 0
 
 
-def sample_indices(combinations: int, size: int, seed: int) -> np.ndarray:
-    """``size`` distinct combination indices of ``combinations`` (all when fewer), sorted."""
-    rng = np.random.default_rng(seed)
-    return np.sort(rng.choice(combinations, min(size, combinations), replace=False))
-
-
 def feedback_sample(config: SweepConfig, *, limit: int | None = None,
-                    size: int = SAMPLE_CLIMBS, seed: int = SAMPLE_SEED,
-                    floors: Floors = DEFAULT_FLOORS, engine: str = 'compiled'
-                    ) -> list[dict[str, Any]]:
+                    sample: GridSample | None = None, size: int = SAMPLE_CLIMBS,
+                    seed: int = SAMPLE_SEED, floors: Floors = DEFAULT_FLOORS,
+                    engine: str = 'compiled') -> list[dict[str, Any]]:
     """One summary per species-objective group of the sweep (module docstring)."""
-    combinations = config.combinations() if limit is None else min(limit,
-                                                                   config.combinations())
+    if sample is not None:
+        pool = sample.combos(config.combinations())
+    else:
+        pool = np.arange(config.combinations() if limit is None
+                         else min(limit, config.combinations()))
     n_limit = config.selection.n_max_below
     out = []
     for group, (species, objective) in enumerate(config.groups()):
-        picks = sample_indices(combinations, size, seed + group)
+        picks = pool[sample_indices(len(pool), size, seed + group)]
         configs = [config.climb_configs(group, int(i), int(i) + 1)[0] for i in picks]
         esc = fly_many(configs, engine=engine)
         ablations = ablate(configs, fly=lambda c: fly_many(c, engine=engine), esc=esc)

@@ -35,11 +35,12 @@ from soaring_sim.sweep.chunks import (
     write_chunk,
 )
 from soaring_sim.sweep.config import SweepConfig
+from soaring_sim.sweep.grid_sample import GridSample
 from soaring_sim.sweep.selection import Counts
 
-__all__ = ['Chunk', 'SweepError', 'SweepOutcome', 'chunk_path', 'dask_client', 'fly_chunk',
-           'missing_chunks', 'plan_chunks', 'prepare_dir', 'read_chunk', 'read_sweep',
-           'run_chunks', 'run_sweep']
+__all__ = ['Chunk', 'GridSample', 'SweepError', 'SweepOutcome', 'chunk_path', 'dask_client',
+           'fly_chunk', 'missing_chunks', 'plan_chunks', 'prepare_dir', 'read_chunk',
+           'read_sweep', 'run_chunks', 'run_sweep']
 
 
 Progress = Callable[[Chunk], None]
@@ -147,13 +148,15 @@ class SweepOutcome:
 
 
 def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
-              client: Any = None, max_chunks: int | None = None,
-              progress: bool = True, engine: str = DEFAULT_ENGINE) -> SweepOutcome:
+              sample: GridSample | None = None, client: Any = None,
+              max_chunks: int | None = None, progress: bool = True,
+              engine: str = DEFAULT_ENGINE) -> SweepOutcome:
     """Fly the chunks ``out_dir`` lacks (at most ``max_chunks`` this run) on the batch
-    ``engine``, then, once all are there, write ``out_dir/bag``. ``client``: a
-    dask.distributed Client, or None for here."""
-    prepare_dir(out_dir, config)
-    chunks = plan_chunks(config, limit)
+    ``engine``, then, once all are there, write ``out_dir/bag``: of the whole grid, its first
+    ``limit`` combinations or a grid ``sample`` (per species-objective; see plan_chunks).
+    ``client``: a dask.distributed Client, or None for here."""
+    chunks = plan_chunks(config, limit, sample)
+    prepare_dir(out_dir, config, sample)
     todo = missing_chunks(out_dir, config, chunks)
     if max_chunks is not None:
         todo = todo[:max_chunks]
@@ -175,6 +178,6 @@ def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
     if missing_chunks(out_dir, config, chunks):
         return SweepOutcome(bag=None, counts=None, chunks=len(chunks), flown=flown, fly_s=fly_s)
     started = time.perf_counter()
-    counts, messages = write_bag(config, out_dir, chunks, limit)
+    counts, messages = write_bag(config, out_dir, chunks, limit, sample)
     return SweepOutcome(bag=out_dir / 'bag', counts=counts, chunks=len(chunks), flown=flown,
                         fly_s=fly_s, bag_s=time.perf_counter() - started, messages=messages)

@@ -155,14 +155,19 @@ def _description(config: SweepConfig) -> str:
     return f'{which}; {draw} {FILTER_TEXT[config.selection.sample_filter]}'
 
 
-def count_table(config: SweepConfig, counts: Counts) -> list[str]:
+def count_table(config: SweepConfig, counts: Counts, *, flown: str | None = None,
+                scale: float | None = None) -> list[str]:
     """The counts as aligned lines: the stages of the config's reading per group, the end
-    reasons, every reading's totals, and this sweep against the paper's 10,691."""
+    reasons, every reading's totals, and this sweep against the paper's 10,691. ``flown``:
+    what part of the grid the counts are of (grid_sample.describe; None: all of it), said
+    first and against the paper; ``scale``: a grid sample's combinations / sample size, by
+    which its counts against the paper are also given as estimates over the whole grid."""
     stages = stage_names(config)
     heads = [*stages, 'points/resample']
     width = max(len(k) for k in counts)
     cols = [max(len(s), 9) for s in heads]
-    lines = [f'climbs left after each stage ({_description(config)}):',
+    lines = [] if flown is None else [f'these counts are of {flown}, not of the whole grid']
+    lines += [f'climbs left after each stage ({_description(config)}):',
              '  '.join([' ' * width, *(s.rjust(w) for s, w in zip(heads, cols))])]
     for key, row in counts.items():
         cells = [f'{row.get(s, 0):,}' for s in stages]
@@ -178,13 +183,23 @@ def count_table(config: SweepConfig, counts: Counts) -> list[str]:
     lines += reading_table([total], [config.resamples], config_variant(config),
                            vw_ref=config.selection.VW_ref_below_mps is not None)
     chosen = config_variant(config)
+    alone = ('this sweep alone' if flown is None else
+             f'this sample alone ("about": times {scale:.1f}, its estimate over the whole grid)'
+             if scale is not None else 'this part of the grid alone (not scaled)')
     lines.append(
         f'the paper: {PAPER_NET_GAIN_CLIMBS:,} net-energy-gaining DS maneuvers over both '
-        f'sweeps; this sweep alone: trajectories {total.get(f"{chosen} trajectories", 0):,} '
-        f'({_ratio(total.get(f"{chosen} trajectories", 0))}), kept (sampled) '
-        f'{total.get("sampled", 0):,} ({_ratio(total.get("sampled", 0))}); '
-        '--with-sweep DIR adds another sweep')
+        f'sweeps; {alone}: trajectories '
+        f'{_against(total.get(f"{chosen} trajectories", 0), scale)}, kept (sampled) '
+        f'{_against(total.get("sampled", 0), scale)}; --with-sweep DIR adds another sweep')
     return lines
+
+
+def _against(count: int, scale: float | None) -> str:
+    """A count and its ratio to the paper's figure, with a sample's estimate over the grid."""
+    if scale is None:
+        return f'{count:,} ({_ratio(count)})'
+    estimate = round(count * scale)
+    return f'{count:,} ({_ratio(count)}), about {estimate:,} over the grid ({_ratio(estimate)})'
 
 
 def reading_table(totals: Sequence[Mapping[str, int]], resamples: Sequence[int], chosen: str, *,

@@ -9,14 +9,17 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.studies.fig2.study import (
     PHI_DEG,
     TABLE_COLUMNS,
+    Fig2Run,
     check_targets,
     fly_in_process,
+    markdown_table,
     plan,
     step_study,
     write_table,
@@ -51,14 +54,14 @@ def test_plan_refuses_an_unknown_species_by_name() -> None:
 
 def test_targets_met_by_rows_that_match_the_paper() -> None:
     rows = [_row('WAN', o, p, g, a) for o in ('edot', 'wdot')
-            for p, g, a in ((0.0, 107.0, 0.0), (10.0, 80.0, 5.0), (20.0, 58.0, 9.0))]
+            for p, g, a in ((0.0, 107.0, 0.0), (10.0, 80.0, -5.0), (20.0, 58.0, -9.0))]
     checks = check_targets(rows)
     assert all(c.met for c in checks), [c.line() for c in checks if not c.met]
 
 
 def test_targets_name_each_miss() -> None:
-    rows = [_row('BBA', 'edot', 0.0, 80.0, 0.0), _row('BBA', 'edot', 10.0, 20.0, 5.0),
-            _row('BBA', 'wdot', 0.0, 60.0, 0.0), _row('BBA', 'wdot', 10.0, 70.0, 4.0)]
+    rows = [_row('BBA', 'edot', 0.0, 80.0, 0.0), _row('BBA', 'edot', 10.0, 20.0, -5.0),
+            _row('BBA', 'wdot', 0.0, 60.0, 0.0), _row('BBA', 'wdot', 10.0, 70.0, -4.0)]
     lines = _lines(rows)
     missed = [line for line in lines.values() if line.startswith('[MISSED]')]
     text = '\n'.join(missed)
@@ -68,11 +71,76 @@ def test_targets_name_each_miss() -> None:
     assert 'BBA J_edot: delta_E falls' not in text
 
 
+def test_across_wind_growth_is_read_on_magnitudes_of_the_signed_distance() -> None:
+    """The rows' across-wind distance is signed (a bank to positive phi drifts to negative
+    x); the target holds it to |across| growing with |phi|, whatever the sign."""
+    target = 'WAN J_edot: delta_E falls and across-wind distance grows with |phi|'
+    def line(across: tuple[float, float, float]) -> str:
+        return _lines([_row('WAN', 'edot', p, g, a) for p, g, a in
+                       zip((0.0, 10.0, 20.0), (107.0, 80.0, 58.0), across, strict=True)])[target]
+    assert line((0.0, -5.0, -9.0)).startswith('[met]')
+    assert line((0.0, 5.0, 9.0)).startswith('[met]')
+    assert '|across| 0.0 < 5.0 < 9.0 m' in line((0.0, -5.0, -9.0))
+    assert line((-9.0, -5.0, 0.0)).startswith('[MISSED]')  # signed values grow, sizes fall
+
+
+def test_fig2_row_keeps_the_sign_of_the_x_displacement_and_zeroes_round_off() -> None:
+    """across_wind_m is x at the end less x at the start, as summary.json; a distance under
+    1e-9 m (round-off of a straight climb) is 0, so the table prints 0, not 3.12e-15."""
+    t = np.linspace(0.0, 1.0, 5)
+    def run(x_end: float, y_end: float) -> Fig2Run:
+        cols = {'t': t, 'E': 100.0 + t, 'C_L': np.full(5, 1.0), 'n': np.full(5, 1.5),
+                'x': np.linspace(0.0, x_end, 5) + 2.0, 'y': np.linspace(0.0, y_end, 5),
+                'z': t}
+        return Fig2Run(config=ClimbConfig(), columns=cols, end_reason='climb_end')
+    left = run(-4.5, 20.0).row()
+    assert left['across_wind_m'] == pytest.approx(-4.5) and left['upwind_m'] == 20.0
+    assert run(4.5, 20.0).row()['across_wind_m'] == pytest.approx(4.5)
+    straight = run(-3.12e-15, 2e-10).row()
+    assert straight['across_wind_m'] == 0.0 and straight['upwind_m'] == 0.0
+    table = markdown_table([straight], ('across_wind_m', 'upwind_m'))
+    assert table.splitlines()[-1] == '| 0 | 0 |'
+    (flown,) = [fly_in_process(c) for c in plan(ClimbConfig(), species=['BBA'],
+                                                 objectives=['edot'], phi_deg=[10.0])]
+    drift = float(flown.columns['x'][-1] - flown.columns['x'][0])
+    assert drift < 0 and flown.row()['across_wind_m'] == drift
+
+
+def test_fig2_figure_tells_objective_by_line_style_and_bank_by_shade(
+        tmp_path: Path, kept_figures: list) -> None:
+    """J_edot solid and J_Wdot dashed in the same shade for the same bank; the legend names
+    each bank and each objective with its style; each bank is written at the end of its 3D
+    path, whose z label reads upright."""
+    from soaring_sim.studies.fig2.plot import plot_fig2
+    t = np.linspace(0.0, 1.0, 20)
+    runs = [Fig2Run(config=dataclasses.replace(ClimbConfig(), species='BBA', objective=o,
+                                               phi_deg=phi),
+                    columns={'t': t, 'E': 500.0 + (30.0 - phi) * t, 'x': -phi * t,
+                             'y': 10.0 * t, 'z': 2.0 + 5.0 * t},
+                    end_reason='climb_end')
+            for o in ('edot', 'wdot') for phi in (0.0, 10.0, 20.0)]
+    path = plot_fig2(runs, tmp_path / 'fig2.png')
+    assert path.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    (fig,) = kept_figures
+    ax3d, ax_e = fig.axes
+    lines = ax_e.get_lines()
+    styles = [line.get_linestyle() for line in lines]
+    assert styles == ['-'] * 3 + ['--'] * 3
+    colours = [line.get_color() for line in lines]
+    assert colours[:3] == colours[3:] and len(set(map(tuple, colours[:3]))) == 3
+    labels = [text.get_text() for text in ax_e.get_legend().get_texts()]
+    assert labels[:3] == [f'$\\phi$ = {p}°' for p in (0, 10, 20)]
+    assert 'solid' in labels[3] and 'dot e' in labels[3]
+    assert 'dashed' in labels[4] and 'dot W' in labels[4]
+    assert sorted(text.get_text() for text in ax3d.texts) == ['0°', '10°', '20°']
+    assert ax3d.zaxis.label.get_rotation() == 90 and not ax3d.zaxis.get_rotate_label('z')
+
+
 def test_a_met_target_says_whether_the_ESC_or_the_dither_met_it() -> None:
     """With the ablation columns, a met target is the ESC's only when every row it draws on
     has a feedback share at the floor (25%); one row under it makes it the dither's."""
     rows = [_row('WAN', o, p, g, a, feedback_share=0.3) for o in ('edot', 'wdot')
-            for p, g, a in ((0.0, 107.0, 0.0), (10.0, 80.0, 5.0), (20.0, 58.0, 9.0))]
+            for p, g, a in ((0.0, 107.0, 0.0), (10.0, 80.0, -5.0), (20.0, 58.0, -9.0))]
     lines = _lines(rows)
     assert all(line.startswith('[met by the ESC]') for line in lines.values()), lines
     rows[2]['feedback_share'] = 0.2  # J_edot at 20 deg: an end of the range, its own row

@@ -17,7 +17,14 @@ import pytest
 from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.studies.robustness.command import main
-from soaring_sim.studies.robustness.study import RUN_COLUMNS, fault_values, summarise
+from soaring_sim.studies.robustness.study import (
+    MIN_SPAN_FRACTION,
+    RUN_COLUMNS,
+    fault_values,
+    honest_ylim,
+    plot_robustness,
+    summarise,
+)
 
 SHORT = ('--set', 't_max_s=0.5', '--set', 'dt_s=0.0025')
 """200 steps per run: enough to see a fault, quick to fly."""
@@ -120,6 +127,32 @@ def test_dropout_rows_count_the_dropped_measurements(tmp_path: Path) -> None:
     assert 0.3 * 201 < dropped[0.4] < 0.5 * 201
 
 
+def test_the_delta_E_axis_spans_at_least_a_tenth_of_the_gain() -> None:
+    """A 0.3 J effect on a 93 J gain gets an axis 9.5 J tall, centred on the values; a wide
+    spread keeps its own range (5% each side); all zeros get 1 J; nothing finite, None."""
+    low, high = honest_ylim([93.14, 93.26, 93.43, 93.52, 95.36])
+    assert high - low == pytest.approx(MIN_SPAN_FRACTION * 95.36)
+    assert (low + high) / 2 == pytest.approx((93.14 + 95.36) / 2)
+    assert honest_ylim([10.0, 90.0]) == pytest.approx((6.0, 94.0))
+    assert honest_ylim([0.0, 0.0]) == (-0.5, 0.5)
+    assert honest_ylim([math.nan]) is None
+
+
+def test_the_figure_does_not_zoom_into_a_negligible_effect(tmp_path: Path,
+                                                           kept_figures: list) -> None:
+    rows = [{'fault': 'bias', 'value': v, 'seed': 0, 'delta_E_J': g, 't_f_s': 3.5,
+             'n_max': 2.3, 'end_reason': 'climb_end', 'delta_E_dither_J': 93.52,
+             'delta_E_constant_J': 95.36, 'feedback_share': 0.0, 'gain_over_constant_J': -2.0}
+            for v, g in ((0.0, 93.14), (0.1, 93.26), (0.25, 93.43))]
+    path = plot_robustness(rows, tmp_path / 'r.png', fault='bias', config=ClimbConfig(),
+                           mode='in-process')
+    assert path.stat().st_size > 10_000
+    (fig,) = kept_figures
+    low, high = fig.axes[0].get_ylim()
+    assert high - low >= MIN_SPAN_FRACTION * 95.36 - 1e-9
+    assert low < 93.14 and high > 95.36
+
+
 def test_fault_values_merge_a_range_and_explicit_values() -> None:
     assert fault_values('bias', [0.5, -0.1], (0.0, 1.0, 3)) == [-0.1, 0.0, 0.5, 1.0]
     assert fault_values('delay_steps', [2], (0, 9, 4)) == [0, 2, 3, 6, 9]
@@ -161,7 +194,7 @@ def test_bad_input_is_refused_in_one_line(args: list[str], reason: str, tmp_path
         code = exc.code
     assert code == 2
     lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith('robustness: '), lines
+    assert len(lines) == 1 and lines[0].startswith('soaring robustness: '), lines
     assert re.search(reason, lines[0]), lines[0]
     assert not (tmp_path / 'never').exists()
 
@@ -171,6 +204,6 @@ def test_the_command_line_refuses_without_a_traceback(tmp_path: Path) -> None:
                              '--fault', 'quant_step', '--values', 'inf', '--in-process'],
                             capture_output=True, text=True, timeout=60, cwd=tmp_path)
     assert result.returncode == 2
-    assert result.stderr.strip() == ("robustness: argument --values: 'inf' is not a finite "
+    assert result.stderr.strip() == ("soaring robustness: argument --values: 'inf' is not a finite "
                                      'number (see --help)')
     assert not (tmp_path / 'runs').exists()

@@ -33,6 +33,10 @@ def test_graph_run_with_faults_equals_the_in_process_run(tmp_path: Path,
         argv += ['--set', item]
     result = subprocess.run(argv, capture_output=True, text=True, timeout=180)
     assert result.returncode == 0, result.stderr
+    # stderr is a pipe: the runs counted in whole lines, the launcher's stages left out
+    assert result.stderr.splitlines()[0] == 'soaring robustness: noise_sigma (graph): 1 run ...'
+    assert 'soaring robustness: noise_sigma (graph): 1/1 run in ' in result.stderr
+    assert 'graph: ' not in result.stderr and '\r' not in result.stderr, result.stderr
     record = read_run(out / 'graph_runs' / 'noise_sigma-0.05-seed3' / 'bag')
     reference = fly_climb(ClimbConfig(noise_sigma=0.05, seed=3, **FAULTS, **SHORT))
 

@@ -1,4 +1,4 @@
-"""``calibrate_esc``: choose the Fig. 2 set-up and the one ESC tuning on the batch engine.
+"""``soaring calibrate``: choose the Fig. 2 set-up and the one ESC tuning on the batch engine.
 
 Two readings (``--reading``). ``seeking`` (the default): only tunings whose feedback seeks on
 the featured climb (the adaptation and feedback-share floors of ``core.ablation``, over the
@@ -21,9 +21,7 @@ import os
 import sys
 from pathlib import Path
 
-from tqdm import tqdm
-
-from soaring_common import jsonio
+from soaring_common import jsonio, progress
 from soaring_common.cli import OneLineParser, add_setting_options
 from soaring_common.exit_codes import EXIT_BAD_INPUT
 from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors
@@ -41,8 +39,7 @@ QUICK_GAINS = {'omega_radps': (5.0, 20.0, 80.0), 'a1': (0.1, 0.3, 1.0), 'a2': (0
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
-        prog='calibrate_esc', description=__doc__.split('\n')[0].split(': ', 1)[1],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        prog='soaring calibrate', description=__doc__.split('\n')[0].split(': ', 1)[1])
     parser.add_argument('--out', type=Path, default=Path('runs/calibration'),
                         help='output directory (calibration.json, sensitivity.png)')
     parser.add_argument('--reading', choices=READINGS, default=READINGS[0],
@@ -71,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.workers < 1 or not (args.min_dither_periods is None
                                 or 0.0 <= args.min_dither_periods < 1e3):
-        print('calibrate_esc: --workers must be >= 1 and --min-dither-periods in [0, 1000)',
+        print('soaring calibrate: --workers must be >= 1 and --min-dither-periods in [0, 1000)',
               file=sys.stderr)
         return EXIT_BAD_INPUT
     if args.reading == 'seeking':
@@ -95,28 +92,16 @@ def main(argv: list[str] | None = None) -> int:
     grids = Grids.product(QUICK_GAINS if args.quick else GAIN_GRID, states,
                           omega_min_radps=min_omega_radps(periods))
     if not len(grids.gains):
-        print('calibrate_esc: no tuning of the grid has that many dither periods',
+        print('soaring calibrate: no tuning of the grid has that many dither periods',
               file=sys.stderr)
         return EXIT_BAD_INPUT
-    print(f'calibrate_esc: {len(grids.gains)} tunings (omega >= '
+    print(f'soaring calibrate: {len(grids.gains)} tunings (omega >= '
           f'{min_omega_radps(periods):.3g} rad/s: {periods:g} dither periods in 3.26 s) x '
           f'{len(grids.states)} grid states (gamma0 {base.gamma0_deg:g} deg, psi0 '
           f'{base.psi0_deg:g} deg); adopting '
           f'{"one shared state" if args.shared_state else "a state per species"}')
-    bars: dict[str, tqdm] = {}
-
-    def progress(stage: str, done: int, total: int) -> None:
-        bar = bars.get(stage)
-        if bar is None:
-            bar = bars[stage] = tqdm(desc=f'stage {stage}', unit='climb', file=sys.stderr,
-                                     disable=None, total=0)
-        bar.total = max(bar.total, total)
-        bar.n = done
-        bar.refresh()
-
-    result = search(base, grids, workers=args.workers, progress=progress)
-    for bar in bars.values():
-        bar.close()
+    with progress.Stages('soaring calibrate: stage ', unit='climb') as stages:
+        result = search(base, grids, workers=args.workers, progress=stages)
     print('climbs flown per stage: ' + ', '.join(
         f'{k} {v:,}' for k, v in result.flown_per_stage.items()))
     for shared in (False, True):
@@ -173,10 +158,12 @@ def _seeking(args: argparse.Namespace, floors: Floors) -> int:
     base = fig2_config('WAN', 'edot', 10.0)
     tunings = as_array(tunings_of(_axes(args.quick, base.dt_s)))
     J = ' and '.join('J_' + ('edot' if o == 'edot' else 'Wdot') for o in args.floor_objectives)
-    print(f'calibrate_esc (seeking): {len(tunings):,} tunings of the seeking grid on the '
+    print(f'soaring calibrate (seeking): {len(tunings):,} tunings of the seeking grid on the '
           f'featured climb from C_L0 0.5-1.5 with {J}; seeking: adaptation >= '
           f'{floors.adaptation_floor:g}, share from C_L0 0.5 >= {floors.share_floor:+.0%}, '
           f'dither swing <= {floors.dither_swing_max:g}')
+    progress.say('soaring calibrate: flying every tuning on the featured climb from every C_L0, '
+                 'with the ESC and its dither alone (the floors) ...')
     keep = floors_pass(tunings, base, objectives=args.floor_objectives, floors=floors)
     report: dict[str, object] = {'reading': 'seeking', 'floors': floors.__dict__,
                                  'floor_objectives': args.floor_objectives,
@@ -191,17 +178,17 @@ def _seeking(args: argparse.Namespace, floors: Floors) -> int:
     states = states_grid({k: v[::4] if k == 'z0_m' else v
                           for k, v in TABLE2_PENNYCUICK_STATES.items()}
                          if args.quick else TABLE2_PENNYCUICK_STATES)
-    bar = tqdm(desc='ranking the seeking tunings over the grid states', unit='tuning',
-               total=int(keep.sum()), file=sys.stderr, disable=None)
-    picks = rank(tunings[keep], states, objectives=args.floor_objectives, floors=floors,
-                 progress=lambda done, total: bar.update(done - bar.n))
-    bar.close()
+    with progress.bar(desc='soaring calibrate: ranking the seeking tunings over the grid states',
+                      unit='tuning', total=int(keep.sum())) as ranked:
+        picks = rank(tunings[keep], states, objectives=args.floor_objectives, floors=floors,
+                     progress=lambda done, total: ranked.update(done - ranked.n))
     print(f'best picks at dt 0.01 s (roll {FIG2_PHI_DEG[0]:g}-{FIG2_PHI_DEG[-1]:g} deg; worst '
           'error <= 1 meets every target):')
     for pick in picks[:5]:
         print(f'  {describe(pick)}')
     confirmed = []
-    for pick in picks[:CONFIRM_PICKS]:
+    for pick in progress.bar(picks[:CONFIRM_PICKS], unit='pick', desc='soaring calibrate: '
+                             f'confirming the best picks at dt {base.dt_s:g} s'):
         chosen = dataclasses.replace(fig2_config('WAN'), **pick.gains)
         rows = fig2_rows(chosen, phi_deg=FIG2_PHI_DEG, states=pick.states)
         featured = dataclasses.replace(fig2_config('WAN', 'edot', 10.0, **pick.states['WAN']),
@@ -262,8 +249,9 @@ def plot_sensitivity(base: ClimbConfig, states: dict[str, dict[str, float]],
     from soaring_sim.studies.calibration.study import sensitivity
     fig, axes = plt.subplots(1, len(SWEEPS), figsize=(5 * len(SWEEPS), 4.2),
                              constrained_layout=True)
-    for ax, (name, values) in zip(axes, tqdm(SWEEPS.items(), desc='sensitivity sweeps',
-                                             file=sys.stderr, disable=None), strict=False):
+    sweeps = progress.bar(SWEEPS.items(), desc='soaring calibrate: sensitivity sweeps',
+                          unit='sweep')
+    for (name, values), ax in zip(sweeps, axes, strict=False):  # sweeps first: its bar ends
         gains = sensitivity(base, name, values, states=states)
         for (species, objective), series in gains.items():
             ax.plot(values, series, LINE_STYLE[objective], color=SPECIES_COLOR[species],

@@ -16,9 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
-from soaring_common import jsonio
+from soaring_common import jsonio, progress
 from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
@@ -58,8 +56,7 @@ STEP_STUDY_LIMIT = 0.005
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
-        prog='fig2', description=__doc__.split('\n')[0].split(': ', 1)[1],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        prog='soaring fig2', description=__doc__.split('\n')[0].split(': ', 1)[1])
     parser.add_argument('--out', type=Path, default=Path('runs/fig2'),
                         help='output directory (figure, table, step study, targets)')
     parser.add_argument('--graph', action='store_true',
@@ -95,21 +92,20 @@ def main(argv: list[str] | None = None) -> int:
         configs = plan(base, species=args.species, objectives=args.objectives,
                        phi_deg=args.phi_deg, states=states)
     except ValueError as exc:
-        print(f'fig2: {exc}', file=sys.stderr)
+        print(f'soaring fig2: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     args.out.mkdir(parents=True, exist_ok=True)
     fly = graph_flyer(args.out / 'graph_runs') if args.graph else fly_in_process
     mode = 'ROS 2 graph' if args.graph else 'in-process loop'
-    bar = _progress(f'flying ({mode})')
     try:
-        runs = fly_all(configs, fly, progress=bar)
+        runs = fly_all(configs, fly, progress=_progress(f'flying ({mode})'))
     except (GraphError, BagError) as exc:
-        print(f'fig2: run failed: {exc}', file=sys.stderr)
+        print(f'soaring fig2: run failed: {exc}', file=sys.stderr)
         return EXIT_RUN_FAILED
     except KeyboardInterrupt:
-        print('fig2: interrupted', file=sys.stderr)
+        print('soaring fig2: interrupted', file=sys.stderr)
         return EXIT_INTERRUPTED
-    print('flying each climb again with its dither alone and with constant C_L ...',
+    print('soaring fig2: flying each climb again with its dither alone and with constant C_L ...',
           file=sys.stderr)
     rows = ablated_rows(runs, floors)
     write_table(rows, args.out / 'fig2_table.csv', args.out / 'fig2_table.md', ABLATED_COLUMNS)
@@ -126,7 +122,8 @@ def main(argv: list[str] | None = None) -> int:
     for check in checks:
         print(check.line())
     if not args.no_adaptation:
-        print('flying each climb from C_L0 = 0.5 ... 1.5 (adaptation) ...', file=sys.stderr)
+        print('soaring fig2: flying each climb from C_L0 = 0.5 ... 1.5 (adaptation) ...',
+              file=sys.stderr)
         tests, adaptation_rows, summary = adaptation_tables(configs, floors)
         write_table(adaptation_rows, args.out / 'fig2_adaptation.csv',
                     args.out / 'fig2_adaptation.md', ADAPTATION_TABLE_COLUMNS)
@@ -174,8 +171,9 @@ def _tuning(config: ClimbConfig) -> dict[str, Any]:
 
 
 def _progress(label: str):
-    return lambda items: tqdm(list(items), desc=label, unit='climb', file=sys.stderr,
-                              disable=None)
+    """Climbs counted on stderr: a bar on a terminal, a few lines elsewhere
+    (soaring_common.progress)."""
+    return progress.each(f'soaring fig2: {label}', unit='climb')
 
 
 if __name__ == '__main__':

@@ -1,7 +1,8 @@
 """The Fig. 2 (a-f) layout: 3D paths per species on top, total energy E(t) below.
 
-Each species has its own colour family; J_edot runs take the darker shades and J_Wdot runs the
-lighter ones, and within each the shade deepens with the roll angle.
+Each species has its own colour family whose shade deepens with the roll angle (the same shades
+for both objectives); the line style tells the objective: J_edot solid, J_Wdot dashed. The 3D
+panels name each roll angle at the end of its path.
 """
 
 from __future__ import annotations
@@ -14,26 +15,42 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from soaring_sim.core.ablation import Adaptation  # noqa: E402
 from soaring_sim.core.config import ClimbConfig  # noqa: E402
 from soaring_sim.studies.fig2.study import Fig2Run  # noqa: E402
 
 SPECIES_COLORMAPS = {'WAN': 'Blues', 'BBA': 'Greens', 'GHA': 'Oranges'}
-SHADE_RANGE = {'edot': (0.65, 1.0), 'wdot': (0.3, 0.6)}
+SHADE_RANGE = (0.4, 1.0)
+"""Colormap levels of the smallest and the largest roll angle."""
+OBJECTIVE_STYLE = {'edot': '-', 'wdot': '--'}
 OBJECTIVE_LABEL = {'edot': r'$J_{\dot e}$', 'wdot': r'$J_{\dot W}$'}
 
+Color = tuple[float, float, float, float]
 
-def _shade(run: Fig2Run, phis: Sequence[float]) -> tuple[float, float, float, float]:
-    lo, hi = SHADE_RANGE[run.config.objective]
-    rank = sorted(phis).index(run.config.phi_deg)
-    level = lo + (hi - lo) * (rank / max(1, len(phis) - 1))
-    cmap = plt.get_cmap(SPECIES_COLORMAPS.get(run.config.species, 'Greys'))
-    return cmap(level)
+
+def _shade(species: str, phi: float, phis: Sequence[float]) -> Color:
+    """The colour of roll angle ``phi`` among ``phis`` in the colour family of ``species``."""
+    lo, hi = SHADE_RANGE
+    level = lo + (hi - lo) * (sorted(phis).index(phi) / max(1, len(phis) - 1))
+    return plt.get_cmap(SPECIES_COLORMAPS.get(species, 'Greys'))(level)
+
+
+def _legend_handles(species: str, phis: Sequence[float],
+                    objectives: Sequence[str]) -> list[Line2D]:
+    """One entry per roll angle (its shade) and one per objective (its line style)."""
+    handles = [Line2D([], [], color=_shade(species, p, phis), lw=2.5, label=f'$\\phi$ = {p:g}°')
+               for p in phis]
+    handles += [Line2D([], [], color='0.3', ls=OBJECTIVE_STYLE[o], lw=1.4,
+                       label=f'{OBJECTIVE_LABEL[o]} ({"solid" if o == "edot" else "dashed"})')
+                for o in objectives]
+    return handles
 
 
 def plot_fig2(runs: Sequence[Fig2Run], path: Path) -> Path:
-    """Write the figure; one column per species in the order first flown."""
+    """Write the figure; one column per species in the order first flown. Shade: roll angle
+    (also written at the end of each path in 3D); line style: objective."""
     species = list(dict.fromkeys(run.config.species for run in runs))
     fig = plt.figure(figsize=(5.2 * len(species), 9.0), constrained_layout=True)
     grid = fig.add_gridspec(2, len(species), height_ratios=[1.5, 1])
@@ -41,18 +58,27 @@ def plot_fig2(runs: Sequence[Fig2Run], path: Path) -> Path:
     for col, name in enumerate(species):
         mine = [r for r in runs if r.config.species == name]
         phis = sorted({r.config.phi_deg for r in mine})
+        objectives = list(dict.fromkeys(r.config.objective for r in mine))
         ax3d = fig.add_subplot(grid[0, col], projection='3d')
         ax_e = fig.add_subplot(grid[1, col])
+        named: set[float] = set()
         for run in mine:
             c = run.columns
-            color = _shade(run, phis)
-            label = f'{OBJECTIVE_LABEL[run.config.objective]}, $\\phi$={run.config.phi_deg:g}°'
-            ax3d.plot(c['x'], c['y'], c['z'], color=color, lw=1.4)
-            ax_e.plot(c['t'], c['E'], color=color, lw=1.4, label=label)
+            phi = run.config.phi_deg
+            style = {'color': _shade(name, phi, phis), 'lw': 1.4,
+                     'ls': OBJECTIVE_STYLE[run.config.objective]}
+            ax3d.plot(c['x'], c['y'], c['z'], **style)
+            ax_e.plot(c['t'], c['E'], **style)
+            if phi not in named:  # name the bank once, just above the path's end
+                named.add(phi)
+                lift = 0.06 * float(np.ptp(c['z']))
+                ax3d.text(c['x'][-1], c['y'][-1], c['z'][-1] + lift, f'{phi:g}°', fontsize=8,
+                          color='0.15', ha='center', va='bottom')
         ax3d.set_title(f'({letters[col]}) {name}')
         ax3d.set_xlabel('x, across wind (m)')
         ax3d.set_ylabel('y, upwind (m)')
-        ax3d.set_zlabel('z (m)')
+        ax3d.zaxis.set_rotate_label(False)  # else mplot3d turns it upside down at this view
+        ax3d.set_zlabel('z (m)', rotation=90)
         ax3d.view_init(elev=22, azim=-125)
         gains = [r.columns['E'][-1] - r.columns['E'][0] for r in mine]
         ax_e.set_title(f'({letters[len(species) + col]}) {name}: '
@@ -60,8 +86,11 @@ def plot_fig2(runs: Sequence[Fig2Run], path: Path) -> Path:
         ax_e.set_xlabel('t (s)')
         ax_e.set_ylabel('E (J)')
         ax_e.grid(alpha=0.3)
-        ax_e.legend(fontsize=7, ncol=2, loc='lower right')
-    fig.suptitle('Windward climbs under one ESC tuning (darker: J_edot, lighter: J_Wdot)')
+        ax_e.legend(handles=_legend_handles(name, phis, objectives), fontsize=7, ncol=2,
+                    loc='lower right', title='shade: roll angle; line: objective',
+                    title_fontsize=7)
+    fig.suptitle('Windward climbs under one ESC tuning (shade: roll angle $\\phi$; '
+                 'solid: $J_{\\dot e}$, dashed: $J_{\\dot W}$)')
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path

@@ -48,6 +48,14 @@ ABLATED_COLUMNS = (*TABLE_COLUMNS[:5], *ABLATION_COLUMNS, *TABLE_COLUMNS[5:])
 
 Columns = dict[str, FloatArray]
 
+ROUND_OFF_M = 1e-9
+"""A distance smaller than this (m) is round-off and goes into the table as 0."""
+
+
+def distance_m(value: float) -> float:
+    """``value`` (m), or 0.0 when it is round-off (``abs(value) < ROUND_OFF_M``)."""
+    return 0.0 if abs(value) < ROUND_OFF_M else float(value)
+
 
 @dataclass(frozen=True, kw_only=True)
 class Fig2Run:
@@ -58,14 +66,17 @@ class Fig2Run:
     end_reason: str
 
     def row(self) -> dict[str, Any]:
-        """The table row: settings that vary, then the climb summary."""
+        """The table row: settings that vary, then the climb summary. ``across_wind_m`` and
+        ``upwind_m`` are signed, as in summary.json and the bags (x and y of the last state
+        less the first; a bank to positive phi drifts to negative x), round-off as 0."""
         summary = climb_summary_of(self.columns)
         return {
             'species': self.config.species, 'objective': self.config.objective,
             'phi_deg': self.config.phi_deg, 't_f_s': summary['t_f_s'],
             'delta_E_J': summary['delta_E_J'], 'CL_min': summary['CL_min'],
             'CL_max': summary['CL_max'], 'n_max': summary['n_max'],
-            'across_wind_m': abs(summary['across_wind_m']), 'upwind_m': summary['upwind_m'],
+            'across_wind_m': distance_m(summary['across_wind_m']),
+            'upwind_m': distance_m(summary['upwind_m']),
             'end_reason': self.end_reason,
         }
 
@@ -207,13 +218,13 @@ def _species_checks(species: str, rows: list[dict[str, Any]],
         if len(ordered) < 2:
             continue
         gain = [r['delta_E_J'] for r in ordered]
-        across = [r['across_wind_m'] for r in ordered]
+        across = [abs(r['across_wind_m']) for r in ordered]  # the row's value is signed
         falls = all(b < a for a, b in pairwise(gain))
         grows = all(b > a for a, b in pairwise(across))
         checks.append(TargetCheck(
             target=f'{species} J_{objective}: delta_E falls and across-wind distance grows '
                    'with |phi|',
-            measured=('delta_E ' + ' > '.join(f'{g:.1f}' for g in gain) + ' J; across '
+            measured=('delta_E ' + ' > '.join(f'{g:.1f}' for g in gain) + ' J; |across| '
                       + ' < '.join(f'{a:.1f}' for a in across) + ' m'),
             met=falls and grows, by=met_by(ordered, floors)))
     return checks

@@ -25,8 +25,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
+from soaring_common import progress
 from soaring_common.cli import (
     OneLineParser,
     finite_float,
@@ -58,7 +57,7 @@ from soaring_sim.studies.robustness.study import (
 )
 from wind_sensor.faults import FAULT_SETTINGS
 
-PROG = 'robustness'
+PROG = 'soaring robustness'
 EXIT_RUN_FAILED = 3
 DEFAULT_SEEDS = (0, 1, 2)
 
@@ -89,7 +88,7 @@ with --set noise_sigma=... to see them together
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog=PROG, description=textwrap.fill(DESCRIPTION),
-                     epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+                     epilog=EPILOG)
     parser.add_argument('--fault', required=True, choices=FAULTS, metavar='FAULT',
                         help=f'the fault to vary: {", ".join(FAULTS)}')
     parser.add_argument('--values', nargs='+', type=finite_float, default=[], metavar='V',
@@ -166,16 +165,18 @@ def main(argv: list[str] | None = None) -> int:
     plot_robustness(rows, out / 'robustness.png', fault=args.fault, config=base, mode=mode)
     (out / 'settings.json').write_text(json.dumps(_settings(args, base, cases, mode), indent=2)
                                        + '\n')
+    seeds = f'{len(args.seeds)} seed{"s" if len(args.seeds) != 1 else ""}'
     print(f'{base.species} J_{base.objective} phi={base.phi_deg:g} deg, {args.fault} over '
-          f'{len(table)} values x {len(args.seeds)} seeds ({mode})')
+          f'{len(table)} values x {seeds} ({mode})')
     print(format_table(table, args.fault))
     print(f'wrote {out}/runs.csv, summary.csv, robustness.png, settings.json')
     return 0
 
 
 def _progress(label: str) -> Callable[[Iterable[Case]], Iterable[Case]]:
-    return lambda items: tqdm(list(items), desc=label, unit='run', file=sys.stderr,
-                              disable=None)
+    """Runs counted on stderr: a bar on a terminal, a few lines elsewhere
+    (soaring_common.progress)."""
+    return progress.each(f'{PROG}: {label}', unit='run')
 
 
 def _settings(args: argparse.Namespace, base: ClimbConfig, cases: list[Case],

@@ -49,6 +49,11 @@ SUMMARY_COLUMNS = ('value', 'runs', 'delta_E_mean_J', 'delta_E_std_J', 'delta_E_
                    'delta_E_max_J', *THREE_WAY_MEANS.values(), 't_f_mean_s', 'n_max',
                    'end_reasons')
 
+MIN_SPAN_FRACTION = 0.1
+"""The y axis of plot_robustness spans at least this fraction of the largest |delta_E| shown."""
+MIN_SPAN_J = 1.0
+"""... and at least this many joules."""
+
 FaultValue = float | int
 
 
@@ -219,33 +224,62 @@ def fault_axis_label(fault: str, config: ClimbConfig) -> str:
     }[fault]
 
 
+def honest_ylim(values: Sequence[float], fraction: float = MIN_SPAN_FRACTION,
+                least_J: float = MIN_SPAN_J) -> tuple[float, float] | None:
+    """(low, high) of a delta_E axis that shows ``values`` (J): their range with 5% on each
+    side, widened about its middle to at least ``fraction`` of the largest |value| and to at
+    least ``least_J``, so that an effect small beside the gain looks small; None when no value
+    is finite."""
+    finite = np.asarray(values, dtype=float)
+    finite = finite[np.isfinite(finite)]
+    if not finite.size:
+        return None
+    pad = 0.05 * float(np.ptp(finite))
+    low, high = float(np.min(finite)) - pad, float(np.max(finite)) + pad
+    span = max(high - low, fraction * float(np.max(np.abs(finite))), least_J)
+    middle = 0.5 * (low + high)
+    return middle - 0.5 * span, middle + 0.5 * span
+
+
 def plot_robustness(rows: Sequence[dict[str, Any]], path: Path, *, fault: str,
                     config: ClimbConfig, mode: str) -> Path:
     """delta_E against the fault value: each seed a dot, the mean a line with std error bars,
     the min-max spread a band; the means of the same runs with the dither alone and with
-    constant C_L as two more lines."""
+    constant C_L as two more lines. The y axis (``honest_ylim``) spans every value drawn and
+    at least MIN_SPAN_FRACTION (10%) of the largest |delta_E| drawn, and at least MIN_SPAN_J,
+    so that a fault that moves the gain by a fraction of a joule looks as small as it is."""
     table = summarise(rows)
     x = np.array([row['value'] for row in table], dtype=float)
     mean = np.array([row['delta_E_mean_J'] for row in table])
+    std = np.array([row['delta_E_std_J'] for row in table])
     fig, ax = plt.subplots(figsize=(7.0, 4.5), constrained_layout=True)
     ax.fill_between(x, [row['delta_E_min_J'] for row in table],
                     [row['delta_E_max_J'] for row in table], color='tab:blue', alpha=0.18,
                     label='min-max over seeds')
-    ax.errorbar(x, mean, yerr=[row['delta_E_std_J'] for row in table], color='tab:blue',
+    ax.errorbar(x, mean, yerr=std, color='tab:blue',
                 marker='o', capsize=4, label='mean +- std')
     ax.scatter([row['value'] for row in rows], [row['delta_E_J'] for row in rows], s=14,
                color='black', alpha=0.6, zorder=3, label='one seed')
+    shown = [*mean + std, *mean - std, *(row['delta_E_J'] for row in rows)]
     for key, color, marker, label in (
             ('delta_E_dither_mean_J', 'tab:orange', 's', 'dither alone ($a_1$ = 0), mean'),
             ('delta_E_constant_mean_J', 'tab:green', '^',
              'constant $C_L$ ($a_1 = a_2$ = 0), mean')):
-        ax.plot(x, [row[key] for row in table], color=color, marker=marker, ls='--', lw=1.2,
+        line = [row[key] for row in table]
+        shown += line
+        ax.plot(x, line, color=color, marker=marker, ls='--', lw=1.2,
                 label=f'{label}, {ABLATION_MODE}')
+    limits = honest_ylim(shown)
+    if limits is not None:
+        ax.set_ylim(*limits)
     seeds = len({row['seed'] for row in rows})
     ax.set_xlabel(fault_axis_label(fault, config))
     ax.set_ylabel(r'$\Delta E$ (J)')
     ax.set_title(f'{config.species}, J_{config.objective}, phi = {config.phi_deg:g} deg: '
-                 f'energy gain against {fault} ({seeds} seeds, {mode})', fontsize=10)
+                 f'energy gain against {fault} ({seeds} seed{"s" if seeds != 1 else ""}, '
+                 f'{mode})\n'
+                 f'(the y axis spans at least {MIN_SPAN_FRACTION:.0%} of the largest gain '
+                 f'and {MIN_SPAN_J:g} J)', fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=120)

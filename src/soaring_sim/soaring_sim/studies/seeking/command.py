@@ -1,9 +1,9 @@
-"""``seeking_study``: where does the ESC's feedback do the work? Wide log grids of omega, a1 and
+"""``soaring seeking``: where does the ESC's feedback do the work? Wide log grids of omega, a1 and
 a2 on the Fig. 2 climbs, each tuning flown with its feedback, with its dither alone and from every
 C_L0; the answers, the dither's view of the climb, and the figures.
 
-    seeking_study --out runs/seeking          # the full grid (a few minutes on 2 cores)
-    seeking_study --quick --out runs/seek-q   # a coarse grid, a fast look
+    soaring seeking --out runs/seeking          # the full grid (a few minutes on 2 cores)
+    soaring seeking --quick --out runs/seek-q   # a coarse grid, a fast look
 """
 
 from __future__ import annotations
@@ -17,9 +17,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
-from soaring_common import jsonio
+from soaring_common import jsonio, progress
 from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
@@ -40,8 +38,7 @@ CSV_COLUMNS = ('objective', 'omega_radps', 'a1', 'a2', 'dither_swing', 'periods'
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
-        prog='seeking_study', description=__doc__.split('\n')[0].split(': ', 1)[1],
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        prog='soaring seeking', description=__doc__.split('\n')[0].split(': ', 1)[1])
     parser.add_argument('--out', type=Path, default=Path('runs/seeking'),
                         help='output directory (seeking.json, CSV tables, figures)')
     add_setting_options(parser, FLOOR_SETTINGS.values())
@@ -70,12 +67,12 @@ def main(argv: list[str] | None = None) -> int:
         config_from_mapping(overrides)  # each value checked by its declaration
         floors = Floors(**{name: getattr(args, name) for name in FLOOR_SETTINGS})
     except ValueError as exc:
-        print(f'seeking_study: {exc}', file=sys.stderr)
+        print(f'soaring seeking: {exc}', file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
         return _run(args, overrides, floors)
     except KeyboardInterrupt:
-        print('seeking_study: interrupted', file=sys.stderr)
+        print('soaring seeking: interrupted', file=sys.stderr)
         return EXIT_INTERRUPTED
 
 
@@ -101,27 +98,16 @@ def _run(args: argparse.Namespace, overrides: dict[str, Any], floors: Floors) ->
     dt_s = float(overrides.get('dt_s', CLIMB_SETTINGS['dt_s'].default))
     axes = _axes(args.quick, dt_s)
     count = math.prod(len(a.values) for a in axes.values())
-    print(f'seeking_study: {count:,} tunings ('
+    print(f'soaring seeking: {count:,} tunings ('
           + ', '.join(f'{n} {a.values[0]:g}-{a.values[-1]:.3g} x{len(a.values)}'
                       for n, a in axes.items())
           + f') x 15 Fig. 2 climbs x 5 C_L0 x 2 objectives, with the dither alone and constant '
             f'C_L; a tuning seeks when its adaptation ratio >= {floors.adaptation_floor:g}, its '
             f'share from C_L0 0.5 >= {floors.share_floor:+.0%} and its dither swing <= '
             f'{floors.dither_swing_max:g}')
-    bars: dict[str, tqdm] = {}
-
-    def progress(stage: str, done: int, total: int) -> None:
-        bar = bars.get(stage)
-        if bar is None or bar.total != total:
-            if bar is not None:
-                bar.close()
-            bar = bars[stage] = tqdm(desc=stage, total=total, unit='climb', file=sys.stderr,
-                                     disable=None)
-        bar.update(done - bar.n)
-    study = run(axes, floors=floors, engine=args.engine, widen=not args.no_widen,
-                overrides=overrides, progress=progress)
-    for bar in bars.values():
-        bar.close()
+    with progress.Stages('soaring seeking: ', unit='climb') as stages:
+        study = run(axes, floors=floors, engine=args.engine, widen=not args.no_widen,
+                    overrides=overrides, progress=stages)
     flown = len(study.tunings) * 150 + len(study.dither_keys) * 75 + 75
     print(f'flew {flown:,} climbs in {time.perf_counter() - began:.0f} s; '
           + ('axes: ' + '; '.join(study.widenings) if study.widenings
