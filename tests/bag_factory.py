@@ -22,9 +22,10 @@ from soaring_common.run_settings import SETTINGS_MSGTYPE, report_text
 from soaring_common.simtime import split_stamp
 from soaring_sim.bags.run_bag import RUN_KEY, TYPESTORE, BagRecorder, reliable_qos
 from soaring_sim.bags.run_meta import node_reports, run_metadata
-from soaring_sim.core.climb import Trajectory, fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import PUBLISHED_NAMES
+from soaring_sim.core.loop import Trajectory
+from soaring_sim.vehicles import fly_climb
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 REPORT_MESSAGES = 4

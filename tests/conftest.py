@@ -62,16 +62,15 @@ def ros_domain() -> Iterator[int]:
 
 @pytest.fixture
 def kept_figures(monkeypatch: pytest.MonkeyPatch) -> Iterator[list]:
-    """The matplotlib figures the code under test closes, kept open to be looked at (each
-    ``plt.close(fig)`` appends ``fig``); closed for real after the test."""
-    import matplotlib
+    """The matplotlib figures the code under test saves, in order (each ``fig.savefig``
+    appends ``fig``), to be looked at after the call."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
-    close = plt.close
+    savefig = Figure.savefig
     kept: list = []
-    monkeypatch.setattr(plt, 'close', kept.append)
+
+    def keep(figure: Figure, *args: object, **kwargs: object) -> None:
+        kept.append(figure)
+        savefig(figure, *args, **kwargs)
+    monkeypatch.setattr(Figure, 'savefig', keep)
     yield kept
-    for figure in kept:
-        close(figure)

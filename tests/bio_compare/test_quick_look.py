@@ -1,4 +1,4 @@
-"""The README's quick look on the shipped Richardson config: a grid sample keeps climbs of both
+"""docs/dataset.md's quick look on the shipped Richardson config: a grid sample keeps climbs of both
 objectives, and compare runs on its bag (J_edot against J_Wdot)."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from pathlib import Path
 
 CONFIGS = Path(__file__).resolve().parents[2] / 'configs'
 QUICK_SAMPLE = '2000'
-"""The README's quick look: ``./scripts/sweep configs/richardson.yaml --out runs/quick
+"""docs/dataset.md's quick look: ``./scripts/sweep configs/richardson.yaml --out runs/quick
 --sample 2000 --no-dask``, then ``./scripts/compare runs/quick/bag --reference-dataset J_Wdot
 --out runs/quick/compare`` (about 6 s each on 2 cores once the engine is compiled)."""
 

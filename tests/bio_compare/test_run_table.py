@@ -10,10 +10,9 @@ from pathlib import Path
 import pytest
 from mcap.reader import make_reader
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'soaring_sim'))
-from bag_factory import write_run_bag  # noqa: E402
-from bio_compare.run_table import main, run_row  # noqa: E402
-from soaring_sim.core.config import ClimbConfig  # noqa: E402
+from bag_factory import write_run_bag
+from bio_compare.run_table import main, run_row
+from soaring_sim.core.config import ClimbConfig
 
 
 def test_row_matches_the_flown_climb(tmp_path: Path) -> None:

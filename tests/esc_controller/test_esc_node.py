@@ -75,7 +75,7 @@ def test_nan_measurement_never_becomes_a_nan_command(ros_domain: int) -> None:
 
 
 def test_help_lists_the_documented_defaults_and_ranges() -> None:
-    """``esc_node --help`` prints the README's defaults (typed here from the README: the one
+    """``esc_node --help`` prints the documented defaults (typed here from docs/nodes.md: the one
     tuning omega 10 rad/s, a1 0.05, a2 1; QoS depth 10,000) with each gain's range."""
     result = subprocess.run([sys.executable, '-m', 'esc_controller.esc_node', '--help'],
                             capture_output=True, text=True, timeout=60)

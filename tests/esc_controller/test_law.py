@@ -143,17 +143,23 @@ def test_documented_pair_is_repelled_by_a_minimum() -> None:
 
 
 def test_swapped_pair_minimises() -> None:
-    """With J on cos and 1 on sin, the law drives J = +(c - 0.8)^2 to its minimiser 0.8."""
+    """The law's own dither pair in the other order (J on u22, 1 on u21; any phase) drives
+    J = +(c - 0.8)^2 to its minimiser 0.8 at the averaged rate a1 a2 of the hand calculation
+    (dc/dt ~ -(a1 a2 / 2) dJ/dc = -a1 a2 (c - c*)), where the documented order is repelled."""
     sqrt_w = math.sqrt(OMEGA)
 
     def swapped(t: float, c: FloatArray) -> FloatArray:
-        phase = OMEGA * t
-        return _convex(c) * sqrt_w * GAINS.a1 * math.cos(phase) + sqrt_w * GAINS.a2 * math.sin(
-            phase
-        )
+        u21, u22 = dither_pair(t, OMEGA, 40.0)
+        return _convex(c) * sqrt_w * GAINS.a1 * u22 + sqrt_w * GAINS.a2 * u21
 
     c = _integrate(swapped, [0.2, 1.4], periods=160)
     np.testing.assert_allclose(_mean_over_last_periods(c, 10), C_STAR, atol=0.01)
+
+    def distance(period: int) -> FloatArray:
+        rows = c[(period - 1) * STEPS_PER_PERIOD: period * STEPS_PER_PERIOD]
+        return np.abs(np.mean(rows, axis=0) - C_STAR)
+    rate = np.log(distance(10) / distance(30)) / (20 * PERIOD_S)
+    np.testing.assert_allclose(rate, GAINS.a1 * GAINS.a2, rtol=0.02)
 
 
 def test_batch_matches_scalar() -> None:

@@ -1,5 +1,5 @@
 """Every command refuses a bad option the same way: one line on stderr, exit code 2 (the code
-the README documents for bad input), no usage block."""
+docs/commands.md documents for bad input), no usage block."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import pytest
 from conftest import FIXTURES
 
 DOCUMENTED_BAD_INPUT = 2
-"""The README's exit code for a refusal (written here, not taken from the code under test)."""
+"""docs/commands.md's exit code for a refusal (written here, not taken from the code under test)."""
 TALKER = str(FIXTURES / 'rosbag2' / 'talker')
 
 COMMANDS = [
@@ -66,7 +66,7 @@ def test_the_installed_commands_refuse_in_one_line_too(argv: list[str]) -> None:
 
 
 EXIT_BROKEN_PIPE = 141
-"""The README's exit code when the reader of standard output has left (128 + SIGPIPE)."""
+"""docs/commands.md's exit code when the reader of standard output has left (128 + SIGPIPE)."""
 
 
 @pytest.mark.parametrize('argv', [

@@ -1,5 +1,5 @@
 """The settings schema: each value is taken or refused as the declaration says (values worked
-out by hand here), and the README's words for a range."""
+out by hand here), and the docs' words for a range."""
 
 from __future__ import annotations
 

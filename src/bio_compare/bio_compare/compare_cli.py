@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from soaring_common.cli import OneLineParser
-from soaring_common.exit_codes import EXIT_BAD_INPUT
+from soaring_common.command_errors import refusing, run_command
 from soaring_common.tables import markdown_table, write_csv_and_markdown
 from soaring_sim.bags.inspect import bag_problem
 from soaring_sim.bags.run_bag import BagError
@@ -44,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--style', choices=('richardson', 'pennycuick'), default='richardson',
                         help='which comparison (default richardson)')
     ref = parser.add_mutually_exclusive_group(required=True)
-    ref.add_argument('--field', type=Path, help='field samples CSV (see README)')
+    ref.add_argument('--field', type=Path, help='field samples CSV (see docs/comparison.md)')
     ref.add_argument('--lines', type=Path, help='published lines YAML (pennycuick style)')
     ref.add_argument('--reference-dataset', metavar='NAME',
                      help='compare against one of the bags\' datasets, e.g. J_Wdot')
@@ -101,8 +101,14 @@ def _wind_limit(text: str) -> float | None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    return run_command('soaring compare', lambda: _compare(args))
+
+
+def _compare(args: argparse.Namespace) -> int:
+    """Compare the datasets of ``args``, write the table and figure and print the table; a
+    bad bag, field file or option is refused."""
     after: list[str] = []
-    try:
+    with refusing(FieldDataError, BagError, ValueError):
         datasets = [d for bag in args.bags for d in _sweep_datasets(bag, args)]
         reference, lines, means = _reference(args, datasets)
         if reference is not None:
@@ -132,9 +138,6 @@ def main(argv: list[str] | None = None) -> int:
                 raise ValueError('no species in common between the datasets and the reference')
             plot_fig4(datasets, lines, args.out / 'fig4.png')
             _write(rows, args.out / 'table4')
-    except (FieldDataError, BagError, ValueError) as exc:
-        print(f'soaring compare: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
     print(_markdown(rows))
     for line in after:
         print(line)

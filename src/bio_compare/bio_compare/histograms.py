@@ -1,5 +1,5 @@
 """How the Richardson comparison bins its histograms and which L2 distance it takes: the paper
-gives neither (README, "Reading the paper"), so both are settings, declared once here.
+gives neither (docs/paper-reading.md), so both are settings, declared once here.
 
 ``BIN_WIDTH_MPS`` holds the bin width of each variable's histogram (edges on multiples of the
 width, ``metrics.common_edges``), ``L2`` the reading of the paper's "L_2 distance"

@@ -4,15 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from . import pennycuick, richardson  # noqa: E402
-from .datasets import Dataset  # noqa: E402
-from .metrics import Line, common_edges  # noqa: E402
+from . import pennycuick, richardson
+from .datasets import Dataset
+from .metrics import Line, common_edges
 
 COLORS = ['black', 'tab:blue', 'tab:orange', 'tab:green', 'tab:red', 'tab:purple']
 STEP_STYLES = ['-', '--', '-.']
@@ -31,7 +28,7 @@ def plot_fig3(datasets: list[Dataset], path: Path,
     ``richardson.HISTOGRAM_BIN_MPS``). ``datasets[0]`` is the reference, drawn as a pale
     filled histogram; every dataset has its outline (own colour and line style) and a dotted
     mean line whose value the legend gives."""
-    fig = plt.figure(figsize=(13, 6.5), constrained_layout=True)
+    fig = Figure(figsize=(13, 6.5), constrained_layout=True)
     grid = fig.add_gridspec(3, 2, width_ratios=[1.4, 1])
     ax = fig.add_subplot(grid[:, 0])
     everything = np.concatenate([d.columns['V_wf'] for d in datasets])
@@ -67,7 +64,6 @@ def plot_fig3(datasets: list[Dataset], path: Path,
         axh.set_ylim(0.0, 1.5 * axh.get_ylim()[1])  # head room: the legend above the bars
         axh.legend(fontsize=7, ncol=2, loc='upper left')
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -76,8 +72,8 @@ def plot_fig4(datasets: list[Dataset], reference_lines: dict[str, Line], path: P
     species = sorted({s for d in datasets for s in d.columns['species'].tolist()}
                      | set(reference_lines))
     species = [s for s in species if s]
-    fig, axes = plt.subplots(1, max(1, len(species)), figsize=(5 * max(1, len(species)), 4.5),
-                             constrained_layout=True, squeeze=False)
+    fig = Figure(figsize=(5 * max(1, len(species)), 4.5), constrained_layout=True)
+    axes = fig.subplots(1, max(1, len(species)), squeeze=False)
     for ax, name in zip(axes[0], species, strict=False):
         xs_all = []
         for i, d in enumerate(datasets):
@@ -101,5 +97,4 @@ def plot_fig4(datasets: list[Dataset], reference_lines: dict[str, Line], path: P
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from soaring_common.cli import OneLineParser
-from soaring_common.exit_codes import EXIT_BAD_INPUT
+from soaring_common.command_errors import refusing, run_command
 from soaring_common.tables import markdown_table, write_csv_rows
 from soaring_common.topics import STATE_TOPIC
 from soaring_sim.bags.run_bag import BagError, read_run
@@ -50,12 +50,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('bags', nargs='+', type=Path, help='rosbag2 directories of graph runs')
     parser.add_argument('--format', choices=('csv', 'markdown'), default='markdown')
     args = parser.parse_args(argv)
-    try:
-        rows = [run_row(bag) for bag in args.bags]
-    except BagError as exc:
-        print(f'soaring run_table: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
-    if args.format == 'csv':
+    return run_command('soaring run_table', lambda: _table(args.bags, args.format))
+
+
+def _table(bags: list[Path], form: str) -> int:
+    """Print the table of ``bags`` as ``form`` ('csv' or 'markdown'); a bad bag is refused."""
+    with refusing(BagError):
+        rows = [run_row(bag) for bag in bags]
+    if form == 'csv':
         write_csv_rows(rows, sys.stdout, COLUMNS)
     else:
         write_markdown(rows, sys.stdout)

@@ -70,7 +70,7 @@ class EscGains:
 
 
 DEFAULT_GAINS = EscGains(**{name: s.default for name, s in GAIN_SETTINGS.items()})
-"""The one universal tuning (README, "Reproducing Fig. 2"): the grid values ``soaring calibrate``
+"""The one universal tuning (docs/fig2.md): the grid values ``soaring calibrate``
 picks against the paper's Fig. 2, used unchanged for every species, roll angle and objective."""
 
 

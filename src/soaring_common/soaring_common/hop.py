@@ -3,7 +3,7 @@
 input subscription and whether it takes message objects or bytes.
 
 Each is a switch that ``bench_graph --compare`` and ``bench_realtime --compare`` measure against
-the defaults in interleaved rounds; the defaults are what measured fastest here (the README's
+the defaults in interleaved rounds; the defaults are what measured fastest here (docs/speed.md's
 "Speed" section has the figures).
 The publishers keep the link QoS whatever is chosen, so the recorder's own reliable
 subscription still records every message.

@@ -8,6 +8,7 @@ served, by ``hop_executor``, ``hop_qos`` and ``hop_input`` (soaring_common.hop).
 
 from __future__ import annotations
 
+import gc
 import sys
 from collections.abc import Callable, Iterable
 
@@ -21,7 +22,7 @@ from .params import EXIT_INTERRUPTED, declare_settings, exit_on_help, fail
 from .settings import Setting
 from .settings_report import report_settings
 from .signals import flush_publishers, init_with_stop_request
-from .spin import spin_until
+from .spin import spin_hop
 
 RELAY_SETTINGS = (*LINK_QOS_SETTINGS.values(), *HOP_SETTINGS.values())
 """What every relay declares beside its own settings."""
@@ -78,8 +79,8 @@ def run_relay(make_node: Callable[[], RelayNode], name: str, settings: Iterable[
         node = make_node()
     except (ValueError, TypeError) as exc:
         fail(name, f'bad parameter: {exc}')
-    spin_until(node, [node.sub], lambda: node.done or stop.requested,
-               executor=node.hop_executor)
+    gc.freeze()  # what was set up stays out of the collector's full passes (soaring_common.spin)
+    spin_hop(node.hop_executor, node, [node.sub], lambda: node.done or stop.requested)
     flush_publishers([node.pub])
     node.get_logger().info('interrupted; exiting' if stop.requested else node.farewell())
     node.destroy_node()

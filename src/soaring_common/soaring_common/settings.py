@@ -3,7 +3,7 @@
 Everything else is derived from a ``Setting``: the check of a value from ``--set``, a YAML file
 or a ROS parameter (``Setting.check``, one-line ValueError), the field of the dataclass that
 holds it (``Setting.field``), the ROS parameter descriptor with its range
-(soaring_common.params.declare_settings) and the README's parameter tables
+(soaring_common.params.declare_settings) and the parameter tables of docs/nodes.md
 (``markdown_table``). Plain dataclasses with this small schema were chosen over pydantic or
 attrs: the settings are flat numbers and names, the dataclasses already exist and are used on
 hot paths (``dataclasses.replace`` per climb of a sweep), and no new dependency is needed.
@@ -140,7 +140,8 @@ def with_suggestions(unknown: Iterable[str], known: Iterable[str], quote: bool =
 
 
 def markdown_table(settings: Iterable[Setting]) -> str:
-    """The README table of some settings: name, unit, default, range and meaning."""
+    """The Markdown table (docs/nodes.md) of some settings: name, unit, default, range and
+    meaning."""
     lines = ['| setting | unit | default | range | meaning |', '| --- | --- | --- | --- | --- |']
     for s in settings:
         lines.append(f'| `{s.name}` | {s.unit or "-"} | {_default_text(s.default)} | '

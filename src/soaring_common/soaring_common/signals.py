@@ -19,7 +19,10 @@ from rclpy.duration import Duration
 from rclpy.publisher import Publisher
 from rclpy.signals import SignalHandlerOptions
 
-FLUSH_TIMEOUT_S = 2.0
+FLUSH_TIMEOUT_S = 10.0
+"""How long a node that is done waits, in all, for its subscribers to acknowledge what it
+published. A recorder starved of CPU can lag the run by a second or more; a dead subscriber is
+unmatched within DDS's lease, and the graph's supervisor stops the run sooner."""
 
 
 class StopRequest:
@@ -63,11 +66,18 @@ def init_with_stop_request(argv: Sequence[str]) -> StopRequest:
     return StopRequest()
 
 
-def flush_publishers(publishers: Sequence[Publisher], timeout_s: float = FLUSH_TIMEOUT_S) -> None:
-    """Wait until every matched reliable subscriber (the recorder above all) has acknowledged
-    what was published: samples still unacknowledged when a process exits are lost."""
+def flush_publishers(publishers: Sequence[Publisher],
+                     timeout_s: float = FLUSH_TIMEOUT_S) -> list[str]:
+    """Wait, ``timeout_s`` in all, until every matched reliable subscriber (the recorder above
+    all) has acknowledged what was published: samples still unacknowledged when a process exits
+    are lost. Returns the topics not acknowledged in time (for the caller to warn of)."""
+    deadline = time.monotonic() + timeout_s
+    late = []
     for pub in publishers:
-        pub.wait_for_all_acked(Duration(seconds=timeout_s))
+        left_s = max(deadline - time.monotonic(), 0.0)
+        if not pub.wait_for_all_acked(Duration(nanoseconds=int(left_s * 1e9))):
+            late.append(pub.topic_name)
+    return late
 
 
 def interrupt_on_signals() -> None:

@@ -15,7 +15,7 @@ from conftest import FIXTURES
 pytestmark = pytest.mark.graph
 
 
-# The replay of a healthy run, its commands identical, is tested on the README's hand-run
+# The replay of a healthy run, its commands identical, is tested on docs/nodes.md's hand-run
 # recipe: tests/soaring_sim/graph/test_hand_run.py.
 
 

@@ -19,9 +19,9 @@ from soaring_sim.core.ablation import (
     feedback_share,
     with_part,
 )
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.fly_many import fly_each, fly_many
+from soaring_sim.vehicles import fly_climb
 
 
 def _gain(config: ClimbConfig) -> float:

@@ -1,7 +1,7 @@
-"""The batch engine: one climb at a time and many at once agree, the draws are keyed by climb id
-and give what a second implementation on the full trajectories gives in both draw orders, the
-filters select what they say, the sampled quantities are known answers, and mixed settings are
-refused."""
+"""The batch engine (each climb is the climb flown alone: test_batch_alone.py): the draws are
+keyed by climb id and give what a second implementation on the full trajectories gives in
+both draw orders, the filters select what they say, the sampled quantities are known answers,
+and mixed settings are refused."""
 
 from __future__ import annotations
 
@@ -22,28 +22,16 @@ from soaring_sim.core.batch import (
     upwind_instants,
     wind_along_flight_mps,
 )
-from soaring_sim.core.climb import Plant, fly_climb
-from soaring_sim.core.compiled import fly_batch_with
+from soaring_sim.core.climb import Plant
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import DERIVED_NAMES
 from soaring_sim.core.model import GAMMA, PSI, VA, LogWind, Z
+from soaring_sim.vehicles import fly_climb
 
 BASE = ClimbConfig(dt_s=0.01)
 CONFIGS = [dataclasses.replace(BASE, species=s, phi_deg=phi, psi0_deg=psi, VW_ref_mps=vw)
            for s, phi, psi, vw in [('WAN', 0.0, 90.0, 8.0), ('BBA', 20.0, 60.0, 12.0),
                                    ('GHA', -30.0, 120.0, 6.0), ('WAN_b', 10.0, 45.0, 10.0)]]
-
-
-@pytest.mark.parametrize('engine', ['numpy', 'compiled'])
-def test_each_climb_of_a_batch_is_the_climb_flown_alone(engine: str) -> None:
-    batch = fly_batch_with(engine, CONFIGS)
-    for i, config in enumerate(CONFIGS):
-        alone = fly_climb(config)
-        E = alone.column('E')
-        assert batch.delta_E_J[i] == pytest.approx(E[-1] - E[0], rel=1e-12)
-        assert batch.end_reasons()[i] == alone.end_reason
-        assert batch.n_max[i] == pytest.approx(alone.column('n').max(), rel=1e-12)
-        assert batch.steps[i] == len(alone.t_s) - 1
 
 
 @pytest.mark.parametrize('order', SAMPLE_ORDERS)

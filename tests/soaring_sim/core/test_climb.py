@@ -10,18 +10,17 @@ import pytest
 from esc_controller.law import EscGains, lift_rate_command
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
 from soaring_sim.core.climb import (
-    END_REASONS,
     Plant,
-    Trajectory,
     advance,
     end_reason,
-    fly_climb,
     initial_state,
     limited_lift_rate,
 )
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import DERIVED_NAMES, derived_quantities
+from soaring_sim.core.loop import Trajectory
 from soaring_sim.core.model import CL, GAMMA, N_STATES, VA, FloatArray, Z
+from soaring_sim.vehicles import fly_climb
 
 DEFAULT = ClimbConfig()
 PLANT = Plant.from_config(DEFAULT)
@@ -40,11 +39,16 @@ def _assert_same_trajectory(a: Trajectory, b: Trajectory) -> None:
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
 
 
-def test_default_climb_ends_for_a_known_reason(default_climb: Trajectory) -> None:
-    """The default climb stops with one of the documented reasons, before the time limit."""
-    assert default_climb.end_reason in END_REASONS
-    assert default_climb.t_s[-1] <= DEFAULT.t_max_s
-    assert np.all(np.isfinite(default_climb.x))
+def test_default_climb_ends_at_the_top_near_the_papers_time(default_climb: Trajectory) -> None:
+    """The featured climb (WAN, J_edot, phi = 10 deg) ends 'climb_end' at the first state where
+    gamma comes back down through 0 (gamma > 0 at every state between), within 10% of the
+    paper's t_f_ESC = 3.26 s, with a net energy gain inside the paper's WAN range 58-107 J."""
+    gamma = default_climb.x[:, GAMMA]
+    assert default_climb.end_reason == 'climb_end'
+    assert gamma[0] == 0.0 and np.all(gamma[1:-1] > 0.0) and gamma[-1] <= 0.0
+    assert default_climb.t_s[-1] == pytest.approx(3.26, rel=0.10)
+    energy = default_climb.column('E')
+    assert 58.0 <= energy[-1] - energy[0] <= 107.0
 
 
 def test_default_climb_keeps_CL_within_limits(default_climb: Trajectory) -> None:

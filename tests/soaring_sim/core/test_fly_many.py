@@ -8,9 +8,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.fly_many import batch_ready, fly_any, fly_each, fly_many
+from soaring_sim.vehicles import fly_climb
 
 BASE = ClimbConfig(dt_s=0.005)
 MIXED = [dataclasses.replace(BASE, objective='wdot', a1=0.3),

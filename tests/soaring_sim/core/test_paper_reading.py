@@ -1,5 +1,5 @@
-"""The reading of the paper: the README holds its table, the Fig. 2 set-up lies on the paper's
-grid, and the defaults follow the reading."""
+"""The reading of the paper: docs/paper-reading.md holds its table, the Fig. 2 set-up lies on
+the paper's grid, and the defaults follow the reading."""
 
 from __future__ import annotations
 
@@ -33,10 +33,10 @@ def _grid(lo: float, hi: float, d: float) -> np.ndarray:
     return lo + d * np.arange(1 + round((hi - lo) / d))
 
 
-def test_the_readme_prints_the_table_of_readings() -> None:
-    readme = (ROOT / 'README.md').read_text()
-    match = re.search(r'<!-- readings:begin -->\n(.*?)<!-- readings:end -->', readme, re.S)
-    assert match, 'README lacks the readings markers'
+def test_the_docs_page_prints_the_table_of_readings() -> None:
+    page = (ROOT / 'docs' / 'paper-reading.md').read_text()
+    match = re.search(r'<!-- readings:begin -->\n(.*?)<!-- readings:end -->', page, re.S)
+    assert match, 'docs/paper-reading.md lacks the readings markers'
     assert match.group(1) == readings_markdown()
     assert len(READINGS) >= 10 and all(r.words and r.default and r.effect for r in READINGS)
 
@@ -55,11 +55,20 @@ def test_the_grid_is_the_one_the_pennycuick_sweep_flies() -> None:
         assert np.allclose(axes[name], values)
 
 
-def test_gamma0_is_level_flight_in_every_default() -> None:
-    assert GAMMA0_DEG == 0.0
-    assert ClimbConfig().gamma0_deg == 0.0
+def test_every_default_climb_starts_in_level_flight() -> None:
+    """The paper's initial conditions (C_L0, V_a0, z0, phi0, psi0, V_Wref) name no gamma0, read
+    as level flight: the first state of the default climb and of each sweep's climbs has a
+    flight path angle of 0 rad, so the bird starts with no climb rate (zdot = V sin(gamma))."""
+    from soaring_sim.core.climb import initial_state
+    from soaring_sim.core.model import GAMMA, VA
+    configs = [ClimbConfig(), fig2_config('BBA', 'wdot', 5.0)]
     for name in ('pennycuick.yaml', 'richardson.yaml'):
-        assert load_sweep_config(ROOT / 'configs' / name).fixed['gamma0_deg'] == 0.0
+        fixed = load_sweep_config(ROOT / 'configs' / name).fixed
+        configs.append(ClimbConfig(**{k: v for k, v in fixed.items() if k == 'gamma0_deg'}))
+    for config in configs:
+        x0 = initial_state(config)
+        assert x0[GAMMA] == 0.0 and x0[VA] * np.sin(x0[GAMMA]) == 0.0
+    assert GAMMA0_DEG == ClimbConfig().gamma0_deg
 
 
 def test_the_defaults_are_the_featured_fig2_climb() -> None:

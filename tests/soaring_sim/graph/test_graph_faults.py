@@ -30,7 +30,7 @@ LONG_CLIMB = ('dt_s=0.0002', 't_max_s=30.0')
 ])
 def test_graph_command_refuses_bad_input_in_one_line(setting: str, reason: str,
                                                      tmp_path: Path) -> None:
-    """The README's promise: bad input is refused with exit code 2 and one line, before any
+    """docs/commands.md's promise: bad input is refused with exit code 2 and one line, before any
     node starts. (Which values are bad is ClimbConfig's, tested in test_config.py; these are
     two representatives, to show the refusal reaches the command.)"""
     result = subprocess.run([*GRAPH_COMMAND, '--out', str(tmp_path / 'run'), '--set', setting],

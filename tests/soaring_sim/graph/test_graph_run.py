@@ -20,10 +20,10 @@ from mcap.reader import make_reader
 from conftest import claimed_domain
 from graph_helpers import finish, kill_session, start_graph, wait_for_steps
 from soaring_sim.bags.run_bag import RUN_KEY, read_run
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import DERIVED_NAMES
 from soaring_sim.core.model import STATE_NAMES
+from soaring_sim.vehicles import fly_climb
 
 pytestmark = pytest.mark.graph
 TOPICS = ('/clock', '/bird/state', '/bird/odom', '/sensor/measurement', '/esc/command')

@@ -1,4 +1,4 @@
-"""The README's "Running a node by hand" recipe, followed as a user types it: four node
+"""docs/nodes.md's "Running a node by hand" recipe, followed as a user types it: four node
 processes started one by one, every one with non-default parameters. The bag must say what they
 flew (learned from the nodes' own reports), run_table must list it so, and esc-loop must find
 the replayed ESC identical: the sensor is noisy, so the replay must feed the ESC the very
@@ -19,7 +19,7 @@ from soaring_sim.bags.run_bag import read_custom_run, read_run
 
 pytestmark = pytest.mark.graph
 BIN = Path(sys.executable).parent
-"""The venv's console scripts: the names the README types."""
+"""The venv's console scripts: the names docs/nodes.md types."""
 RECIPE = {
     'recorder_node': ['-p', 'bag_path:={bag}'],
     'sensor_node': ['-p', 'objective:=wdot', '-p', 'noise_sigma:=0.05', '-p', 'seed:=4'],
@@ -27,7 +27,7 @@ RECIPE = {
     'dynamics_node': ['-p', 'species:=BBA', '-p', 'phi_deg:=20.0', '-p', 'dt_s:=0.005',
                       '-p', 'required_state_subscribers:=2'],
 }
-"""The README's recipe (its values), plus a coarser step so the test stays short."""
+"""docs/nodes.md's recipe (its values), plus a coarser step so the test stays short."""
 
 
 def _run_recipe(bag: Path, timeout_s: float = 120.0) -> dict[str, str]:

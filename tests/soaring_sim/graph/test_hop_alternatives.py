@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from conftest import claimed_domain
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.model import STATE_NAMES
 from soaring_sim.graph.launcher import run_graph_and_read
+from soaring_sim.vehicles import fly_climb
 
 pytestmark = pytest.mark.graph
 TOPICS = ('/clock', '/bird/state', '/bird/odom', '/sensor/measurement', '/esc/command')

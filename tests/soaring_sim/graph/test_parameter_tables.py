@@ -1,4 +1,4 @@
-"""The README's parameter tables are the declarations' (generated, so they cannot drift), and
+"""The docs pages' parameter tables are the declarations' (generated, so they cannot drift), and
 every setting of a climb has exactly one declaration."""
 
 from __future__ import annotations
@@ -9,19 +9,23 @@ from conftest import ROOT
 from soaring_sim.core.config import CLIMB_SETTINGS, ClimbConfig
 from soaring_sim.graph.parameter_tables import blocks_in, tables
 
-README = ROOT / 'README.md'
-TABLES = ('climb', 'dynamics', 'recorder', 'sensor', 'esc', 'floors', 'sweep')
-"""The tables the README promises (its section names), written here, not taken from the code."""
+DOCS = ROOT / 'docs'
+TABLES = {'climb': 'nodes.md', 'dynamics': 'nodes.md', 'recorder': 'nodes.md',
+          'sensor': 'faults.md', 'esc': 'nodes.md', 'floors': 'seeking.md', 'sweep': 'dataset.md'}
+"""The tables the docs promise and the page of each, written here, not taken from the code."""
 
 
-def test_the_readme_holds_every_table_as_generated() -> None:
-    found = blocks_in(README.read_text())
-    assert set(found) == set(TABLES)
+def test_the_docs_hold_every_table_once_as_generated() -> None:
+    found = {page.name: blocks_in(page.read_text()) for page in sorted(DOCS.glob('*.md'))}
+    where = {name: [page for page, blocks in found.items() if name in blocks]
+             for blocks in found.values() for name in blocks}
+    assert where == {name: [page] for name, page in TABLES.items()}
     generated = tables()
-    for name in TABLES:
-        assert found[name] == generated[name], (
-            f'README table {name!r} is stale: run python -m soaring_sim.graph.parameter_tables '
-            '--write README.md')
+    for name, page in TABLES.items():
+        assert found[page][name] == generated[name], (
+            f'docs/{page} table {name!r} is stale: run python -m '
+            'soaring_sim.graph.parameter_tables --write docs')
+    assert 'settings:' not in (ROOT / 'README.md').read_text()
 
 
 def test_every_climb_field_is_declared_once_with_its_default() -> None:
@@ -36,7 +40,7 @@ def test_the_climb_table_has_a_row_per_setting_with_its_unit() -> None:
     rows = [line for line in tables()['climb'].splitlines() if line.startswith('| `')]
     assert len(rows) == len(dataclasses.fields(ClimbConfig)) == 32
     by_name = {row.split('`')[1]: row for row in rows}
-    # a few rows as the README must read them (units and ranges typed from the README's text)
+    # a few rows as docs/nodes.md must read them (units and ranges typed from its text)
     assert by_name['dt_s'].startswith('| `dt_s` | s | `0.00125` | > 0 |')
     assert by_name['rate_hz'].startswith('| `rate_hz` | Hz | `200` | in (0, 1000] |')
     assert by_name['dropout_prob'].startswith('| `dropout_prob` | - | `0` | in [0, 1) |')

@@ -11,10 +11,11 @@ from pathlib import Path
 
 import pytest
 
-from soaring_sim.core.climb import Trajectory, fly_climb
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
+from soaring_sim.core.loop import Trajectory
 from soaring_sim.jsbsim.climb_setup import climb_setup
 from soaring_sim.jsbsim.command import main
+from soaring_sim.vehicles import fly_climb
 
 VEHICLES = ('point_mass', 'jsbsim:minisgs')
 HAND_GAINS = {'ESC': {}, 'dither alone': {'a1': 0.0}, 'constant C_L': {'a1': 0.0, 'a2': 0.0}}

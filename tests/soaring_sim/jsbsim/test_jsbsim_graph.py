@@ -12,15 +12,15 @@ import pytest
 
 from conftest import claimed_domain
 from soaring_sim.bags.run_bag import read_run
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import config_from_mapping
 from soaring_sim.jsbsim.climb_setup import climb_setup
+from soaring_sim.vehicles import fly_climb
 
 pytestmark = pytest.mark.graph
 GRAPH = [sys.executable, '-m', 'soaring_sim.graph.command']
 VEHICLE = 'jsbsim:minisgs'
 DOCUMENTED_BAD_INPUT = 2
-"""The README's exit code for refused input (typed here, not taken from the code)."""
+"""docs/commands.md's exit code for refused input (typed here, not taken from the code)."""
 STREAMS = ('/bird/state', '/sensor/measurement', '/esc/command', '/bird/inner_loop')
 
 

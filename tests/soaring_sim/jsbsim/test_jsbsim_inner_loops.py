@@ -1,5 +1,6 @@
 """The inner loops of the JSBSim glider: the elevator tracks a C_L step, the ailerons hold the
-bank. Figures measured on the still-air glide of minisgs at C_L 0.5 (README, inner loops)."""
+bank. Figures measured on the still-air glide of minisgs at C_L 0.5 (docs/jsbsim.md, inner
+loops)."""
 
 from __future__ import annotations
 

@@ -8,9 +8,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from soaring_sim.core.climb import END_REASONS, Controller
+from soaring_sim.core.climb import END_REASONS
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
-from soaring_sim.core.vehicle import fly_vehicle
+from soaring_sim.core.loop import Controller, fly_vehicle
 from soaring_sim.jsbsim.climb_setup import climb_setup
 from soaring_sim.jsbsim.vehicle import JSBSimVehicle
 

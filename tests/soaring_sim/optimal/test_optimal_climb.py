@@ -7,11 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from soaring_sim.core.climb import fly_climb, initial_state
+from soaring_sim.core.climb import initial_state
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.model import GAMMA, PHI, total_energy_J
 from soaring_sim.optimal.climb_ocp import N_MAX, climb_problem, solve_climb
 from soaring_sim.optimal.replay import replay
+from soaring_sim.vehicles import fly_climb
 
 CONFIG = ClimbConfig(species='WAN', phi_deg=10.0)
 GAIN_TOLERANCE_J = 0.5

@@ -8,9 +8,9 @@ import json
 
 import pytest
 
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.paper_reading import fig2_config
 from soaring_sim.optimal.command import main
+from soaring_sim.vehicles import fly_climb
 
 
 def test_fig2g_writes_table_and_figure(tmp_path, capsys) -> None:

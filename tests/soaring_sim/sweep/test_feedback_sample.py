@@ -7,9 +7,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.sweep.config import sweep_config_from_mapping
 from soaring_sim.sweep.feedback_sample import feedback_sample, sample_indices
+from soaring_sim.vehicles import fly_climb
 from sweep_helpers import TINY_SWEEP
 
 

@@ -17,8 +17,7 @@ import numpy as np
 import pytest
 import yaml
 
-from soaring_sim.core.batch import fly_batch
-from soaring_sim.core.climb import END_REASONS, fly_climb
+from soaring_sim.core.climb import END_REASONS
 from soaring_sim.sweep import (
     GridSample,
     SweepError,
@@ -32,8 +31,7 @@ from soaring_sim.sweep import (
 )
 from soaring_sim.sweep.bag import CLIMB_FIELDS, SAMPLE_FIELDS, SWEEP_KEY
 from soaring_sim.sweep.chunks import climb_ids
-from soaring_sim.sweep.config import SweepConfig, load_sweep_config, sweep_config_from_mapping
-from soaring_sim.sweep.step_study import grid_points, point_config
+from soaring_sim.sweep.config import SweepConfig, sweep_config_from_mapping
 from sweep_helpers import TINY_SWEEP as TINY
 
 CONFIGS = Path(__file__).resolve().parents[3] / 'configs'
@@ -61,20 +59,6 @@ def _assert_same_bag(a: Path, b: Path) -> None:
         for name in left:
             np.testing.assert_array_equal(left[name], right[name], err_msg=f'{table}.{name}')
     assert ra.meta['counts'] == rb.meta['counts']
-
-
-@pytest.mark.parametrize('name', ['pennycuick', 'richardson'])
-def test_random_grid_points_match_the_loop_flown_one_at_a_time(name: str) -> None:
-    config = load_sweep_config(CONFIGS / f'{name}.yaml')
-    configs = [point_config(config, g, c) for g, c in grid_points(config, 10, seed=11)]
-    for objective in config.objectives:
-        group = [c for c in configs if c.objective == objective]
-        batch = fly_batch(group)
-        for i, c in enumerate(group):
-            alone = fly_climb(c)
-            E = alone.column('E')
-            assert batch.delta_E_J[i] == pytest.approx(E[-1] - E[0], rel=1e-9, abs=1e-9)
-            assert batch.end_reasons()[i] == alone.end_reason
 
 
 def test_the_bag_holds_every_climb_and_the_samples_of_the_kept_ones(

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 import yaml
 
-from soaring_sim.sweep.config import count_lines, load_sweep_config, sweep_config_from_mapping
+from soaring_sim.sweep.config import load_sweep_config, sweep_config_from_mapping
+from soaring_sim.sweep.grid_counts import count_lines
 
 CONFIGS = Path(__file__).resolve().parents[3] / 'configs'
 TINY: dict[str, Any] = {

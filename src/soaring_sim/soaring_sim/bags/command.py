@@ -13,7 +13,8 @@ import sys
 from pathlib import Path
 
 from soaring_common.cli import OneLineParser
-from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
+from soaring_common.command_errors import failing, refusing, run_command
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_RUN_FAILED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags import play as play_module
 from soaring_sim.bags.esc_loop import compare_commands, replay_into_esc
@@ -50,7 +51,12 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
-    try:
+    return run_command(f'soaring bag {args.verb}', lambda: _run(args))
+
+
+def _run(args: argparse.Namespace) -> int:
+    """The verb of ``args``; a bad bag or value is refused, a node's failure is EXIT_FAILED."""
+    with refusing(BagError, ValueError), failing(GraphError, code=EXIT_FAILED):
         if args.verb == 'info':
             summary = summarize(args.bag)
             print(format_info(summary))
@@ -74,15 +80,6 @@ def main(argv: list[str] | None = None) -> int:
             comparison = compare_commands(args.bag, new_bag)
             print(comparison.line())
             return 0 if comparison.identical else 1
-    except (BagError, ValueError) as exc:
-        print(f'soaring bag {args.verb}: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except GraphError as exc:
-        print(f'soaring bag {args.verb}: {exc}', file=sys.stderr)
-        return EXIT_FAILED
-    except KeyboardInterrupt:
-        print(f'soaring bag {args.verb}: interrupted', file=sys.stderr)
-        return EXIT_INTERRUPTED
     return EXIT_BAD_INPUT
 
 

@@ -18,8 +18,8 @@ import yaml
 from mcap.reader import make_reader
 from mcap.records import Channel, Message
 
+from soaring_sim.bags.errors import BagError, error_line
 from soaring_sim.bags.messages import RecordScan
-from soaring_sim.bags.run_bag import BagError, error_line
 
 MCAP_MAGIC = b'\x89MCAP0\r\n'
 """The 8 bytes an MCAP file starts and, once its writer has closed it, ends with."""

@@ -12,7 +12,7 @@ from typing import Any
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 
-from soaring_sim.bags.run_bag import BagError, error_line
+from soaring_sim.bags.errors import BagError, error_line
 
 
 @dataclass(frozen=True)

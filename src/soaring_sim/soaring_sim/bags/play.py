@@ -22,7 +22,8 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 
 from soaring_common.cli import OneLineParser
-from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
+from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.private_apis import RCLError
 from soaring_common.signals import init_with_stop_request
 from soaring_sim.bags.inspect import BagSummary, summarize
@@ -180,44 +181,37 @@ def add_play_arguments(parser: argparse.ArgumentParser) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``soaring bag play`` (and ``python -m``)."""
     args = build_parser().parse_args(argv)
-    return run(args)
+    return run_command('soaring bag play', lambda: run(args))
 
 
 def run(args: argparse.Namespace) -> int:
-    try:
+    """Play ``args.bag``; raises CommandEnd (soaring_common.command_errors) on a bad bag or
+    option, or subscribers too slow to keep up."""
+    with refusing(BagError, ValueError):
         plan = make_plan(args.bag, topics=args.topics, remaps=args.remap, rate=args.rate,
                          start_offset_s=args.start_offset)
-    except (BagError, ValueError) as exc:
-        print(f'soaring bag play: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
     unknown = ', '.join(f'{t} ({ty})' for t, ty in plan.unknown_types.items())
     if not plan.types:
-        print(f'soaring bag play: nothing to play: no topic of a type installed here '
-              f'({unknown})', file=sys.stderr)
-        return EXIT_BAD_INPUT
+        raise CommandEnd(EXIT_BAD_INPUT, 'nothing to play: no topic of a type installed here '
+                                         f'({unknown})')
     if unknown:
         print(f'soaring bag play: skipping topics of types not installed here: {unknown}',
               file=sys.stderr)
     stop = init_with_stop_request([])
     node = PlayerNode(plan)
-    try:
-        if args.wait_for_subscribers > 0:
-            if node.wait_for_subscribers(args.wait_for_subscribers, args.wait_timeout, stop):
-                time.sleep(SETTLE_S)
-            else:
-                print(f'soaring bag play: fewer than {args.wait_for_subscribers} subscriber(s) '
-                      f'after {args.wait_timeout:g} s; playing anyway', file=sys.stderr)
-        print(f'soaring bag play: playing {len(plan.types)} topic(s) at rate {plan.rate:g}',
-              file=sys.stderr, flush=True)
-        sent = play(plan, node, stop)
-        for pub in node.pubs.values():
-            pub.wait_for_all_acked(Duration(seconds=2.0))
-    except BagError as exc:  # a file damaged past its summary: what came before has played
-        print(f'soaring bag play: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except SubscribersTooSlow as exc:
-        print(f'soaring bag play: {exc}', file=sys.stderr)
-        return EXIT_RUN_FAILED
+    try:  # a BagError here: a file damaged past its summary (what came before has played)
+        with refusing(BagError), failing(SubscribersTooSlow):
+            if args.wait_for_subscribers > 0:
+                if node.wait_for_subscribers(args.wait_for_subscribers, args.wait_timeout, stop):
+                    time.sleep(SETTLE_S)
+                else:
+                    print(f'soaring bag play: fewer than {args.wait_for_subscribers} subscriber(s) '
+                          f'after {args.wait_timeout:g} s; playing anyway', file=sys.stderr)
+            print(f'soaring bag play: playing {len(plan.types)} topic(s) at rate {plan.rate:g}',
+                  file=sys.stderr, flush=True)
+            sent = play(plan, node, stop)
+            for pub in node.pubs.values():
+                pub.wait_for_all_acked(Duration(seconds=2.0))
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -34,6 +34,7 @@ from rosbags.typesys import Stores, get_typestore
 from soaring_common.run_settings import SETTINGS_MSGTYPE, parse_report
 from soaring_common.simtime import NS_PER_S, stamp_ns_of
 from soaring_common.topics import END_TOPIC, SETTINGS_TOPIC
+from soaring_sim.bags.errors import BagError, error_line, one_line  # noqa: F401 (re-exported)
 from soaring_sim.bags.rosbags_private import (
     McapFileWriter,
     custom_data,
@@ -52,10 +53,6 @@ STAMPED_TYPES = frozenset(
     {'sensor_msgs/msg/JointState', 'nav_msgs/msg/Odometry', 'rosgraph_msgs/msg/Clock'}
 )
 """Types whose CDR payload starts with a builtin_interfaces/Time (header stamp or clock)."""
-
-
-class BagError(Exception):
-    """A bag that cannot be read; the message is one line naming the reason."""
 
 
 def cdr_leading_stamp_ns(data: bytes | memoryview) -> int:
@@ -388,15 +385,3 @@ class _open_reader:
     def __exit__(self, *exc: object) -> None:
         if self.reader is not None:
             self.reader.close()
-
-
-def one_line(exc: BaseException) -> str:
-    """The first line of an exception's text (its type name when it has none)."""
-    text = str(exc).strip().splitlines()
-    return text[0] if text else type(exc).__name__
-
-
-def error_line(exc: BaseException) -> str:
-    """``Type: first line`` of an exception, for one-line error messages."""
-    text = str(exc).strip().splitlines()
-    return f'{type(exc).__name__}: {text[0]}' if text else type(exc).__name__

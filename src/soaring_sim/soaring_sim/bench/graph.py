@@ -16,16 +16,19 @@ command (which also waits for the sensor-ESC link to be discovered). The alterna
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import sys
 import time
 
 from soaring_common.cli import OneLineParser, positive_float
+from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_RUN_FAILED
 from soaring_common.hop import HOP_SETTINGS
 from soaring_sim.bench.setups import DEFAULT, HOP_ALTERNATIVES, SetUp, describe, graph_run, rounds
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.graph.supervisor import GraphError
+from soaring_sim.vehicles import fly_climb
 
 ALTERNATIVES = {'os-placed': SetUp('the nodes placed by the OS, not pinned (the default pins the '
                                    "loop's three nodes to one CPU and the recorder to the "
@@ -60,23 +63,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--target-rtf', type=positive_float, default=8.0,
                         help='real-time factor the default graph should reach (default 8)')
     args = parser.parse_args(argv)
+    return run_command('soaring bench_graph', lambda: _bench(args))
+
+
+def _bench(args: argparse.Namespace) -> int:
+    """The rounds of ``args`` and their table; raises CommandEnd on bad input or a failed
+    graph (soaring_common.command_errors)."""
     if args.repeats < 1:
-        print('soaring bench_graph: --repeats must be >= 1', file=sys.stderr)
-        return 2
-    try:
+        raise CommandEnd(EXIT_BAD_INPUT, '--repeats must be >= 1')
+    with refusing(ValueError):
         config = config_from_mapping({'dt_s': args.dt_s})
-    except ValueError as exc:
-        print(f'soaring bench_graph: {exc}', file=sys.stderr)
-        return 2
     setups = {'default': DEFAULT} | {name: ALTERNATIVES[name] for name in args.compare}
     rates: dict[str, list[float]] = {name: [] for name in setups}
     placement = None
     for i, name in rounds(list(args.compare), args.repeats):
-        try:
+        with failing(GraphError, prefix=f'graph failed ({name}): ', code=EXIT_RUN_FAILED):
             run = graph_run(config, setups[name], args.run_for_s)
-        except GraphError as exc:
-            print(f'soaring bench_graph: graph failed ({name}): {exc}', file=sys.stderr)
-            return 3
         if name == 'default':
             placement = placement or run.placement
         rate = run.done['steady_steps_per_s']

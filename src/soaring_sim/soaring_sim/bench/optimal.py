@@ -8,14 +8,16 @@ The paper's GPOPS-II took 20-30 s per trajectory.
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import sys
 import time
 
 from soaring_common.cli import OneLineParser
-from soaring_sim.core.climb import fly_climb
+from soaring_common.command_errors import refusing, run_command
 from soaring_sim.core.config import config_from_mapping
 from soaring_sim.optimal.ocp_args import add_ocp_arguments
+from soaring_sim.vehicles import fly_climb
 
 PAPER_GPOPS_S = (20.0, 30.0)
 
@@ -27,16 +29,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--target-s', type=float, default=2.0,
                         help='wall time per optimal trajectory to stay under')
     args = parser.parse_args(argv)
-    try:
+    return run_command('soaring bench_optimal', lambda: _bench(args))
+
+
+def _bench(args: argparse.Namespace) -> int:
+    """Time the solves of ``args`` and print them; bad input (or no CasADi) is refused."""
+    with refusing(ValueError, ImportError):
         if args.repeats < 1:
             raise ValueError(f'--repeats must be >= 1, got {args.repeats}')
         if getattr(args, 'intervals', 4) < 4:
             raise ValueError(f'--intervals must be >= 4, got {args.intervals}')
         config = config_from_mapping({'species': args.species, 'phi_deg': args.phi_deg})
         from soaring_sim.optimal.climb_ocp import N_INTERVALS, solve_climb
-    except (ValueError, ImportError) as exc:
-        print(f'soaring bench_optimal: {exc}', file=sys.stderr)
-        return 2
     n = getattr(args, 'intervals', None) or N_INTERVALS
     esc_walls = []
     for _ in range(max(3, args.repeats)):

@@ -25,6 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from soaring_common.cli import OneLineParser
+from soaring_common.command_errors import failing, refusing, run_command
+from soaring_common.exit_codes import EXIT_RUN_FAILED
 from soaring_sim.bench.setups import (
     DEFAULT,
     HOP_ALTERNATIVES,
@@ -92,13 +94,16 @@ def report_lines(done: dict[str, Any], *, target_missed_pct: float,
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    try:
+    return run_command('soaring bench_realtime', lambda: _bench(args))
+
+
+def _bench(args: argparse.Namespace) -> int:
+    """The run (or rounds) of ``args`` and their figures; raises CommandEnd on bad input or a
+    failed graph (soaring_common.command_errors)."""
+    with refusing(ValueError):
         config = config_from_mapping({'mode': 'realtime', 'rate_hz': args.rate_hz})
         if not (math.isfinite(args.duration_s) and args.duration_s > 0.0):
             raise ValueError(f'--duration-s must be > 0, got {args.duration_s!r}')
-    except ValueError as exc:
-        print(f'soaring bench_realtime: {exc}', file=sys.stderr)
-        return 2
     if args.compare:
         return compare(config, args)
     print(f'soaring bench_realtime: flying {config.species} J_{config.objective} at '
@@ -106,12 +111,9 @@ def main(argv: list[str] | None = None) -> int:
     load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out if args.out is not None else Path(tmp) / 'run'
-        try:
+        with failing(GraphError, prefix='graph failed: ', code=EXIT_RUN_FAILED):
             run = run_graph(config, out, timeout_s=args.duration_s + START_UP_ALLOWANCE_S,
                             progress=False, node_params={'run_for_s': args.duration_s})
-        except GraphError as exc:
-            print(f'soaring bench_realtime: graph failed: {exc}', file=sys.stderr)
-            return 3
     if run.interrupted or 'latency_ms_p99' not in run.done:
         print('soaring bench_realtime: the run did not finish', file=sys.stderr)
         return 3
@@ -132,12 +134,9 @@ def compare(config: ClimbConfig, args: argparse.Namespace) -> int:
     missed: dict[str, list[float]] = {name: [] for name in setups}
     p99: dict[str, list[float]] = {name: [] for name in setups}
     for i, name in rounds(list(args.compare), args.repeats):
-        try:
+        with failing(GraphError, prefix=f'graph failed ({name}): ', code=EXIT_RUN_FAILED):
             run = graph_run(config, setups[name], args.duration_s,
                             timeout_s=args.duration_s + START_UP_ALLOWANCE_S)
-        except GraphError as exc:
-            print(f'soaring bench_realtime: graph failed ({name}): {exc}', file=sys.stderr)
-            return 3
         done = run.done
         if 'latency_ms_p99' not in done:
             print(f'soaring bench_realtime: the {name} run did not finish', file=sys.stderr)

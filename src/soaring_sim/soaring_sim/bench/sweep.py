@@ -35,9 +35,9 @@ import psutil
 from soaring_common.cli import OneLineParser
 from soaring_sim.core import compiled
 from soaring_sim.core.batch import fly_batch
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.sweep.config import SweepConfig, load_sweep_config
 from soaring_sim.sweep.step_study import format_study, grid_points, point_config, step_study
+from soaring_sim.vehicles import fly_climb
 
 CONFIGS_DIR = Path(__file__).resolve().parents[4] / 'configs'
 SHIPPED = ('pennycuick.yaml', 'richardson.yaml')

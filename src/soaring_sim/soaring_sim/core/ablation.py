@@ -55,7 +55,7 @@ FLOOR_SETTINGS: dict[str, Setting] = {s.name: s for s in (
             doc='largest C_L swing a2 / sqrt(omega) of a seeking tuning\'s dither (0.75: half '
                 'the paper\'s C_L range 0-1.5)'),
 )}
-"""The floors of a seeking ESC (README, "What the feedback does": the defaults and why)."""
+"""The floors of a seeking ESC (docs/seeking.md: the defaults and why)."""
 
 
 @dataclass(frozen=True, kw_only=True)

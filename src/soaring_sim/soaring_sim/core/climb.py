@@ -1,4 +1,4 @@
-"""One windward climb in closed loop: the step the dynamics node takes, and the in-process loop.
+"""One step of a windward climb: the step the dynamics node takes (the loop: core.loop).
 
 Step k of a lockstep run, in the graph and here alike:
   1. the vehicle reports state x_k at t_k = k dt (with edot and Wdot computed from it);
@@ -11,15 +11,13 @@ The final state is also measured and answered, so every stream has one message p
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from esc_controller.law import EscGains, LiftRateController
 from soaring_common.simtime import step_time_s
 from soaring_sim.core.config import ClimbConfig
-from soaring_sim.core.derived import DERIVED_NAMES
 from soaring_sim.core.integrator import rk4_step
 from soaring_sim.core.model import (
     CL,
@@ -27,7 +25,6 @@ from soaring_sim.core.model import (
     N_STATES,
     PHI,
     PSI,
-    STATE_NAMES,
     VA,
     Airframe,
     FloatArray,
@@ -36,8 +33,6 @@ from soaring_sim.core.model import (
     on_one_state,
     state_derivative,
 )
-from wind_sensor.faults import FaultySensor, SensorFaults
-from wind_sensor.measurement import SOURCE_QUANTITY
 
 END_REASONS = ('climb_end', 'stall', 'ground_strike', 'time_limit', 'diverged')
 """climb_end: the flight path angle has come back down to 0 after climbing (the top of the
@@ -169,54 +164,3 @@ def step_vehicle(x: FloatArray, u_CL_per_s: float, k: int,
     """
     x_next = advance(x, u_CL_per_s, plant)
     return x_next, end_reason(x, x_next, step_time_s(k + 1, plant.dt_s), plant)
-
-
-@dataclass(kw_only=True)
-class Trajectory:
-    """A flown climb: one row per state, with the measurement and command answering it."""
-
-    t_s: FloatArray
-    x: FloatArray
-    """shape (N, 8), columns in STATE_NAMES order"""
-    derived: FloatArray
-    """shape (N, 6), columns in DERIVED_NAMES order"""
-    J: FloatArray
-    u_CL_per_s: FloatArray
-    end_reason: str
-    inner_loop: dict[str, FloatArray] = field(default_factory=dict)
-    """A vehicle's inner loops, one value per state, by name (empty for the point mass)."""
-
-    def column(self, name: str) -> FloatArray:
-        """A derived quantity by name."""
-        return self.derived[:, DERIVED_NAMES.index(name)]
-
-    def columns(self) -> dict[str, FloatArray]:
-        """State and derived columns by their /bird/state names, plus ``t`` in s (the same
-        mapping soaring_sim.bags.run_bag.JointStream.columns gives for a recorded run)."""
-        rows = np.hstack([self.x, self.derived])
-        return {name: rows[:, i] for i, name in enumerate(STATE_NAMES + DERIVED_NAMES)} | {
-            't': self.t_s}
-
-
-class Controller:
-    """Sensor and ESC of one run, applied to one state at a time (the in-process stand-in for
-    the sensor and ESC nodes; both call the same functions)."""
-
-    def __init__(self, config: ClimbConfig) -> None:
-        self.source = DERIVED_NAMES.index(SOURCE_QUANTITY[config.objective])
-        self.sensor = FaultySensor(SensorFaults.from_mapping(config.as_dict()),
-                                   np.random.default_rng(config.seed))
-        self.law = LiftRateController(EscGains.of(config))
-
-    def respond(self, t_s: float, derived: FloatArray) -> tuple[float, float]:
-        """(J, dC_L/dt) for one state's derived quantities (J is NaN when dropped)."""
-        J = self.sensor.measure(derived[self.source])
-        return J, self.law.command(t_s, J)
-
-
-def fly_climb(config: ClimbConfig) -> Trajectory:
-    """Fly one climb of the configured vehicle in this process with the same cores as the
-    graph."""
-    from soaring_sim.core.vehicle import fly_vehicle, make_vehicle  # built on this module
-
-    return fly_vehicle(make_vehicle(config), Controller(config))

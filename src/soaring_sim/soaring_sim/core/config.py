@@ -13,7 +13,7 @@ from typing import Any
 from esc_controller.law import GAIN_SETTINGS
 from soaring_common.settings import Setting, check_mapping
 from soaring_sim.core.model import Airframe, LogWind
-from soaring_sim.core.species import AIRCRAFT, ALIASES, SPECIES, VEHICLES, get_airframe
+from soaring_sim.core.species import AIRCRAFT, ALIASES, SPECIES, get_airframe
 from wind_sensor.faults import FAULT_SETTINGS, SEED_SETTING
 from wind_sensor.measurement import OBJECTIVE_SETTING
 
@@ -40,8 +40,8 @@ def _angle(name: str, default: float, doc: str) -> Setting:
 CLIMB_SETTINGS: dict[str, Setting] = {s.name: s for s in (
     Setting(name='species', kind=str, default='WAN', choices=(*SPECIES, *AIRCRAFT, *ALIASES),
             doc='bird (supplement Table 1; WAN = WAN_a) or aircraft: the point-mass airframe'),
-    Setting(name='vehicle', kind=str, default='point_mass', choices=VEHICLES,
-            doc='what flies the climb: the point-mass model or a JSBSim aircraft'),
+    Setting(name='vehicle', kind=str, default='point_mass',
+            doc='what flies the climb: point_mass or jsbsim:<aircraft> (soaring_sim.vehicles)'),
     _override('m_kg', 'kg', 'mass'),
     _override('S_m2', 'm^2', 'wing area'),
     _override('AR', '', 'aspect ratio'),
@@ -85,7 +85,7 @@ class ClimbConfig:
 
     The defaults are the paper's featured Fig. 2 climb (WAN, J_edot, phi = 10 deg) as read in
     soaring_sim.core.paper_reading: level start (gamma0 = 0), WAN's Table 2 grid state, the one
-    calibrated ESC tuning. Units, ranges and meanings: CLIMB_SETTINGS (the README's table).
+    calibrated ESC tuning. Units, ranges and meanings: CLIMB_SETTINGS (the table in docs/nodes.md).
     Sensor faults are seeded by ``seed``; ``mode`` 'realtime' steps the dynamics node on the
     wall clock at ``rate_hz`` instead of in lockstep.
     """

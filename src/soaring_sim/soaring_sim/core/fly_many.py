@@ -3,8 +3,9 @@
 The batch engines fly climbs that share the settings of ``batch.SHARED_FIELDS`` (objective,
 step, limits...), a point-mass vehicle and an ideal sensor; ``fly_many`` groups any list by
 those settings, flies each group on a batch engine and puts the outcomes back in the list's
-order. ``fly_each`` flies one climb at a time with ``climb.fly_climb`` (any vehicle, any sensor
-fault); ``fly_any`` takes the batch engine where every climb allows it.
+order. ``fly_each`` flies one climb at a time with ``loop.fly_point_mass`` (any sensor
+fault; any vehicle when given ``soaring_sim.vehicles.fly_climb``); ``fly_any`` takes the batch
+engine where every climb allows it.
 """
 
 from __future__ import annotations
@@ -16,8 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from soaring_sim.core.batch import _SHARED_KEY
-from soaring_sim.core.climb import END_REASONS, Trajectory, fly_climb
+from soaring_sim.core.climb import END_REASONS
 from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.loop import Trajectory, fly_point_mass
 from soaring_sim.core.model import CL
 from wind_sensor.faults import FAULT_NAMES
 
@@ -86,8 +88,10 @@ def outcomes_of(trajectories: Sequence[Trajectory]) -> Outcomes:
         end_reasons=tuple(tr.end_reason for tr in trajectories))
 
 
-def fly_each(configs: Sequence[ClimbConfig]) -> Outcomes:
-    """Every config flown alone by ``climb.fly_climb`` (any vehicle and sensor)."""
+def fly_each(configs: Sequence[ClimbConfig], *,
+             fly_climb: Callable[[ClimbConfig], Trajectory] = fly_point_mass) -> Outcomes:
+    """Every config flown alone by ``fly_climb`` (any sensor; the point mass, or any vehicle
+    with ``soaring_sim.vehicles.fly_climb``)."""
     return outcomes_of([fly_climb(config) for config in configs])
 
 

@@ -18,8 +18,6 @@ AIRCRAFT: dict[str, Airframe] = {
                         oswald_e=3.689),
 }
 """Point-mass entries of the JSBSim aircraft, so a climb can be flown by both vehicles."""
-VEHICLES = ('point_mass', *(f'jsbsim:{name}' for name in AIRCRAFT))
-"""What flies a climb: the point-mass model, or a JSBSim aircraft (soaring_sim.jsbsim)."""
 
 ALIASES = {'WAN': 'WAN_a', 'WAN(a)': 'WAN_a', 'WAN(b)': 'WAN_b'}
 

@@ -1,23 +1,21 @@
 """What a vehicle is to the dynamics node: a thing that reports its state and takes one step.
 
-The dynamics node (soaring_sim.nodes) and the in-process loop drive any ``Vehicle`` the same
-way: publish ``report()`` as state k, take the command answering it, ``step(u)`` to state k+1.
-``PointMassVehicle`` is the paper's point-mass model (soaring_sim.core.climb); a six-degree-of-
-freedom JSBSim aircraft (soaring_sim.jsbsim) implements the same protocol; ``make_vehicle``
-builds the one a config names. A vehicle with inner loops also names them
-(``inner_loop_names``) and reports their values (``inner_loop_values()``); the node publishes
-them on /bird/inner_loop.
+The dynamics node (soaring_sim.nodes) and the in-process loop (core.loop) drive any
+``Vehicle`` the same way: publish ``report()`` as state k, take the command answering it,
+``step(u)`` to state k+1. ``PointMassVehicle`` is the paper's point-mass model
+(soaring_sim.core.climb); other vehicles (a JSBSim aircraft, soaring_sim.jsbsim) implement the
+same protocol and are registered by name above the core (soaring_sim.vehicles). A vehicle with
+inner loops declares them (``inner_loops``, an ``InnerLoops`` or None); the node publishes their
+values on /bird/inner_loop.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
-
-import numpy as np
+from typing import ClassVar, Protocol
 
 from soaring_common.simtime import step_time_s
-from soaring_sim.core.climb import Controller, Plant, Trajectory, initial_state, step_vehicle
+from soaring_sim.core.climb import Plant, initial_state, step_vehicle
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import derived_quantities
 from soaring_sim.core.model import FloatArray, ground_velocity_rows, on_one_state
@@ -35,11 +33,24 @@ class VehicleReport:
     """shape (3,), inertial velocity (xdot, ydot, zdot) in ``world`` (ENU), m/s"""
 
 
+class InnerLoops(Protocol):
+    """A vehicle's inner loops: their names and their values at the current state."""
+
+    names: tuple[str, ...]
+
+    def values(self) -> dict[str, float]:
+        """The inner loops at the current state, keyed by ``names``."""
+
+
 class Vehicle(Protocol):
     """A vehicle flown in lockstep or real time by the dynamics node."""
 
+    name: str
+    """What the config's ``vehicle`` setting calls it (summary.json, bag metadata)."""
     dt_s: float
     """Integration step, s."""
+    inner_loops: InnerLoops | None
+    """The inner loops to log on /bird/inner_loop, or None (the point mass has none)."""
 
     def reset(self) -> None:
         """Back to the initial state (the start of a new lap)."""
@@ -52,27 +63,11 @@ class Vehicle(Protocol):
         (soaring_sim.core.climb.END_REASONS) or None."""
 
 
-def make_vehicle(config: ClimbConfig) -> Vehicle:
-    """The vehicle ``config.vehicle`` names, at the climb's initial state (ValueError with one
-    line when it cannot be built, e.g. JSBSim missing)."""
-    if config.vehicle == 'point_mass':
-        return PointMassVehicle(config)
-    from soaring_sim.jsbsim.vehicle import JSBSimVehicle  # JSBSim loads only when flown
-
-    return JSBSimVehicle(config, aircraft=config.vehicle.removeprefix('jsbsim:'))
-
-
-def check_vehicle(config: ClimbConfig) -> None:
-    """Refuse, with one line, a vehicle that cannot be built here (JSBSim missing, no such
-    aircraft) without building it."""
-    if config.vehicle != 'point_mass':
-        from soaring_sim.jsbsim.aircraft import aircraft_xml
-
-        aircraft_xml(config.vehicle.removeprefix('jsbsim:'))
-
-
 class PointMassVehicle:
     """The paper's point-mass bird: RK4 on soaring_sim.core.model, stepped on Python floats."""
+
+    name: ClassVar[str] = 'point_mass'
+    inner_loops: ClassVar[InnerLoops | None] = None
 
     def __init__(self, config: ClimbConfig) -> None:
         self.config = config
@@ -100,31 +95,3 @@ class PointMassVehicle:
     def t_s(self) -> float:
         """Lap-local simulated time, s."""
         return step_time_s(self.k, self.dt_s)
-
-
-def fly_vehicle(vehicle: Vehicle, controller: Controller) -> Trajectory:
-    """Fly one climb of ``vehicle`` in this process, step for step as the lockstep graph does
-    (soaring_sim.core.climb): state k, its measurement and command, then step k. A vehicle's
-    inner loops are logged at every state (``Trajectory.inner_loop``)."""
-    names = getattr(vehicle, 'inner_loop_names', ())
-    ts, xs, ds, Js, us = [], [], [], [], []
-    inner: list[list[float]] = []
-    k = 0
-    reason: str | None = None
-    while True:
-        t = step_time_s(k, vehicle.dt_s)
-        state = vehicle.report()
-        if names:
-            inner.append(list(vehicle.inner_loop_values().values()))
-        J, u = controller.respond(t, state.derived)
-        ts.append(t), xs.append(state.x), ds.append(state.derived), Js.append(J), us.append(u)
-        if reason is not None:
-            break
-        reason = vehicle.step(u)
-        k += 1
-    columns = np.array(inner).T if names else []
-    return Trajectory(
-        t_s=np.array(ts), x=np.array(xs), derived=np.array(ds), J=np.array(Js),
-        u_CL_per_s=np.array(us), end_reason=reason,
-        inner_loop={name: column for name, column in zip(names, columns, strict=True)},
-    )

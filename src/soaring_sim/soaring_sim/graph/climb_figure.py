@@ -4,15 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+from mpl_toolkits.mplot3d.axes3d import Axes3D
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
-from mpl_toolkits.mplot3d.axes3d import Axes3D  # noqa: E402
-
-from soaring_sim.core.model import FloatArray  # noqa: E402
+from soaring_sim.core.model import FloatArray
 
 MARGIN = 0.05
 """Room around the path on each axis, as a fraction of its largest extent."""
@@ -38,7 +35,7 @@ def plot_climb(path: Path, *, title: str, t_s: FloatArray, x_m: FloatArray, y_m:
                z_m: FloatArray, E_J: FloatArray, C_L: FloatArray) -> Path:
     """Write a PNG with the path in 3D (wind toward -y; the three axes on one scale,
     ``equal_scale_3d``) beside E(t) and C_L(t)."""
-    fig = plt.figure(figsize=(11, 4.5), constrained_layout=True)
+    fig = Figure(figsize=(11, 4.5), constrained_layout=True)
     grid = fig.add_gridspec(2, 2, width_ratios=[1.2, 1])
     ax3d = fig.add_subplot(grid[:, 0], projection='3d')
     ax3d.plot(x_m, y_m, z_m, color='tab:blue')
@@ -62,5 +59,4 @@ def plot_climb(path: Path, *, title: str, t_s: FloatArray, x_m: FloatArray, y_m:
         ax.grid(alpha=0.3)
     fig.suptitle(title)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

@@ -16,20 +16,19 @@ from typing import Any
 import yaml
 
 from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments, positive_float
-from soaring_common.contract import STATE_TOPIC
+from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
+from soaring_common.contract import CLOCK_TOPIC, ODOM_TOPIC, STATE_TOPIC
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.core.paper_reading import DEFAULT_REGIME, ESC_REGIMES, esc_regime, fig2_state
-from soaring_sim.core.species import VEHICLES
 from soaring_sim.core.summary import climb_summary_of, format_summary
-from soaring_sim.core.vehicle import check_vehicle
 from soaring_sim.core.version import code_version
 from soaring_sim.graph.launcher import GraphInterrupted, run_graph_and_read
 from soaring_sim.graph.supervisor import GraphError
 from soaring_sim.jsbsim.climb_setup import climb_setup
 from soaring_sim.nodes.realtime_clock import REALTIME_TARGET_SETTINGS, realtime_misses
+from soaring_sim.vehicles import VEHICLES, check_vehicle, fly_climb
 
 EXIT_GRAPH_FAILED = 3
 INITIAL_STATE_FIELDS = ('VW_ref_mps', 'z0_m', 'V0_mps', 'gamma0_deg', 'psi0_deg', 'CL0')
@@ -124,12 +123,15 @@ def _read_settings_file(path: Path) -> dict[str, Any]:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
-    try:
+    return run_command('soaring demo', lambda: _demo(args))
+
+
+def _demo(args: argparse.Namespace) -> int:
+    """Fly, record and summarise the climb of ``args``; raises CommandEnd on bad input, a
+    failed graph or an interruption (soaring_common.command_errors)."""
+    with refusing(ValueError):
         config = config_from_mapping(settings_from_args(args))
         check_vehicle(config)  # JSBSim missing or no such aircraft: refused before any node
-    except ValueError as exc:
-        print(f'soaring demo: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
     # rosbags and matplotlib load only once the settings are known to be good, so that bad
     # input is refused in well under a second, even on a loaded machine.
     from soaring_sim.bags.run_bag import BagError
@@ -137,27 +139,20 @@ def main(argv: list[str] | None = None) -> int:
     name = config.species if config.vehicle == 'point_mass' else config.vehicle.replace(':', '-')
     out = args.out or Path('runs') / f'{name}-{config.objective}-{datetime.now():%Y%m%d-%H%M%S}'
     if (out / 'bag').exists():
-        print(f'soaring demo: {out / "bag"} already exists; choose another --out',
-              file=sys.stderr)
-        return EXIT_BAD_INPUT
+        raise CommandEnd(EXIT_BAD_INPUT, f'{out / "bag"} already exists; choose another --out')
     try:
-        if args.in_process:
-            columns, wall_s, extra = _fly_in_process(config)
-        else:
-            columns, wall_s, extra = _fly_graph(
-                config, out, args.timeout_s, pin_cpus=not args.no_pin,
-                targets={name: getattr(args, name) for name in REALTIME_TARGET_SETTINGS})
-    except GraphError as exc:
-        print(f'soaring demo: graph failed: {exc}', file=sys.stderr)
-        return EXIT_GRAPH_FAILED
-    except BagError as exc:
-        print(f'soaring demo: {exc}', file=sys.stderr)
-        return EXIT_GRAPH_FAILED
+        with failing(GraphError, prefix='graph failed: ', code=EXIT_GRAPH_FAILED), \
+                failing(BagError, code=EXIT_GRAPH_FAILED):
+            if args.in_process:
+                columns, wall_s, extra = _fly_in_process(config)
+            else:
+                columns, wall_s, extra = _fly_graph(
+                    config, out, args.timeout_s, pin_cpus=not args.no_pin,
+                    targets={name: getattr(args, name) for name in REALTIME_TARGET_SETTINGS})
     except _Interrupted as exc:
         kept = _write_interrupted(config, out, Path(str(exc)))
-        print(f'soaring demo: interrupted; partial bag kept at {exc} ({kept})',
-              file=sys.stderr)
-        return EXIT_INTERRUPTED
+        raise CommandEnd(EXIT_INTERRUPTED,
+                         f'interrupted; partial bag kept at {exc} ({kept})') from exc
     summary = _write_outputs(config, out, columns, wall_s, extra)
     print(f'{config.species} ({config.vehicle}) {config.objective} phi={config.phi_deg:g} deg '
           f'-> {out}')
@@ -167,6 +162,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 _Interrupted = GraphInterrupted
+VEHICLE_TOPICS = (CLOCK_TOPIC, STATE_TOPIC, ODOM_TOPIC)
 
 
 def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bool = True,
@@ -179,6 +175,11 @@ def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bo
              'end_reason': run.done.get('reason'), 'bag': str(run.bag),
              'message_counts': record.counts,
              'cpus': run.placement.describe() if run.placement else 'not pinned'}
+    lost = lost_messages(record.counts, run.done.get('steps'))
+    if lost and config.mode == 'lockstep':
+        extra['messages_lost'] = lost
+        print('soaring demo: warning: the bag lacks messages the vehicle published: '
+              + ', '.join(f'{topic} {n}' for topic, n in lost.items()), file=sys.stderr)
     if config.mode == 'realtime':
         extra |= {key: run.done.get(key) for key in REALTIME_FIELDS}
         misses = realtime_misses(run.done, **targets)
@@ -187,6 +188,16 @@ def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bo
             print(f'soaring demo: warning: the real-time run {"; ".join(misses)}',
                   file=sys.stderr)
     return columns, wall_s, extra
+
+
+def lost_messages(counts: dict[str, int], steps: int | None) -> dict[str, int]:
+    """topic -> messages missing from a finished lockstep run's bag: the vehicle publishes
+    /clock, its state and its odometry once at the start and once per step."""
+    if steps is None:
+        return {}
+    expected = int(steps) + 1
+    return {topic: expected - counts.get(topic, 0) for topic in VEHICLE_TOPICS
+            if counts.get(topic, 0) < expected}
 
 
 def _write_interrupted(config: ClimbConfig, out: Path, bag: Path) -> str:

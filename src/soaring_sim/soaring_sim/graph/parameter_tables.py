@@ -1,8 +1,9 @@
-"""The README's parameter tables, generated from the settings' declarations.
+"""The docs pages' parameter tables, generated from the settings' declarations.
 
-Each table sits in the README between ``<!-- settings:NAME:begin -->`` and
+Each table sits in a page of docs/ between ``<!-- settings:NAME:begin -->`` and
 ``<!-- settings:NAME:end -->``; ``python -m soaring_sim.graph.parameter_tables`` prints them and
-``--write README.md`` puts them in place (a test holds the README to them).
+``--write docs`` puts them in place in whichever page holds their markers (a test holds the
+pages to them).
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ def _prefixed(prefix: str, table: str) -> str:
 
 
 def tables() -> dict[str, str]:
-    """Table name -> Markdown, in README order."""
+    """Table name -> Markdown."""
     sweep = '\n'.join([
         _prefixed('selection.', markdown_table(SELECTION_SETTINGS.values())),
         *_prefixed('samples.', markdown_table(SAMPLE_SETTINGS.values())).splitlines()[2:],
@@ -65,45 +66,54 @@ def tables() -> dict[str, str]:
 
 
 def block(name: str, text: str) -> str:
-    """A table with its README markers."""
+    """A table with its markers."""
     return f'<!-- settings:{name}:begin -->\n{text}\n<!-- settings:{name}:end -->'
 
 
-def blocks_in(readme: str) -> dict[str, str]:
-    """The tables found between markers in a README text."""
+def blocks_in(page: str) -> dict[str, str]:
+    """The tables found between markers in a page's text."""
     pattern = r'<!-- settings:(\w+):begin -->\n(.*?)\n<!-- settings:\1:end -->'
-    return {m.group(1): m.group(2) for m in re.finditer(pattern, readme, flags=re.S)}
+    return {m.group(1): m.group(2) for m in re.finditer(pattern, page, flags=re.S)}
 
 
-def write(readme: Path) -> list[str]:
-    """Put every table in place in ``readme``; the names of the tables it lacks markers for."""
-    text = readme.read_text()
-    missing = []
-    for name, table in tables().items():
-        pattern = rf'<!-- settings:{name}:begin -->\n(?:.*?\n)?<!-- settings:{name}:end -->'
-        if not re.search(pattern, text, flags=re.S):
-            missing.append(name)
-            continue
-        replacement = block(name, table)
-        text = re.sub(pattern, lambda _match, new=replacement: new, text, flags=re.S)
-    readme.write_text(text)
-    return missing
+def pages(path: Path) -> list[Path]:
+    """The Markdown pages at ``path``: the file itself, or every ``*.md`` of a directory."""
+    return sorted(path.glob('*.md')) if path.is_dir() else [path]
+
+
+def write(path: Path) -> list[str]:
+    """Put every table in place in the page(s) at ``path`` (a page, or a directory of pages);
+    the names of the tables that no page has markers for."""
+    placed = set()
+    for page in pages(path):
+        text = page.read_text()
+        for name, table in tables().items():
+            pattern = rf'<!-- settings:{name}:begin -->\n(?:.*?\n)?<!-- settings:{name}:end -->'
+            if re.search(pattern, text, flags=re.S):
+                placed.add(name)
+                replacement = block(name, table)
+                text = re.sub(pattern, lambda _match, new=replacement: new, text, flags=re.S)
+        if text != page.read_text():
+            page.write_text(text)
+    return [name for name in tables() if name not in placed]
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = OneLineParser(prog='python -m soaring_sim.graph.parameter_tables',
                            description=__doc__.splitlines()[0])
-    parser.add_argument('--write', type=Path, metavar='README',
-                        help='put the tables in place in this file instead of printing them')
+    parser.add_argument('--write', type=Path, metavar='PAGE_OR_DIR',
+                        help='put the tables in place in this docs page, or in the pages of '
+                             'this directory (docs), instead of printing them')
     args = parser.parse_args(argv)
     if args.write is None:
         print('\n\n'.join(block(n, t) for n, t in tables().items()))
         return
-    if not args.write.is_file():
-        parser.error(f'no such file: {args.write}')
+    if not args.write.exists():
+        parser.error(f'no such file or directory: {args.write}')
     missing = write(args.write)
     if missing:
-        print(f'error: {args.write} has no markers for: {", ".join(missing)}', file=sys.stderr)
+        print(f'error: no page at {args.write} has markers for: {", ".join(missing)}',
+              file=sys.stderr)
         sys.exit(2)
 
 

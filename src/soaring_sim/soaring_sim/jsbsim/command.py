@@ -8,19 +8,19 @@ overrides of any climb setting. Bad input: one line, exit 2.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
 from soaring_common.cli import OneLineParser, parse_assignments
-from soaring_common.exit_codes import EXIT_BAD_INPUT
+from soaring_common.command_errors import refusing, run_command
 from soaring_common.tables import markdown_table, write_csv
 from soaring_sim.core.config import config_from_mapping
-from soaring_sim.core.species import VEHICLES
 from soaring_sim.jsbsim.climb_setup import climb_setup
 from soaring_sim.jsbsim.compare import TABLE_COLUMNS, Flights, ablation_of, compare, comparison_rows
+from soaring_sim.jsbsim.names import JSBSIM_VEHICLES
 
 PROG = 'soaring compare_vehicles'
-JSBSIM_VEHICLES = tuple(v for v in VEHICLES if v != 'point_mass')
 
 
 def build_parser() -> OneLineParser:
@@ -43,14 +43,16 @@ def three_way_lines(flights: Flights) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    try:
+    return run_command(PROG, lambda: _compare(args))
+
+
+def _compare(args: argparse.Namespace) -> int:
+    """Fly and write the comparison of ``args``; a bad setting is refused."""
+    with refusing(ValueError):
         config = config_from_mapping(climb_setup(args.vehicle)
                                      | parse_assignments(args.settings)
                                      | {'vehicle': args.vehicle})
         flights = compare(config)
-    except ValueError as exc:
-        print(f'{PROG}: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
     args.out.mkdir(parents=True, exist_ok=True)
     rows = comparison_rows(flights)
     write_csv(rows, args.out / 'comparison.csv', TABLE_COLUMNS)

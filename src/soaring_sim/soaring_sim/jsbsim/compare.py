@@ -17,9 +17,10 @@ import dataclasses
 import numpy as np
 
 from soaring_sim.core.ablation import ESC_PARTS, PART_LABELS, Ablation, with_part
-from soaring_sim.core.climb import Trajectory, fly_climb
 from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.loop import Trajectory
 from soaring_sim.core.model import CL
+from soaring_sim.vehicles import fly_climb
 
 TABLE_COLUMNS = ('vehicle', 'part', 'end_reason', 't_f_s', 'delta_E_J', 'feedback_share',
                  'gain_over_constant_J', 'z_max_m', 'n_max', 'CL_target_min', 'CL_target_max',

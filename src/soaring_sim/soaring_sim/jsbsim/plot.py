@@ -26,9 +26,10 @@ def plot_comparison(flights: Flights, path: Path) -> Path:
     """Energy of all flights; C_L flown (wide, pale) under its target (dashed, on top), alpha
     (solid) and elevator (dash-dot) of the vehicles that report them, load factor, and the path
     of the ESC flights; one colour per vehicle throughout."""
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
-    fig, axes = plt.subplots(3, 2, figsize=(11, 10))
+    fig = Figure(figsize=(11, 10))
+    axes = fig.subplots(3, 2)
     for i, (colour, (name, parts)) in enumerate(zip(VEHICLE_COLOURS, flights.items(),
                                                     strict=False)):
         for part, tr in parts.items():
@@ -64,5 +65,4 @@ def plot_comparison(flights: Flights, path: Path) -> Path:
                  'flights)')
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

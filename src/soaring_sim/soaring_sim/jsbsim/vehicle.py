@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -41,6 +40,7 @@ from soaring_sim.jsbsim.inner_loops import (
     aileron_command,
     to_norm,
 )
+from soaring_sim.jsbsim.names import JSBSIM_PREFIX
 
 TRIM_ALPHA_RANGE_RAD = (-0.157, 0.227)
 """Where the initial state's alpha is searched: minisgs' lift table from C_L 0 to its peak."""
@@ -73,12 +73,12 @@ class JSBSimOptions:
 class JSBSimVehicle:
     """A JSBSim aircraft flown in the log wind shear through the inner loops."""
 
-    inner_loop_names = INNER_LOOP_NAMES
-
     def __init__(self, config: ClimbConfig, aircraft: str = 'minisgs',
                  options: JSBSimOptions | None = None) -> None:
         self.config = validate(config)
         self.aircraft = aircraft
+        self.name = f'{JSBSIM_PREFIX}{aircraft}'
+        self.inner_loops = _InnerLoops(self)
         self.options = options or JSBSimOptions()
         self.plant = Plant.from_config(config)
         self.wind = config.wind()
@@ -219,6 +219,14 @@ class JSBSimVehicle:
         return x
 
 
-def describe(vehicle: Any) -> str:
-    """'jsbsim:<aircraft>' for a JSBSim vehicle, 'point_mass' otherwise (summary.json)."""
-    return f'jsbsim:{vehicle.aircraft}' if isinstance(vehicle, JSBSimVehicle) else 'point_mass'
+
+class _InnerLoops:
+    """``JSBSimVehicle``'s inner loops (soaring_sim.core.vehicle.InnerLoops)."""
+
+    names = INNER_LOOP_NAMES
+
+    def __init__(self, vehicle: JSBSimVehicle) -> None:
+        self.vehicle = vehicle
+
+    def values(self) -> dict[str, float]:
+        return self.vehicle.inner_loop_values()

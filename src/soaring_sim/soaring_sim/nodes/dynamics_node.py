@@ -22,12 +22,12 @@ prints the same figures as ``dynamics: stopped {json}`` before its one-line reas
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import sys
 import time
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
 from typing import Any
 
 import rclpy
@@ -58,15 +58,17 @@ from soaring_common.params import (
 )
 from soaring_common.settings import Setting
 from soaring_common.settings_report import SETTINGS_QOS, report_settings
-from soaring_common.signals import flush_publishers, init_with_stop_request
+from soaring_common.signals import FLUSH_TIMEOUT_S, flush_publishers, init_with_stop_request
 from soaring_common.simtime import stamp_seconds, step_stamp_ns
-from soaring_common.spin import spin_until
+from soaring_common.spin import spin_hop
 from soaring_sim.core.config import CLIMB_SETTINGS, config_from_mapping
-from soaring_sim.core.vehicle import Vehicle, make_vehicle
+from soaring_sim.core.vehicle import Vehicle
 from soaring_sim.nodes.lockstep_driver import LockstepDriver
 from soaring_sim.nodes.messages import ValuesWire, VehicleWire, command_from_msg
 from soaring_sim.nodes.realtime_clock import stepping_config
 from soaring_sim.nodes.realtime_driver import RealtimeDriver
+from soaring_sim.nodes.stepping import NextState, Outgoing
+from soaring_sim.vehicles import make_vehicle
 
 NODE_NAME = 'dynamics'
 SUMMARY = ('integrates the vehicle and publishes /clock, /bird/state and /bird/odom, one step '
@@ -91,17 +93,8 @@ RUN_FOR_REASON = 'run_for_s'
 """End reason of a run cut at run_for_s in the middle of a climb."""
 STOPPED_PREFIX = f'{NODE_NAME}: stopped '
 
-Outgoing = list[tuple[Publisher, Any]]
-
-
-@dataclass(frozen=True, kw_only=True)
-class NextState:
-    """State k+1, already taken by the vehicle, before it is published."""
-
-    reason: str | None
-    """Why the climb ends at this state, or None."""
-    new_lap: bool
-    """The initial state again, after a climb that ended before run_for_s."""
+DRIVERS = {'lockstep': LockstepDriver, 'realtime': RealtimeDriver}
+"""The driver of each ``mode`` (soaring_sim.core.config.MODES)."""
 
 
 class DynamicsNode(Node):
@@ -116,7 +109,6 @@ class DynamicsNode(Node):
         self.required_subscribers = node_values['required_state_subscribers']
         self.command_timeout_s = node_values['command_timeout_s']
         self.config = stepping_config(config_from_mapping(values))
-        self.realtime = self.config.mode == 'realtime'
         self.vehicle: Vehicle = make_vehicle(self.config)
         run_for_s = node_values['run_for_s']
         self.last_k = math.ceil(run_for_s / self.vehicle.dt_s - 1e-6) if run_for_s else None
@@ -125,7 +117,6 @@ class DynamicsNode(Node):
         self.laps = 1
         self.stamp_ns = 0
         self.reason: str | None = None
-        self.done = False
         self.error: str | None = None
         self.started = False
         self.first_command_at = math.nan
@@ -134,16 +125,16 @@ class DynamicsNode(Node):
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, LINK_QOS)
         self.state_pub = self.create_publisher(JointState, STATE_TOPIC, LINK_QOS)
         self.odom_pub = self.create_publisher(Odometry, ODOM_TOPIC, LINK_QOS)
-        names = getattr(self.vehicle, 'inner_loop_names', ())
+        loops = self.vehicle.inner_loops
         self.inner_pub = (self.create_publisher(JointState, INNER_LOOP_TOPIC, LINK_QOS)
-                          if names else None)
-        self.inner_wire = ValuesWire(names) if names else None
+                          if loops is not None else None)
+        self.inner_wire = ValuesWire(loops.names) if loops is not None else None
         self.hop_executor = str(node_values['hop_executor'])
         callback, raw = input_callback(node_values['hop_input'], self.on_command)
         self.command_sub = self.create_subscription(
             JointState, COMMAND_TOPIC, callback, input_qos(node_values['hop_qos'], LINK_QOS),
             raw=raw)
-        self.driver = RealtimeDriver(self) if self.realtime else LockstepDriver(self)
+        self.driver = DRIVERS[self.config.mode](self)
         self.create_timer(0.05, self.supervise)
 
     def supervise(self) -> None:
@@ -185,12 +176,41 @@ class DynamicsNode(Node):
         yield self.odom_pub, self.wire.odom_bytes(stamp_ns, state.x, state.ground_velocity_mps)
         if self.inner_pub is not None:
             yield self.inner_pub, self.inner_wire.values_bytes(
-                stamp_ns, self.vehicle.inner_loop_values().values())
+                stamp_ns, self.vehicle.inner_loops.values().values())
+
+    # -- the Stepping interface (soaring_sim.nodes.stepping) --------------------------------------
+    @property
+    def starts_lap(self) -> bool:
+        """The next ``prepare_next`` begins a new lap."""
+        return self.reason is not None
+
+    @property
+    def dt_s(self) -> float:
+        """The vehicle's step, s."""
+        return self.vehicle.dt_s
+
+    @property
+    def rate_hz(self) -> float:
+        """Real time: steps per wall second."""
+        return self.config.rate_hz
+
+    @property
+    def ros_node(self) -> Node:
+        """This node, to spin."""
+        return self
+
+    @property
+    def hot_subscriptions(self) -> list[Any]:
+        """/esc/command."""
+        return [self.command_sub]
+
+    def next_outgoing(self) -> Outgoing:
+        """The messages of the vehicle's present state as state k+1."""
+        return list(self.outgoing(self.k + 1))
 
     def publish_state(self, outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
         """Publish state k (``outgoing``: its messages when already built)."""
         self.stamp_ns = step_stamp_ns(self.k, self.vehicle.dt_s)
-        self.driver.published(self.stamp_ns)
         self.send(outgoing if outgoing is not None else self.outgoing(self.k))
 
     @staticmethod
@@ -207,8 +227,8 @@ class DynamicsNode(Node):
             return NextState(reason=None, new_lap=True)
         return NextState(reason=self.vehicle.step(u_CL_per_s), new_lap=False)
 
-    def advance(self, nxt: NextState,
-                outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
+    def publish_next(self, nxt: NextState,
+                     outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
         """Make ``nxt`` state k+1 and publish it."""
         self.laps += nxt.new_lap
         self.reason = nxt.reason
@@ -217,15 +237,14 @@ class DynamicsNode(Node):
 
     def on_command(self, msg: InputMessage) -> None:
         """Hand a command to the driver (lockstep answers only the state last published)."""
-        if not self.started or self.done:
+        if not self.started or self.driver.finished:
             return
         stamp_ns = stamp_ns_of(msg.header.stamp)
         now = time.monotonic()
-        if self.realtime or stamp_ns == self.stamp_ns:
+        if self.driver.on_command(stamp_ns, msg, now):  # the command counts as progress
             self.last_progress = now
             if math.isnan(self.first_command_at):
                 self.first_command_at = now
-        self.driver.on_command(stamp_ns, msg, now)
 
     def finite_command(self, msg: InputMessage) -> float:
         """dC_L/dt of a command, 0 (C_L held) when it is not finite."""
@@ -250,8 +269,11 @@ class DynamicsNode(Node):
         """Publish what is held back, then wait until every subscriber has acknowledged what
         was published."""
         self.driver.publish_trailing()
-        flush_publishers([p for p in (self.clock_pub, self.state_pub, self.odom_pub,
-                                      self.inner_pub, self.end_pub) if p is not None])
+        late = flush_publishers([p for p in (self.clock_pub, self.state_pub, self.odom_pub,
+                                             self.inner_pub, self.end_pub) if p is not None])
+        if late:  # said, not silent: a subscriber (the recorder) may miss their last messages
+            print(f'{NODE_NAME}: warning: not every subscriber acknowledged {", ".join(late)} '
+                  f'within {FLUSH_TIMEOUT_S:g} s', file=sys.stderr, flush=True)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -262,13 +284,13 @@ def main(argv: list[str] | None = None) -> None:
         node = DynamicsNode()
     except ValueError as exc:
         fail(NODE_NAME, f'bad parameter: {exc}')
-    spin_until(node, [node.command_sub],
-               lambda: node.started or node.error is not None or stop.requested,
-               executor=node.hop_executor)
+    gc.freeze()  # what was set up stays out of the collector's full passes (soaring_common.spin)
+    spin_hop(node.hop_executor, node, [node.command_sub],
+             lambda: node.started or node.error is not None or stop.requested)
     started = time.monotonic()
     if node.started and not stop.requested:
         print(f'{NODE_NAME}: graph connected; stepping', flush=True)
-        node.driver.run(stop)
+        node.driver.run(stop, failed=lambda: node.error is not None)
     if stop.requested:
         if node.driver.report():  # real time, once its clock has started
             print(f'{STOPPED_PREFIX}{json.dumps(node.report() | {"steps": node.k})}', flush=True)

@@ -23,20 +23,19 @@ from __future__ import annotations
 
 import math
 import time
-from typing import TYPE_CHECKING, Any
+from collections.abc import Callable
+from typing import Any
 
 from soaring_common.hop import InputMessage
 from soaring_common.signals import StopRequest
-from soaring_common.spin import spin_until
+from soaring_common.spin import Deadline, spin_events, spin_wait_set
 from soaring_sim.nodes.realtime_clock import (
     CommandLatency,
     HeldCommand,
     TickSchedule,
     realtime_report,
 )
-
-if TYPE_CHECKING:
-    from soaring_sim.nodes.dynamics_node import DynamicsNode, NextState, Outgoing
+from soaring_sim.nodes.stepping import NextState, Outgoing, Stepping
 
 FINAL_COMMAND_WAIT_S = 0.5
 """How long to wait for the command answering the last state."""
@@ -46,8 +45,10 @@ HOUSEKEEPING_S = 0.05
 class RealtimeDriver:
     """Steps the node on its tick clock with the newest command held."""
 
-    def __init__(self, node: DynamicsNode) -> None:
+    def __init__(self, node: Stepping) -> None:
         self.node = node
+        self.finished = False
+        """The last state is answered (or its wait is over): the run is over."""
         self.held = HeldCommand()
         self.latency = CommandLatency()
         self.schedule: TickSchedule | None = None
@@ -61,35 +62,32 @@ class RealtimeDriver:
         """Clock and odometry of state k, published once its command is in (or after the
         next state), so that they do not compete with the loop's messages."""
 
-    def published(self, stamp_ns: int) -> None:
-        """State ``stamp_ns`` went out (timed once the clock runs)."""
-        if self.schedule is not None:
-            self.latency.published(stamp_ns, time.monotonic())
-
-    def on_command(self, stamp_ns: int, msg: InputMessage, now_s: float) -> None:
+    def on_command(self, stamp_ns: int, msg: InputMessage, now_s: float) -> bool:
         """Count and time a command and hold it if it is the newest; once state k is answered,
-        publish its clock and odometry and work out state k+1."""
+        publish its clock and odometry and work out state k+1. Every command counts as
+        progress (True)."""
         node = self.node
         self.commands_received += 1
         self.latency.received(stamp_ns, now_s)
         if stamp_ns <= node.stamp_ns:  # a state of this run
             self.held.offer(stamp_ns, node.finite_command(msg))
         if stamp_ns != node.stamp_ns:
-            return
+            return True
         self.publish_trailing()
         if self.finish_by is not None:  # the last state answered
-            node.done = True
-            return
+            self.finished = True
+            return True
         if self.schedule is None:  # state 0 answered: the clock starts
-            self.schedule = TickSchedule(t0_s=now_s, period_s=node.vehicle.dt_s)
+            self.schedule = TickSchedule(t0_s=now_s, period_s=node.dt_s)
         if self.ahead is None:  # the next step can be worked out before its tick
             self.ahead = self.prepare_tick()
+        return True
 
     def prepare_tick(self) -> tuple[NextState, Outgoing]:
         """State k+1 with the held command and its messages, ready to publish at the tick."""
         node = self.node
         nxt = node.prepare_next(self.held.u_CL_per_s)
-        return nxt, list(node.outgoing(node.k + 1))
+        return nxt, node.next_outgoing()
 
     def wake_at(self) -> float:
         """Monotonic time of the next thing to do (none before state 0's command has started
@@ -103,16 +101,18 @@ class RealtimeDriver:
         the command answering state k arrived, else now with the held command)."""
         node = self.node
         if self.finish_by is not None:
-            node.done = now_s >= self.finish_by
+            self.finished = now_s >= self.finish_by
             return
         self.schedule.take(now_s)
         if self.ahead is None:  # no answer to state k yet: fly on the held command
-            if node.reason is None:  # a step, not the start of a lap
+            if not node.starts_lap:  # a step, not the start of a lap
                 self.stale_steps += not self.held.answers(node.stamp_ns)
             self.ahead = self.prepare_tick()
         (nxt, outgoing), self.ahead = self.ahead, None
         unanswered, self.trailing = self.trailing, outgoing[1:]
-        node.advance(nxt, outgoing[:1])
+        sent_s = time.monotonic()
+        node.publish_next(nxt, outgoing[:1])
+        self.latency.published(node.stamp_ns, sent_s)
         node.send(unanswered)  # state k's clock and odometry, its command not in yet
         if node.final:
             self.finish_by = time.monotonic() + FINAL_COMMAND_WAIT_S
@@ -122,7 +122,7 @@ class RealtimeDriver:
         trailing, self.trailing = self.trailing, []
         self.node.send(trailing)
 
-    def run(self, stop: StopRequest) -> None:
+    def run(self, stop: StopRequest, failed: Callable[[], bool]) -> None:
         """Step on the tick clock until done, taking commands while waiting for each tick.
 
         Housekeeping runs in the slack of a tick, once the latest state has been answered, so
@@ -130,19 +130,24 @@ class RealtimeDriver:
         late at most.
         """
         node = self.node
-        node.get_logger().info(f'real time at {node.config.rate_hz:g} Hz: step '
-                               f'{node.vehicle.dt_s * 1e3:g} ms (dt_s ignored)')
-        spin_until(node, [node.command_sub],
-                   lambda: node.done or node.error is not None or stop.requested,
-                   housekeeping_s=HOUSEKEEPING_S, deadline_s=self.wake_at,
-                   on_deadline=self.tick,
-                   housekeeping_now=lambda: self.ahead is not None or self.schedule is None,
-                   executor=node.hop_executor)
+        ros_node = node.ros_node
+        ros_node.get_logger().info(f'real time at {node.rate_hz:g} Hz: step '
+                                   f'{node.dt_s * 1e3:g} ms (dt_s ignored)')
+        hot = node.hot_subscriptions
+        deadline = Deadline(due_s=self.wake_at, run=self.tick)
+
+        def over() -> bool:
+            return self.finished or failed() or stop.requested
+        if node.hop_executor == 'wait_set':
+            spin_wait_set(ros_node, hot, over, housekeeping_s=HOUSEKEEPING_S, deadline=deadline,
+                          housekeeping_now=lambda: self.ahead is not None or self.schedule is None)
+        else:  # the EventsExecutor runs timers and services itself, whenever they are due
+            spin_events(ros_node, hot, over, longest_wait_s=HOUSEKEEPING_S, deadline=deadline)
 
     def report(self) -> dict[str, Any]:
         """The real-time figures, once the clock has started."""
         if self.schedule is None:
             return {}
-        return {'rate_hz': self.node.config.rate_hz} | realtime_report(
+        return {'rate_hz': self.node.rate_hz} | realtime_report(
             self.schedule, self.latency, stale_steps=self.stale_steps,
             commands_received=self.commands_received)

@@ -14,6 +14,7 @@ second signal closes the bag at once.
 
 from __future__ import annotations
 
+import gc
 import json
 import sys
 import time
@@ -46,7 +47,7 @@ from soaring_common.run_settings import parse_report
 from soaring_common.settings import Setting
 from soaring_common.settings_report import RECORDER_SETTINGS_QOS, SETTINGS_QOS
 from soaring_common.signals import StopRequest
-from soaring_common.spin import spin_until
+from soaring_common.spin import spin_wait_set
 from soaring_sim.bags.run_bag import (
     RUN_KEY,
     BagError,
@@ -236,10 +237,11 @@ def main(argv: list[str] | None = None) -> None:
     except ValueError as exc:
         fail(NODE_NAME, f'bad parameter: {exc}')
     print(f'{NODE_NAME}: ready', flush=True)
+    gc.freeze()  # what was set up stays out of the collector's full passes (soaring_common.spin)
     try:
         while True:  # spun again, with its new subscription, when one was added
-            spin_until(node, list(node.subs), lambda: node.done() or node.resubscribe,
-                       batch_s=BATCH_S)
+            spin_wait_set(node, list(node.subs), lambda: node.done() or node.resubscribe,
+                          batch_s=BATCH_S)
             if node.done():
                 break
             node.resubscribe = False

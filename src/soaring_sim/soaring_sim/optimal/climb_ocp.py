@@ -31,8 +31,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from soaring_sim.core.climb import Trajectory, fly_climb, initial_state
+from soaring_sim.core.climb import initial_state
 from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.loop import Trajectory
 from soaring_sim.core.model import (
     CL,
     GAMMA,
@@ -51,6 +52,7 @@ from soaring_sim.core.model import (
 from soaring_sim.optimal.casadi_math import CASADI_MATH
 from soaring_sim.optimal.collocation import Guess, Ocp, Solution, solve
 from soaring_sim.optimal.readings import ESC_WARM, T_F_MIN_S, Reading, get_reading
+from soaring_sim.vehicles import fly_climb
 
 CL_RATE_MAX_PER_S = 10.0
 CL_RATE_WEIGHT_JS = 1e-3

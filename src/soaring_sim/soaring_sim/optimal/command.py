@@ -18,7 +18,8 @@ from typing import Any
 
 from soaring_common import progress as bars
 from soaring_common.cli import OneLineParser, finite_float, parse_assignments, whole_number
-from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_RUN_FAILED
+from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
+from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_RUN_FAILED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.core.paper_reading import fig2_config
@@ -73,14 +74,17 @@ def config_for(species: str, phi_deg: float, overrides: dict[str, Any]) -> Climb
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
+    return run_command(PROG, lambda: _fig2g(args))
+
+
+def _fig2g(args: argparse.Namespace) -> int:
+    """Solve, write and print the study of ``args``; raises CommandEnd on bad input or a
+    failed solve (soaring_common.command_errors)."""
     readings = list(READINGS) if args.reading == ALL_READINGS else [args.reading]
     readings.sort(key=lambda name: name != DEFAULT_READING)  # the default reading first
-    try:
+    with refusing(ValueError, KeyError):
         overrides = parse_assignments(args.set)
         config = config_for(args.species, args.phi_deg, overrides)
-    except (ValueError, KeyError) as exc:
-        print(f'{PROG}: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
     try:
         from soaring_sim.optimal import climb_ocp
         from soaring_sim.optimal.fig2g import (
@@ -96,8 +100,8 @@ def main(argv: list[str] | None = None) -> int:
         from soaring_sim.optimal.fig2g_plot import plot_fig2g
         from soaring_sim.optimal.fig2g_verdict import caption_verdicts, tally
     except ImportError as exc:
-        print(f'{PROG}: CasADi is needed ({exc}); pip install casadi', file=sys.stderr)
-        return EXIT_BAD_INPUT
+        raise CommandEnd(EXIT_BAD_INPUT, f'CasADi is needed ({exc}); pip install casadi') \
+            from exc
     n = getattr(args, 'intervals', None) or climb_ocp.N_INTERVALS
     args.out.mkdir(parents=True, exist_ok=True)
 
@@ -114,30 +118,24 @@ def main(argv: list[str] | None = None) -> int:
     solves = bars.bar(desc=f'{PROG}: solving', unit='solve', total=len(readings) * (
         len(set(args.t_f_max_s)) + 1) + gap_solves)
     try:
-        study = run_study(config, readings=readings, fixed_t_f_max_s=args.t_f_max_s,
-                          n_intervals=n, progress=progress, solved=solves.update)
-        solves.total = solves.n + gap_solves  # the ESC's t_f may be one of the fixed bounds
-        write_table(study.rows, TABLE_COLUMNS, args.out / 'fig2g_table.csv',
-                    args.out / 'fig2g_table.md')
-        for name, file_name in figures.items():
-            plot_fig2g(study, args.out / file_name, name)
-        gaps = []
-        if not args.no_species:
-            progress('species gaps at t_f_max = t_f_ESC (phi and --set as above)')
-            gaps = species_gaps(lambda name: config_for(name, args.phi_deg, overrides),
-                                readings=readings, n_intervals=n, progress=progress,
-                                solved=solves.update)
-            write_table(gaps, GAP_COLUMNS, args.out / 'fig2g_species.csv',
-                        args.out / 'fig2g_species.md')
-    except KeyboardInterrupt:
+        with failing(RuntimeError, ValueError, prefix='solve failed: ', code=EXIT_SOLVE_FAILED):
+            study = run_study(config, readings=readings, fixed_t_f_max_s=args.t_f_max_s,
+                              n_intervals=n, progress=progress, solved=solves.update)
+            solves.total = solves.n + gap_solves  # the ESC's t_f may be one of the fixed bounds
+            write_table(study.rows, TABLE_COLUMNS, args.out / 'fig2g_table.csv',
+                        args.out / 'fig2g_table.md')
+            for name, file_name in figures.items():
+                plot_fig2g(study, args.out / file_name, name)
+            gaps = []
+            if not args.no_species:
+                progress('species gaps at t_f_max = t_f_ESC (phi and --set as above)')
+                gaps = species_gaps(lambda name: config_for(name, args.phi_deg, overrides),
+                                    readings=readings, n_intervals=n, progress=progress,
+                                    solved=solves.update)
+                write_table(gaps, GAP_COLUMNS, args.out / 'fig2g_species.csv',
+                            args.out / 'fig2g_species.md')
+    finally:
         solves.close()
-        print(f'{PROG}: interrupted', file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except (RuntimeError, ValueError) as exc:
-        solves.close()
-        print(f'{PROG}: solve failed: {exc}', file=sys.stderr)
-        return EXIT_SOLVE_FAILED
-    solves.close()
     verdicts = caption_verdicts(study.rows, readings, study.esc.t_f_s, study.esc.delta_E_J,
                                 (config.CL_min, config.CL_max))
     report = {'code_version': code_version(), 'config': config.as_dict(),

@@ -24,12 +24,13 @@ import numpy as np
 
 from soaring_common import tables
 from soaring_sim.core.ablation import THREE_WAY_COLUMNS, Ablation, ablate_flown
-from soaring_sim.core.climb import Trajectory, fly_climb
 from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.loop import Trajectory
 from soaring_sim.core.model import FloatArray, total_energy_J
 from soaring_sim.optimal.climb_ocp import N_INTERVALS, ClimbOptimum, solve_climb
 from soaring_sim.optimal.readings import DEFAULT_READING
 from soaring_sim.optimal.replay import replay
+from soaring_sim.vehicles import fly_climb
 
 FIXED_T_F_MAX_S = (1.0, 2.0, 6.0)
 SPECIES = ('WAN', 'BBA', 'GHA')

@@ -8,22 +8,20 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+from matplotlib import colormaps
+from matplotlib.figure import Figure
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-
-from soaring_sim.optimal.fig2g import Fig2gStudy  # noqa: E402
-from soaring_sim.optimal.readings import get_reading  # noqa: E402
+from soaring_sim.optimal.fig2g import Fig2gStudy
+from soaring_sim.optimal.readings import get_reading
 
 
 def plot_fig2g(study: Fig2gStudy, path: Path, reading: str | None = None) -> Path:
     """Write the figure of ``reading`` (default: the first reading of the study) to ``path``."""
     reading = next(iter(study.optima)) if reading is None else reading
     optima = study.optima[reading]
-    fig, (ax_e, ax_c) = plt.subplots(2, 1, figsize=(8.0, 7.0), sharex=True,
-                                     constrained_layout=True)
-    colors = plt.get_cmap('viridis')
+    fig = Figure(figsize=(8.0, 7.0), constrained_layout=True)
+    ax_e, ax_c = fig.subplots(2, 1, sharex=True)
+    colors = colormaps['viridis']
     count = max(1, len(optima) - 1)
     esc_t_f = study.esc.t_f_s
     for i, optimum in enumerate(optima):
@@ -60,5 +58,4 @@ def plot_fig2g(study: Fig2gStudy, path: Path, reading: str | None = None) -> Pat
                    f'reading "{reading}": {get_reading(reading).summary}; dashed: '
                    f'$C_L$ in [{c.CL_min:g}, {c.CL_max:g}]', fontsize=9)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path

@@ -30,7 +30,8 @@ from soaring_sim.sweep.bag import (
 )
 from soaring_sim.sweep.bag import SAMPLE_FIELDS as BAG_SAMPLE_FIELDS
 from soaring_sim.sweep.chunks import Chunk, chunk_path, read_chunk
-from soaring_sim.sweep.config import SweepConfig, count_lines
+from soaring_sim.sweep.config import SweepConfig
+from soaring_sim.sweep.grid_counts import count_lines
 from soaring_sim.sweep.grid_sample import GridSample, describe
 from soaring_sim.sweep.selection import Counts, add_counts, chunk_counts, empty_counts, stage_masks
 

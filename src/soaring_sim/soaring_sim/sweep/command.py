@@ -34,15 +34,17 @@ from typing import Any
 
 from soaring_common import jsonio
 from soaring_common.cli import OneLineParser, whole_number
+from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError, error_line, one_line
 from soaring_sim.core.compiled import ENGINES, resolve_engine
 from soaring_sim.core.version import code_version
 from soaring_sim.sweep.chunks import DEFAULT_ENGINE
-from soaring_sim.sweep.config import SweepConfig, count_lines, load_sweep_config
+from soaring_sim.sweep.config import SweepConfig, load_sweep_config
 from soaring_sim.sweep.feedback_sample import SAMPLE_CLIMBS, SAMPLE_SEED, feedback_sample
 from soaring_sim.sweep.feedback_sample import lines as feedback_lines
+from soaring_sim.sweep.grid_counts import count_lines
 from soaring_sim.sweep.grid_sample import (
     DEFAULT_SEED,
     GridSample,
@@ -134,26 +136,26 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
+    return run_command(PROG, lambda: _sweep(args))
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    """Plan, fly and report the sweep of ``args``; raises CommandEnd on bad input, a failed
+    run or an interruption (soaring_common.command_errors)."""
     if args.workers is not None and (args.scheduler or args.no_dask):
-        print(f'{PROG}: --workers applies to the local cluster only', file=sys.stderr)
-        return EXIT_BAD_INPUT
+        raise CommandEnd(EXIT_BAD_INPUT, '--workers applies to the local cluster only')
     if args.sample_seed is not None and args.sample is None:
-        print(f'{PROG}: --sample-seed applies to --sample only', file=sys.stderr)
-        return EXIT_BAD_INPUT
+        raise CommandEnd(EXIT_BAD_INPUT, '--sample-seed applies to --sample only')
     args.grid_sample = (None if args.sample is None else
                         GridSample(args.sample, DEFAULT_SEED if args.sample_seed is None
                                    else args.sample_seed))
-    try:
+    with refusing(OSError, prefix=f'cannot use {args.out}: ',
+                  text=lambda exc: str(getattr(exc, 'strerror', exc))), \
+            refusing(ValueError, SweepError):
         config = load_sweep_config(args.config)
         out = args.out or Path('runs') / f'sweep-{config.name}'
         others = [_other_sweep(path) for path in args.with_sweep]
         prepare_dir(out, config, args.grid_sample)
-    except (ValueError, SweepError) as exc:
-        print(f'{PROG}: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except OSError as exc:
-        print(f'{PROG}: cannot use {args.out}: {exc.strerror}', file=sys.stderr)
-        return EXIT_BAD_INPUT
     for line in count_lines(config):
         print(line)
     chunks = plan_chunks(config, args.limit, args.grid_sample)
@@ -169,20 +171,16 @@ def main(argv: list[str] | None = None) -> int:
           f'in {where}', flush=True)
     started = time.perf_counter()
     try:
-        with _client(args, bool(todo)) as client:
+        # Exception: a worker's failure or a lost scheduler, whatever Dask calls it
+        with failing(Exception, prefix='sweep failed: ', text=error_line), \
+                failing(SweepError, BagError), _client(args, bool(todo)) as client:
             outcome = run_sweep(config, out, limit=args.limit, sample=args.grid_sample,
                                 client=client, max_chunks=args.max_chunks, engine=args.engine)
     except KeyboardInterrupt:
         left = len(missing_chunks(out, config, chunks))
-        print(f'{PROG}: interrupted; {len(chunks) - left} of {len(chunks)} chunks are kept in '
-              f'{out / "chunks"}; run the same command to resume', file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except (SweepError, BagError) as exc:
-        print(f'{PROG}: {exc}', file=sys.stderr)
-        return EXIT_RUN_FAILED
-    except Exception as exc:  # a worker's failure or a lost scheduler, whatever Dask calls it
-        print(f'{PROG}: sweep failed: {error_line(exc)}', file=sys.stderr)
-        return EXIT_RUN_FAILED
+        raise CommandEnd(EXIT_INTERRUPTED, f'interrupted; {len(chunks) - left} of {len(chunks)} '
+                         f'chunks are kept in {out / "chunks"}; run the same command to resume') \
+            from None
     return _report(config, out, args, outcome, time.perf_counter() - started, others)
 
 

@@ -17,10 +17,11 @@ from typing import Any
 import numpy as np
 
 from soaring_sim.core.batch import fly_batch
-from soaring_sim.core.climb import Trajectory, fly_climb
 from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.loop import Trajectory
 from soaring_sim.core.model import VA
 from soaring_sim.sweep.config import SweepConfig
+from soaring_sim.vehicles import fly_climb
 
 RELATIVE_FLOOR_J = 5.0
 """Relative errors are taken only where the reference |delta_E| exceeds this."""

@@ -97,8 +97,8 @@ def test_the_seeking_floors_are_the_adaptation_test_flown_by_hand() -> None:
     """floors_pass keeps a tuning exactly when its featured climb, flown from every C_L0 with
     fly_climb and scored by hand (ratio, poor-start share, dither swing), passes the floors."""
     from soaring_sim.core.ablation import ADAPTATION_CL0
-    from soaring_sim.core.climb import fly_climb
     from soaring_sim.studies.calibration.seeking_search import floors_pass
+    from soaring_sim.vehicles import fly_climb
     base = dataclasses.replace(fig2_config('WAN', 'wdot', 10.0), dt_s=0.01)
     tunings = np.array([[2.0, 1.024, 0.32], [10.0, 0.05, 1.0], [4.0, 2.048, 2.56]])
     kept = floors_pass(tunings, base, objectives=['wdot'], engine='numpy')
@@ -119,9 +119,9 @@ def test_the_seeking_floors_are_the_adaptation_test_flown_by_hand() -> None:
 def test_the_seeking_ranking_scores_each_state_as_fig2_errors_do() -> None:
     """rank over two grid states: the pick's errors are fig2 species_errors (plus n / 3 and the
     featured t_f) of the climbs flown one at a time, at the chosen state of each species."""
-    from soaring_sim.core.climb import fly_climb
     from soaring_sim.studies.calibration.seeking_search import SCREEN_DT_S, rank
     from soaring_sim.studies.fig2.study import featured_errors, species_errors
+    from soaring_sim.vehicles import fly_climb
     tuning = np.array([[2.0, 1.024, 0.32]])
     states = np.array([[14.0, 2.5, 20.0, 1.0], [10.0, 1.5, 20.0, 1.0]])
     (pick,) = rank(tuning, states, objectives=['wdot'], engine='numpy')

@@ -14,7 +14,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.studies.robustness.command import main
 from soaring_sim.studies.robustness.study import (
@@ -25,6 +24,7 @@ from soaring_sim.studies.robustness.study import (
     plot_robustness,
     summarise,
 )
+from soaring_sim.vehicles import fly_climb
 
 SHORT = ('--set', 't_max_s=0.5', '--set', 'dt_s=0.0025')
 """200 steps per run: enough to see a fault, quick to fly."""

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from soaring_sim.bags.run_bag import read_run
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.model import STATE_NAMES
+from soaring_sim.vehicles import fly_climb
 
 pytestmark = pytest.mark.graph
 FAULTS = {'bias': 0.02, 'delay_steps': 3, 'dropout_prob': 0.1, 'quant_step': 0.001}

@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 
 from soaring_sim.core.ablation import Floors
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.model import OSWALD_E, RHO_KGPM3
 from soaring_sim.core.paper_reading import fig2_config
 from soaring_sim.studies.seeking.grid import Axis, new_tunings, tunings_of
 from soaring_sim.studies.seeking.response import climb_gradient, dither_response
 from soaring_sim.studies.seeking.study import Flown, Study, _widen, measures, run
+from soaring_sim.vehicles import fly_climb
 
 DT_S = 0.01
 

@@ -12,6 +12,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.paper_reading import TABLE2_PENNYCUICK_STATES
 from soaring_sim.studies.fig2.study import (
     PHI_DEG,
     SPECIES,
@@ -21,7 +22,7 @@ from soaring_sim.studies.fig2.study import (
     plan,
 )
 
-__all__ = ['fig2_errors', 'fig2_misfit', 'fig2_rows', 'sensitivity']
+__all__ = ['fig2_errors', 'fig2_misfit', 'fig2_rows', 'sensitivity', 'table2_states']
 
 
 def fig2_rows(base: ClimbConfig, *, phi_deg: Sequence[float] = PHI_DEG,
@@ -44,3 +45,10 @@ def sensitivity(base: ClimbConfig, name: str, values: Sequence[float], *,
             row = fly_in_process(run_config).row()
             gains.setdefault((row['species'], row['objective']), []).append(row['delta_E_J'])
     return gains
+
+
+def table2_states(quick: bool = False) -> dict[str, Sequence[float]]:
+    """The Table 2 grid of initial states (``quick``: every 4th height z0_m)."""
+    if not quick:
+        return TABLE2_PENNYCUICK_STATES
+    return {k: v[::4] if k == 'z0_m' else v for k, v in TABLE2_PENNYCUICK_STATES.items()}

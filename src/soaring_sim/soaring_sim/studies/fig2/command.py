@@ -18,7 +18,7 @@ from typing import Any
 
 from soaring_common import jsonio, progress
 from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments
-from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
+from soaring_common.command_errors import failing, refusing, run_command
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError
 from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors
@@ -83,7 +83,13 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
-    try:
+    return run_command('soaring fig2', lambda: _fig2(args))
+
+
+def _fig2(args: argparse.Namespace) -> int:
+    """Fly, write and check the Fig. 2 climbs of ``args``; raises CommandEnd on bad input or a
+    failed run (soaring_common.command_errors)."""
+    with refusing(ValueError):
         floors = Floors(**{name: getattr(args, name) for name in FLOOR_SETTINGS})
         assignments = parse_assignments(args.set)
         regime = esc_regime(args.regime)
@@ -91,20 +97,11 @@ def main(argv: list[str] | None = None) -> int:
         states = species_states(args.species, set(assignments), regime.name)
         configs = plan(base, species=args.species, objectives=args.objectives,
                        phi_deg=args.phi_deg, states=states)
-    except ValueError as exc:
-        print(f'soaring fig2: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
     args.out.mkdir(parents=True, exist_ok=True)
     fly = graph_flyer(args.out / 'graph_runs') if args.graph else fly_in_process
     mode = 'ROS 2 graph' if args.graph else 'in-process loop'
-    try:
+    with failing(GraphError, BagError, prefix='run failed: ', code=EXIT_RUN_FAILED):
         runs = fly_all(configs, fly, progress=_progress(f'flying ({mode})'))
-    except (GraphError, BagError) as exc:
-        print(f'soaring fig2: run failed: {exc}', file=sys.stderr)
-        return EXIT_RUN_FAILED
-    except KeyboardInterrupt:
-        print('soaring fig2: interrupted', file=sys.stderr)
-        return EXIT_INTERRUPTED
     print('soaring fig2: flying each climb again with its dither alone and with constant C_L ...',
           file=sys.stderr)
     rows = ablated_rows(runs, floors)

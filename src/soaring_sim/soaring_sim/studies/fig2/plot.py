@@ -10,16 +10,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-
-from soaring_sim.core.ablation import Adaptation  # noqa: E402
-from soaring_sim.core.config import ClimbConfig  # noqa: E402
-from soaring_sim.studies.fig2.study import Fig2Run  # noqa: E402
+from soaring_sim.core.ablation import Adaptation
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.studies.fig2.study import Fig2Run
 
 SPECIES_COLORMAPS = {'WAN': 'Blues', 'BBA': 'Greens', 'GHA': 'Oranges'}
 SHADE_RANGE = (0.4, 1.0)
@@ -34,7 +32,7 @@ def _shade(species: str, phi: float, phis: Sequence[float]) -> Color:
     """The colour of roll angle ``phi`` among ``phis`` in the colour family of ``species``."""
     lo, hi = SHADE_RANGE
     level = lo + (hi - lo) * (sorted(phis).index(phi) / max(1, len(phis) - 1))
-    return plt.get_cmap(SPECIES_COLORMAPS.get(species, 'Greys'))(level)
+    return colormaps[SPECIES_COLORMAPS.get(species, 'Greys')](level)
 
 
 def _legend_handles(species: str, phis: Sequence[float],
@@ -52,7 +50,7 @@ def plot_fig2(runs: Sequence[Fig2Run], path: Path) -> Path:
     """Write the figure; one column per species in the order first flown. Shade: roll angle
     (also written at the end of each path in 3D); line style: objective."""
     species = list(dict.fromkeys(run.config.species for run in runs))
-    fig = plt.figure(figsize=(5.2 * len(species), 9.0), constrained_layout=True)
+    fig = Figure(figsize=(5.2 * len(species), 9.0), constrained_layout=True)
     grid = fig.add_gridspec(2, len(species), height_ratios=[1.5, 1])
     letters = 'abcdefghi'
     for col, name in enumerate(species):
@@ -92,7 +90,6 @@ def plot_fig2(runs: Sequence[Fig2Run], path: Path) -> Path:
     fig.suptitle('Windward climbs under one ESC tuning (shade: roll angle $\\phi$; '
                  'solid: $J_{\\dot e}$, dashed: $J_{\\dot W}$)')
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path
 
 
@@ -102,16 +99,15 @@ def plot_fig2_adaptation(configs: Sequence[ClimbConfig], tests: Sequence[Adaptat
     dither alone dotted, constant C_L dashed (black, once per panel), shade by roll angle."""
     species = list(dict.fromkeys(c.species for c in configs))
     objectives = list(dict.fromkeys(c.objective for c in configs))
-    fig, axes = plt.subplots(len(objectives), len(species), squeeze=False,
-                             figsize=(5.0 * len(species), 4.0 * len(objectives)),
-                             constrained_layout=True)
+    fig = Figure(figsize=(5.0 * len(species), 4.0 * len(objectives)), constrained_layout=True)
+    axes = fig.subplots(len(objectives), len(species), squeeze=False)
     for r, objective in enumerate(objectives):
         for c, name in enumerate(species):
             ax = axes[r, c]
             mine = [(cf, t) for cf, t in zip(configs, tests, strict=True)
                     if cf.species == name and cf.objective == objective]
             phis = [cf.phi_deg for cf, _ in mine]
-            cmap = plt.get_cmap(SPECIES_COLORMAPS.get(name, 'Greys'))
+            cmap = colormaps[SPECIES_COLORMAPS.get(name, 'Greys')]
             low = 0.0
             for cf, test in mine:
                 rank = sorted(phis).index(cf.phi_deg) / max(1, len(phis) - 1)
@@ -130,5 +126,4 @@ def plot_fig2_adaptation(configs: Sequence[ClimbConfig], tests: Sequence[Adaptat
             ax.legend(fontsize=7)
     fig.suptitle('Adaptation: each Fig. 2 climb from C_L0 = 0.5 ... 1.5')
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path

@@ -33,7 +33,8 @@ from soaring_common.cli import (
     positive_float,
     whole_number,
 )
-from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
+from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
+from soaring_common.params import EXIT_BAD_INPUT
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
@@ -136,29 +137,25 @@ def _cases(args: argparse.Namespace) -> tuple[ClimbConfig, list[Case]]:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
-    try:
+    return run_command(PROG, lambda: _robustness(args))
+
+
+def _robustness(args: argparse.Namespace) -> int:
+    """Fly, tabulate and plot the cases of ``args``; raises CommandEnd on bad input or a
+    failed run (soaring_common.command_errors)."""
+    with refusing(ValueError):
         base, cases = _cases(args)
-    except ValueError as exc:
-        print(f'{PROG}: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
     out = args.out or Path('runs') / f'robustness-{args.fault}-{datetime.now():%Y%m%d-%H%M%S}'
     mode = 'in-process' if args.in_process else 'graph'
     if not args.in_process:
         taken = [c for c in cases if (out / 'graph_runs' / c.label() / 'bag').exists()]
         if taken:
-            print(f'{PROG}: {out / "graph_runs" / taken[0].label() / "bag"} already exists; '
-                  'choose another --out', file=sys.stderr)
-            return EXIT_BAD_INPUT
+            raise CommandEnd(EXIT_BAD_INPUT, f'{out / "graph_runs" / taken[0].label() / "bag"} '
+                                             'already exists; choose another --out')
     out.mkdir(parents=True, exist_ok=True)
     fly = fly_in_process if args.in_process else graph_flyer(out / 'graph_runs', args.timeout_s)
-    try:
+    with failing(GraphError, BagError, prefix='run failed: ', code=EXIT_RUN_FAILED):
         rows = fly_all(cases, fly, mode, progress=_progress(f'{args.fault} ({mode})'))
-    except (GraphError, BagError) as exc:
-        print(f'{PROG}: run failed: {exc}', file=sys.stderr)
-        return EXIT_RUN_FAILED
-    except KeyboardInterrupt:
-        print(f'{PROG}: interrupted', file=sys.stderr)
-        return EXIT_INTERRUPTED
     table = summarise(rows)
     write_csv(rows, out / 'runs.csv', RUN_COLUMNS)
     write_csv(table, out / 'summary.csv', SUMMARY_COLUMNS)

@@ -16,23 +16,22 @@ import math
 from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from soaring_common import tables  # noqa: E402
-from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC  # noqa: E402
-from soaring_sim.core.ablation import THREE_WAY_COLUMNS, ablate_flown  # noqa: E402
-from soaring_sim.core.climb import fly_climb  # noqa: E402
-from soaring_sim.core.config import ClimbConfig, validate  # noqa: E402
-from soaring_sim.core.summary import climb_summary_of  # noqa: E402
-from soaring_sim.graph.launcher import run_graph_and_read  # noqa: E402
-from wind_sensor.faults import FAULT_NAMES  # noqa: E402
+from soaring_common import tables
+from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC
+from soaring_sim.core.ablation import THREE_WAY_COLUMNS, ablate_flown
+from soaring_sim.core.config import ClimbConfig, validate
+from soaring_sim.core.fly_many import fly_each
+from soaring_sim.core.summary import climb_summary_of
+from soaring_sim.graph.launcher import run_graph_and_read
+from soaring_sim.vehicles import fly_climb
+from wind_sensor.faults import FAULT_NAMES
 
 FAULTS = FAULT_NAMES
 J_UNITS = {'edot': 'm/s', 'wdot': 'm/s^2'}
@@ -160,7 +159,8 @@ def run_row(case: Case, flight: Flight, mode: str) -> dict[str, Any]:
     """The CSV row of one run, with the same config flown in process with the dither alone and
     with constant C_L (THREE_WAY_COLUMNS; energy gains in J)."""
     summary = climb_summary_of(flight.columns)
-    ablation = ablate_flown(case.config, summary['delta_E_J'])
+    ablation = ablate_flown(case.config, summary['delta_E_J'],
+                            fly=partial(fly_each, fly_climb=fly_climb))  # any vehicle
     return {'fault': case.fault, 'value': case.value, 'seed': case.seed,
             'delta_E_J': summary['delta_E_J'], 't_f_s': summary['t_f_s'],
             'end_reason': flight.end_reason, 'n_max': summary['n_max'],
@@ -252,7 +252,8 @@ def plot_robustness(rows: Sequence[dict[str, Any]], path: Path, *, fault: str,
     x = np.array([row['value'] for row in table], dtype=float)
     mean = np.array([row['delta_E_mean_J'] for row in table])
     std = np.array([row['delta_E_std_J'] for row in table])
-    fig, ax = plt.subplots(figsize=(7.0, 4.5), constrained_layout=True)
+    fig = Figure(figsize=(7.0, 4.5), constrained_layout=True)
+    ax = fig.subplots()
     ax.fill_between(x, [row['delta_E_min_J'] for row in table],
                     [row['delta_E_max_J'] for row in table], color='tab:blue', alpha=0.18,
                     label='min-max over seeds')
@@ -283,5 +284,4 @@ def plot_robustness(rows: Sequence[dict[str, Any]], path: Path, *, fault: str,
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path

@@ -19,7 +19,6 @@ import numpy as np
 
 from esc_controller.averaging import dither_amplitude
 from soaring_sim.core.ablation import Floors
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.paper_reading import fig2_config
 from soaring_sim.studies.fig2.study import PAPER_DELTA_E_J
@@ -35,6 +34,7 @@ from soaring_sim.studies.seeking.study import (
     measures,
     worst_fig2_error,
 )
+from soaring_sim.vehicles import fly_climb
 
 PROBE_BIAS = 0.25
 """The constant (units of J) added to the measurement by the level probe."""

@@ -19,7 +19,7 @@ from typing import Any
 
 from soaring_common import jsonio, progress
 from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments
-from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
+from soaring_common.command_errors import refusing, run_command
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors, adaptation
 from soaring_sim.core.config import CLIMB_SETTINGS, config_from_mapping
@@ -59,21 +59,19 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     interrupt_on_signals()
-    try:
+    return run_command('soaring seeking', lambda: _checked_run(args))
+
+
+def _checked_run(args: argparse.Namespace) -> int:
+    """``_run`` once the settings of ``args`` are checked (a bad one is refused)."""
+    with refusing(ValueError):
         overrides = parse_assignments(args.set)
         fixed = [k for k in overrides if k in GAIN_AXES or k == 'CL0']
         if fixed:
             raise ValueError(f'--set may not set {", ".join(fixed)}: the study varies it')
         config_from_mapping(overrides)  # each value checked by its declaration
         floors = Floors(**{name: getattr(args, name) for name in FLOOR_SETTINGS})
-    except ValueError as exc:
-        print(f'soaring seeking: {exc}', file=sys.stderr)
-        return EXIT_BAD_INPUT
-    try:
-        return _run(args, overrides, floors)
-    except KeyboardInterrupt:
-        print('soaring seeking: interrupted', file=sys.stderr)
-        return EXIT_INTERRUPTED
+    return _run(args, overrides, floors)
 
 
 def _axes(quick: bool, dt_s: float) -> dict[str, Axis]:

@@ -27,7 +27,7 @@ class Axis:
     lowest: float
     highest: float
     limit_reason: str
-    """Why the axis stops at ``lowest``/``highest`` (README, "What the feedback does")."""
+    """Why the axis stops at ``lowest``/``highest`` (docs/seeking.md)."""
 
     @classmethod
     def geometric(cls, name: str, low: float, high: float, per_factor_two: float = 1.0, *,

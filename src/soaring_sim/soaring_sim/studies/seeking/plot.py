@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -15,17 +15,20 @@ from soaring_sim.core.ablation import DEFAULT_FLOORS, Adaptation, Floors
 from soaring_sim.studies.seeking.response import ClimbGradient, Response
 from soaring_sim.studies.seeking.study import OBJECTIVES, Study, measures
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 MAP_OMEGAS = (1.0, 2.83, 4.0, 8.0, 32.0)
 """Dither frequencies of the maps (the nearest grid values)."""
 J_NAME = {'edot': 'J_edot', 'wdot': 'J_Wdot'}
 J_UNIT = {'edot': 'm/s', 'wdot': 'm/s^2'}
 
 
-def _pyplot() -> Any:
-    import matplotlib
-    matplotlib.use('Agg')  # files only, whatever the caller's backend
-    import matplotlib.pyplot as plt
-    return plt
+def _figure(**kwargs: Any) -> Figure:
+    """A matplotlib Figure for a file (the Agg canvas, no pyplot, the caller's backend kept);
+    matplotlib loads only when a figure is drawn."""
+    from matplotlib.figure import Figure
+    return Figure(constrained_layout=True, **kwargs)
 
 
 def _nearest(values: Sequence[float], targets: Sequence[float]) -> list[float]:
@@ -41,15 +44,14 @@ def plot_maps(study: Study, objective: str, path: Path, floors: Floors = DEFAULT
               omegas: Sequence[float] = MAP_OMEGAS) -> Path:
     """delta_E at the Fig. 2 state, the feedback share there and from C_L0 = 0.5, over
     (a1, a2), one column per omega; seeking tunings ringed."""
-    plt = _pyplot()
     from matplotlib.colors import SymLogNorm, TwoSlopeNorm
     m = measures(study, objective, floors)
     f = study.featured
     a1s = np.array(study.axes['a1'].values)
     a2s = np.array(study.axes['a2'].values)
     chosen = _nearest(study.axes['omega_radps'].values, omegas)
-    fig, axes = plt.subplots(3, len(chosen), figsize=(3.3 * len(chosen), 9.0),
-                             constrained_layout=True, squeeze=False)
+    fig = _figure(figsize=(3.3 * len(chosen), 9.0))
+    axes = fig.subplots(3, len(chosen), squeeze=False)
     panels = (('delta_E (J) at the Fig. 2 state', m.delta_E_J[:, f], 'viridis', None),
               ('feedback share at the Fig. 2 state', m.share[:, f], 'RdBu', 'share'),
               ('feedback share from C_L0 = 0.5', m.poor_share[:, f], 'RdBu', 'share'))
@@ -89,7 +91,6 @@ def plot_maps(study: Study, objective: str, path: Path, floors: Floors = DEFAULT
                  f'{floors.dither_swing_max:g}); grey rings pass the two floors with a larger '
                  'swing')
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 
@@ -106,10 +107,10 @@ def plot_scatter(study: Study, path: Path, floors: Floors = DEFAULT_FLOORS,
     """Per objective: delta_E at the Fig. 2 state against the feedback share there, and the
     adaptation ratio against delta_E; colour = omega, black rings = seeks; ``marks`` names
     tunings to point at (label -> gains)."""
-    plt = _pyplot()
     from matplotlib.colors import LogNorm
     f = study.featured
-    fig, axes = plt.subplots(2, 2, figsize=(12, 9), constrained_layout=True)
+    fig = _figure(figsize=(12, 9))
+    axes = fig.subplots(2, 2)
     omega = study.tunings[:, 0]
     for row, objective in enumerate(OBJECTIVES):
         m = measures(study, objective, floors)
@@ -147,7 +148,6 @@ def plot_scatter(study: Study, path: Path, floors: Floors = DEFAULT_FLOORS,
         axes[row, 0].set_xscale('symlog', linthresh=0.1)
     fig.suptitle('Every tuning of the seeking study on the featured climb (WAN, phi = 10 deg)')
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 
@@ -161,9 +161,9 @@ def plot_response(responses: Sequence[Response], gradient: ClimbGradient,
                   constant_CL0: Sequence[float], constant_J: Sequence[float], path: Path) -> Path:
     """J's in-phase and quadrature response to the dither against omega (J_edot and J_Wdot),
     the gradient that matters as a mean energy rate, and constant-C_L delta_E against C_L0."""
-    plt = _pyplot()
     omega = np.array([r.omega_radps for r in responses])
-    fig, axes = plt.subplots(1, 3, figsize=(16, 4.8), constrained_layout=True)
+    fig = _figure(figsize=(16, 4.8))
+    axes = fig.subplots(1, 3)
     for ax, objective in zip(axes[:2], OBJECTIVES, strict=True):
         parts = np.array([r.parts[objective] for r in responses])
         ax.semilogx(omega, parts[:, 0], 'o-', label='in phase (what the averaged law climbs)')
@@ -196,17 +196,16 @@ def plot_response(responses: Sequence[Response], gradient: ClimbGradient,
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 
 def plot_adaptation(groups: Mapping[str, Mapping[str, Adaptation]], path: Path) -> Path:
     """delta_E of the featured climb against C_L0, one panel per starting state (title ->
     label -> test): each tuning's ESC solid, its dither alone dotted, constant C_L dashed."""
-    plt = _pyplot()
-    colors = plt.rcParams['axes.prop_cycle'].by_key()['color']
-    fig, axes = plt.subplots(1, len(groups), figsize=(7.0 * len(groups), 5.6),
-                             constrained_layout=True, squeeze=False)
+    from matplotlib import rcParams
+    colors = rcParams['axes.prop_cycle'].by_key()['color']
+    fig = _figure(figsize=(7.0 * len(groups), 5.6))
+    axes = fig.subplots(1, len(groups), squeeze=False)
     for ax, (title, curves) in zip(axes[0], groups.items(), strict=True):
         low = 0.0
         for (label, curve), color in zip(curves.items(), colors, strict=False):
@@ -225,7 +224,6 @@ def plot_adaptation(groups: Mapping[str, Mapping[str, Adaptation]], path: Path) 
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc='lower right')
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 

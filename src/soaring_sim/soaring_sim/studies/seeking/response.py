@@ -20,10 +20,10 @@ from typing import Any
 
 from esc_controller.averaging import demodulate
 from soaring_sim.core.ablation import with_part
-from soaring_sim.core.climb import fly_climb
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import DERIVED_NAMES
 from soaring_sim.core.model import G_MPS2
+from soaring_sim.vehicles import fly_climb
 
 SWING = 0.02
 """The dither's C_L swing: small, so that J answers linearly."""

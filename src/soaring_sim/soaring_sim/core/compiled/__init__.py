@@ -1,0 +1,27 @@
+"""The compiled batch engine: numba flies a batch of climbs in one loop over climbs and steps,
+compiled from the model's own functions.
+
+- ``twins``: the project's functions compiled from their own code objects (code twinning);
+- ``numba_types``: the numba types the twins need (one climb's state, the math namespace);
+- ``kernel``: one climb's loop and the parallel loop over climbs;
+- ``engine``: the API (``fly_batch_compiled``, ``fly_batch_with``, ``warm_up`` ...);
+- ``equality``: whether its results equal the numpy engine's bit for bit on this host.
+
+Importing this package does not import numba; the first flown batch does.
+"""
+
+from soaring_sim.core.compiled.engine import (
+    COMPILE_S,
+    ENGINES,
+    INLINE_THRESHOLD,
+    engine_problem,
+    fly_batch_compiled,
+    fly_batch_with,
+    kernel,
+    resolve_engine,
+    warm_up,
+)
+from soaring_sim.core.compiled.equality import numpy_math_is_libm
+
+__all__ = ['COMPILE_S', 'ENGINES', 'INLINE_THRESHOLD', 'engine_problem', 'fly_batch_compiled',
+           'fly_batch_with', 'kernel', 'numpy_math_is_libm', 'resolve_engine', 'warm_up']

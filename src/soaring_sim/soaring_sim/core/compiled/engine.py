@@ -1,0 +1,205 @@
+"""The compiled batch engine's API: ``batch.fly_batch``'s arguments and result on the kernel.
+
+numba loads here only when a batch is first flown (``kernel``), so importing this module
+(``resolve_engine``, ``fly_batch_with``) costs nothing where the numpy engine runs.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+
+from soaring_sim.core.batch import (
+    DRAWN_STATE,
+    BatchResult,
+    SampleSpec,
+    _Draws,
+    _empty_result,
+    _with_samples,
+    fly_batch,
+    shared_settings,
+)
+from soaring_sim.core.climb import initial_state
+from soaring_sim.core.config import ClimbConfig
+from soaring_sim.core.derived import DERIVED_NAMES
+from soaring_sim.core.model import Airframe, LogWind
+from wind_sensor.measurement import SOURCE_QUANTITY
+
+ENGINES = ('compiled', 'numpy')
+INLINE_THRESHOLD = 3000
+"""LLVM's inline threshold while the kernel compiles. At LLVM's default (250 at numba's -O3)
+the inliner keeps rk4_step (the four right-hand sides) a call, and the sin, cos and log the
+step's derived quantities share with its first right-hand side are worked out twice; at this
+threshold it inlines it (about 15% faster, the same arithmetic)."""
+COMPILE_S: dict[str, float] = {}
+"""Seconds spent building the kernel in this process: 'twins' (tracing the source), 'kernel'
+(compiling it, or loading numba's cache, on the first call)."""
+
+
+@functools.cache
+def engine_problem() -> str | None:
+    """Why the compiled engine cannot run here (one line), or None."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return 'numba is not installed'
+    return None
+
+
+def resolve_engine(name: str) -> str:
+    """``name`` if it can run here, else 'numpy' for 'compiled' (ValueError for others)."""
+    if name not in ENGINES:
+        raise ValueError(f'engine must be one of {", ".join(ENGINES)}, got {name!r}')
+    return 'numpy' if name == 'compiled' and engine_problem() else name
+
+
+@functools.cache
+def kernel() -> Any:
+    """The kernel's dispatcher, its twins built (numba compiles or loads it on first call:
+    ``warm_up``)."""
+    problem = engine_problem()
+    if problem:
+        raise RuntimeError(f'the compiled engine cannot run: {problem}')
+    began = time.perf_counter()
+    from soaring_sim.core.compiled.kernel import build_kernel  # registers the numba types
+
+    dispatcher = build_kernel()
+    COMPILE_S['twins'] = COMPILE_S.get('twins', 0.0) + time.perf_counter() - began
+    return dispatcher
+
+
+def warm_up() -> float:
+    """Compile (or load from numba's cache) the kernel with a one-climb batch; its seconds."""
+    if 'kernel_libm' not in COMPILE_S:
+        began = time.perf_counter()
+        fly_batch_compiled([ClimbConfig(dt_s=0.05, t_max_s=0.2)],
+                           samples=SampleSpec(resamples=1, every_steps=1))
+        COMPILE_S['kernel_libm'] = time.perf_counter() - began
+    return COMPILE_S['kernel_libm']
+
+
+@contextmanager
+def _llvm_inline_threshold(threshold: int) -> Iterator[None]:
+    """LLVM's inline threshold set to ``threshold`` for what numba compiles inside, under
+    numba's compiler lock (no other compile of this process sees it), then set back.
+
+    numba has no per-function option for it (its pass builder leaves the tuning options'
+    inlining threshold unset), and llvmlite only sets LLVM's process-wide command-line option,
+    which cannot be unset: once given, LLVM's inliner uses exactly its value. So it is set back
+    to the value LLVM derives from numba's optimisation level (250 at -O3, 225 below)."""
+    import llvmlite.binding
+    from numba.core import config
+    from numba.core.compiler_lock import global_compiler_lock
+
+    default = 250 if config.OPT > 2 else 225
+    with global_compiler_lock:
+        llvmlite.binding.set_option('', f'-inline-threshold={threshold}')
+        try:
+            yield
+        finally:
+            llvmlite.binding.set_option('', f'-inline-threshold={default}')
+
+
+def _run(dispatcher: Any, *args: Any) -> None:
+    """Call the kernel, compiling it first (or loading numba's cache) for these types with
+    the inline threshold INLINE_THRESHOLD."""
+    import numba
+
+    signature = tuple(numba.typeof(arg) for arg in args)
+    if signature not in dispatcher.overloads:
+        with _llvm_inline_threshold(INLINE_THRESHOLD):
+            dispatcher.compile(signature)
+    dispatcher(*args)
+
+
+def _column(values: Any) -> np.ndarray:
+    return np.ascontiguousarray(np.array(values, dtype=np.float64))
+
+
+def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = None,
+                       samples: SampleSpec | None = None,
+                       sample_floor_mps: np.ndarray | None = None,
+                       threads: int | None = None) -> BatchResult:
+    """``batch.fly_batch`` on the compiled kernel: the same arguments and result; ``threads``
+    (default: numba's current count) run the climbs in parallel."""
+    if not configs:
+        raise ValueError('no climbs to fly')
+    run = kernel()
+    from soaring_sim.core.compiled.kernel import FILTER_CODES, Climbs, Results, Settings
+
+    if samples is not None and samples.keep not in FILTER_CODES:
+        raise ValueError(f'the compiled engine knows the sample filters '
+                         f'{", ".join(f.__name__ for f in FILTER_CODES)}')
+    shared = shared_settings(configs)
+    count = len(configs)
+    ids = np.arange(count, dtype=np.uint64) if climb_ids is None else np.asarray(
+        climb_ids, dtype=np.uint64)
+    airframes: dict[tuple, Airframe] = {}  # ClimbConfig.airframe of species and overrides
+
+    def airframe_of(c: ClimbConfig) -> Airframe:
+        key = (c.species, c.m_kg, c.S_m2, c.AR)
+        if key not in airframes:
+            airframes[key] = c.airframe()
+        return airframes[key]
+
+    frames = [airframe_of(c) for c in configs]
+    VW = _column([c.VW_ref_mps for c in configs])
+    climbs = Climbs(
+        x0=np.ascontiguousarray(np.stack([initial_state(c) for c in configs], axis=1)),
+        ids=np.ascontiguousarray(ids),
+        **{name: _column([getattr(a, name) for a in frames])
+           for name in ('m_kg', 'S_m2', 'AR', 'CD0', 'oswald_e')},
+        VW_ref_mps=VW,
+        shear_scale_mps=_column(LogWind(VW_ref_mps=VW, z_ref_m=shared.z_ref_m,
+                                        h0_m=shared.h0_m).shear_scale_mps),
+        **{name: _column([getattr(c, name) for c in configs])
+           for name in ('omega_radps', 'a1', 'a2', 'dither_phase_deg')},
+        sample_floor_mps=(np.zeros(count) if sample_floor_mps is None
+                          else _column(np.broadcast_to(sample_floor_mps, (count,)))))
+    settings = Settings(
+        z_ref_m=float(shared.z_ref_m), h0_m=float(shared.h0_m), dt_s=float(shared.dt_s),
+        CL_min=float(shared.CL_min), CL_max=float(shared.CL_max),
+        V_min_mps=float(shared.V_min_mps), t_max_s=float(shared.t_max_s),
+        source=DERIVED_NAMES.index(SOURCE_QUANTITY[shared.objective]),
+        filter_code=FILTER_CODES[samples.keep] if samples else 0,
+        resamples=samples.resamples if samples else 0,
+        seed=int(samples.seed) if samples else 0,
+        every_steps=int(samples.every_steps) if samples else 1,
+        filter_first=bool(samples and samples.order == 'filter_then_draw'))
+    result = _empty_result(ids, samples)
+    drawn = np.zeros((1 + len(DRAWN_STATE), count, settings.resamples))
+    draws = _Draws(best_any=np.zeros((count, settings.resamples), dtype=np.uint64),
+                   best_passing=np.zeros((count, settings.resamples), dtype=np.uint64),
+                   values={name: drawn[j] for j, name in
+                           enumerate(('t_s', *(name for name, _ in DRAWN_STATE)))})
+    end_code = np.zeros(count, dtype=np.int64)
+    out = Results(delta_E_J=result.delta_E_J, n_max=result.n_max, CL_min=result.CL_min,
+                  CL_max=result.CL_max, t_f_s=result.t_f_s, end_code=end_code,
+                  steps=result.steps, any_passing=result.any_passing,
+                  drawn_passing=result.drawn_passing, drawn=drawn)
+    import numba
+
+    previous = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    try:
+        _run(run, climbs, settings, out)
+    finally:
+        numba.set_num_threads(previous)
+    result.end_code = end_code.astype(np.int8)
+    return _with_samples(result, draws if samples else None, samples, VW, shared)
+
+
+def fly_batch_with(engine: str, configs: Sequence[ClimbConfig], *, threads: int | None = None,
+                   **kwargs: Any) -> BatchResult:
+    """``fly_batch`` on ``engine`` ('compiled' or 'numpy'; 'compiled' falls back to numpy
+    where numba is missing); ``threads`` is the compiled kernel's (the numpy engine runs on
+    one)."""
+    if resolve_engine(engine) == 'compiled':
+        return fly_batch_compiled(configs, threads=threads, **kwargs)
+    return fly_batch(configs, **kwargs)

@@ -1,0 +1,228 @@
+"""The compiled kernel: numba flies a batch of climbs on its threads, one climb per task.
+
+``fly_one_climb`` steps one climb with twins (soaring_sim.core.compiled.twins) of the model's
+own functions: ``derived.derived_rows``, ``esc_controller.law.lift_rate_command``,
+``climb.limited_lift_rate``, ``integrator.rk4_step`` over ``model.state_derivative``,
+``climb.end_checks``, ``simtime.step_time_s``, ``batch.instant_key`` and the sample filters.
+What it restates of the numpy engine, for one climb (tests/soaring_sim/core/test_compiled.py
+holds the two engines equal):
+
+- ``batch.fly_batch``'s loop: the running peak load factor and C_L range, and at the end the
+  energy gain, time, reason and step count;
+- ``climb.advance``'s clip of C_L to [CL_min, CL_max] after the RK4 step;
+- ``climb.end_codes``' precedence: of the ``end_checks`` hits the last in END_CHECKS order
+  wins (the codes are taken from END_CHECKS and END_REASONS);
+- ``batch._draw``'s bookkeeping: per resample, the largest key so far among all candidate
+  instants and among the passing ones, and whose instant the sample order keeps (the
+  components kept are batch.DRAWN_STATE's).
+
+The kernel's inputs and outputs are three records: ``Climbs`` (per climb), ``Settings`` (shared
+by the batch) and ``Results`` (written in place). It is compiled with ``cache=True`` under a
+name carrying a hash of every source it is built from (numba keys its cache by this file only),
+so an edit of the physics compiles afresh (about 20 s; loading the cache about 0.4 s).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import sys
+import types as pytypes
+from typing import Any, NamedTuple
+
+import numba
+import numpy as np
+from numba.extending import overload
+
+import soaring_sim.core.compiled.numba_types as numba_types  # not via the package: no cycle
+import soaring_sim.core.compiled.twins as twins
+from esc_controller.law import EscGains, lift_rate_command
+from soaring_common.simtime import step_time_s
+from soaring_sim.core.batch import (
+    DRAWN_STATE,
+    airspeed_floor_instants,
+    all_instants,
+    instant_key,
+    upwind_instants,
+)
+from soaring_sim.core.climb import END_CHECKS, END_REASONS, Plant, end_checks, limited_lift_rate
+from soaring_sim.core.compiled.numba_types import make_state, njit, with_cl
+from soaring_sim.core.compiled.twins import TWINNED_SOURCES, twin, twin_type
+from soaring_sim.core.derived import DERIVED_NAMES, derived_rows
+from soaring_sim.core.integrator import rk4_step
+from soaring_sim.core.model import CL, Airframe, LogWind, state_derivative
+
+
+class Climbs(NamedTuple):
+    """Per climb i: the initial state ``x0[:, i]`` (8, N), the id keying its draws, its
+    airframe, wind, ESC gains and sample floor (arrays of N)."""
+
+    x0: np.ndarray
+    ids: np.ndarray
+    m_kg: np.ndarray
+    S_m2: np.ndarray
+    AR: np.ndarray
+    CD0: np.ndarray
+    oswald_e: np.ndarray
+    VW_ref_mps: np.ndarray
+    shear_scale_mps: np.ndarray
+    omega_radps: np.ndarray
+    a1: np.ndarray
+    a2: np.ndarray
+    dither_phase_deg: np.ndarray
+    sample_floor_mps: np.ndarray
+
+
+class Settings(NamedTuple):
+    """Shared by the batch: the plant's limits (Plant's fields), the objective's row of
+    DERIVED_NAMES, the sample filter (FILTER_CODES) and the draws (SampleSpec's)."""
+
+    z_ref_m: float
+    h0_m: float
+    dt_s: float
+    CL_min: float
+    CL_max: float
+    V_min_mps: float
+    t_max_s: float
+    source: int
+    filter_code: int
+    resamples: int
+    seed: int
+    every_steps: int
+    filter_first: bool
+
+
+class Results(NamedTuple):
+    """Written per climb i (BatchResult's fields of the same names); ``drawn[:, i, r]``: the
+    time and DRAWN_STATE components of resample r's instant."""
+
+    delta_E_J: np.ndarray
+    n_max: np.ndarray
+    CL_min: np.ndarray
+    CL_max: np.ndarray
+    t_f_s: np.ndarray
+    end_code: np.ndarray
+    steps: np.ndarray
+    any_passing: np.ndarray
+    drawn_passing: np.ndarray
+    drawn: np.ndarray
+
+
+ALL, UPWIND, FLOOR = range(3)
+FILTER_CODES = {all_instants: ALL, upwind_instants: UPWIND, airspeed_floor_instants: FLOOR}
+"""The sample filters the kernel knows (all_instants is every instant: no call)."""
+CHECK_CODES = tuple(END_REASONS.index(name) + 1 for name in END_CHECKS)
+DRAWN_INDEX = tuple(index for _, index in DRAWN_STATE)
+E_ROW, N_ROW = DERIVED_NAMES.index('E'), DERIVED_NAMES.index('n')
+
+derived, law, limit, rk4, checks = (twin(derived_rows), twin(lift_rate_command),
+                                    twin(limited_lift_rate), twin(rk4_step), twin(end_checks))
+stamp, key = twin(step_time_s), twin(instant_key)
+upwind, floor_ok = twin(upwind_instants), twin(airspeed_floor_instants)
+AirframeTwin = twin_type(Airframe, skip=('name',))
+LogWindTwin = twin_type(LogWind)
+PlantTwin = twin_type(Plant)
+GainsTwin = twin_type(EscGains)
+_derivative = twin(state_derivative)
+
+
+def vehicle_rhs(xs: Any, held: Any) -> Any:
+    """The vehicle's xdot under a held lift-rate command (roll rate 0), as ``climb.advance``
+    steps it, ``held`` = (command, airframe, wind); compiled only (an overload: a dispatcher
+    passed to ``rk4_step`` as a value would keep the kernel out of numba's cache)."""
+    raise NotImplementedError('vehicle_rhs runs in the compiled kernel only')
+
+
+@overload(vehicle_rhs)
+def _vehicle_rhs(xs, held):  # noqa: ANN001, ANN202
+    def impl(xs, held):  # noqa: ANN001, ANN202
+        return _derivative(xs, 0.0, held[0], held[1], held[2])  # xp: COMPILED_MATH
+    return impl
+
+
+@njit(nogil=True)  # no parfor pass here: it trips on the inlined tuples
+def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
+    """Fly climb i of ``climbs`` (a Climbs) under ``s`` (Settings), writing ``out[...][i]``."""
+    airframe = AirframeTwin(climbs.m_kg[i], climbs.S_m2[i], climbs.AR[i], climbs.CD0[i],
+                            climbs.oswald_e[i])
+    wind = LogWindTwin(climbs.VW_ref_mps[i], s.z_ref_m, s.h0_m, climbs.shear_scale_mps[i])
+    plant = PlantTwin(airframe, wind, s.dt_s, s.CL_min, s.CL_max, s.V_min_mps, s.t_max_s)
+    gains = GainsTwin(climbs.omega_radps[i], climbs.a1[i], climbs.a2[i],
+                      climbs.dither_phase_deg[i])
+    x0 = climbs.x0
+    x = make_state((x0[0, i], x0[1, i], x0[2, i], x0[3, i], x0[4, i], x0[5, i], x0[6, i],
+                    x0[7, i]))
+    E0 = derived(x, airframe, wind)[E_ROW]
+    best_any = np.zeros(s.resamples, dtype=np.uint64)
+    best_passing = np.zeros(s.resamples, dtype=np.uint64)
+    lo, hi, top = np.inf, -np.inf, -np.inf
+    code = 0
+    k = 0
+    while True:
+        d = derived(x, airframe, wind)
+        top = np.maximum(top, d[N_ROW])
+        lo = np.minimum(lo, x[CL])
+        hi = np.maximum(hi, x[CL])
+        if s.resamples and (k % s.every_steps == 0 or code != 0):  # batch._draw, one climb
+            if s.filter_code == ALL:
+                passes = True
+            elif s.filter_code == UPWIND:
+                passes = upwind(x, d, plant, climbs.sample_floor_mps[i])
+            else:
+                passes = floor_ok(x, d, plant, climbs.sample_floor_mps[i])
+            out.any_passing[i] |= passes
+            for r in range(s.resamples):
+                kr = key(np.uint64(s.seed), climbs.ids[i], np.uint64(k), np.uint64(r + 1))
+                take = False
+                if kr > best_any[r]:
+                    best_any[r] = kr
+                    out.drawn_passing[i, r] = passes
+                    take = not s.filter_first
+                if passes and kr > best_passing[r]:
+                    best_passing[r] = kr
+                    take = take or s.filter_first
+                if take:
+                    out.drawn[0, i, r] = stamp(k, s.dt_s)
+                    for j in range(len(DRAWN_INDEX)):
+                        out.drawn[1 + j, i, r] = x[DRAWN_INDEX[j]]
+        if code != 0:
+            out.delta_E_J[i] = d[E_ROW] - E0
+            out.t_f_s[i] = stamp(k, s.dt_s)
+            out.end_code[i] = code
+            out.steps[i] = k
+            out.n_max[i], out.CL_min[i], out.CL_max[i] = top, lo, hi
+            return
+        u = law(stamp(k, s.dt_s), d[s.source], gains)
+        x_next = rk4(vehicle_rhs, x, s.dt_s, (limit(x, u, plant), airframe, wind))
+        x_next = with_cl(x_next, np.minimum(np.maximum(x_next[CL], s.CL_min), s.CL_max))
+        hit = checks(x, x_next, stamp(k + 1, s.dt_s), plant)
+        code = 0
+        for j in range(len(CHECK_CODES)):  # end_codes: later checks take precedence
+            if hit[j]:
+                code = CHECK_CODES[j]
+        x = x_next
+        k += 1
+
+
+def _fly_climbs(climbs, s, out):  # noqa: ANN001, ANN202
+    """Fly every climb of ``climbs`` on numba's threads (see fly_one_climb)."""
+    for i in numba.prange(climbs.x0.shape[1]):
+        fly_one_climb(i, climbs, s, out)
+
+
+def source_digest() -> str:
+    """A hash of every source the kernel is compiled from: the twinned functions and the
+    modules of this package that shape the code."""
+    sources = [TWINNED_SOURCES[name] for name in sorted(TWINNED_SOURCES)]
+    sources += [inspect.getsource(module) for module in (numba_types, twins, sys.modules[__name__])]
+    return hashlib.sha256('\n'.join(sources).encode()).hexdigest()[:16]
+
+
+def build_kernel() -> Any:
+    """The dispatcher of ``_fly_climbs`` under the name ``fly_climbs_<source_digest()>`` (a
+    module-level function, not a closure: numba keys a closure's cache entry by its pickled
+    cells, which differ from process to process); numba compiles or loads it on first call."""
+    name = f'fly_climbs_{source_digest()}'
+    kernel = pytypes.FunctionType(_fly_climbs.__code__, globals(), name)
+    kernel.__qualname__, kernel.__module__ = name, __name__
+    return njit(kernel, parallel=True, cache=True, nogil=True)
