@@ -72,7 +72,8 @@ def test_node_refuses_bad_parameter_in_one_line(module: str, parameter: str, nam
     assert len(lines) == 1 and 'bad parameter' in lines[0] and named in lines[0], result.stderr
 
 
-@pytest.mark.parametrize('victim', ['esc_controller', 'wind_sensor', 'dynamics'])
+# The sensor and the ESC are the same relay node (soaring_common.relay): the ESC stands for both.
+@pytest.mark.parametrize('victim', ['esc_controller', 'dynamics'])
 def test_a_node_killed_mid_run_stops_the_graph_naming_it(victim: str, tmp_path: Path,
                                                          ros_domain: int) -> None:
     out = tmp_path / 'run'

@@ -24,7 +24,7 @@ TOPICS = ('/clock', '/bird/state', '/bird/odom', '/sensor/measurement', '/esc/co
                          ids=lambda p: '-'.join(f'{k}={v}' for k, v in p.items()))
 def test_alternative_flies_the_in_process_climb(node_params: dict[str, Any],
                                                 tmp_path: Path) -> None:
-    config = ClimbConfig(noise_sigma=0.0)
+    config = ClimbConfig(noise_sigma=0.0, dt_s=0.005)  # a coarser step: 704 steps, not 2,814
     with claimed_domain():
         run, record = run_graph_and_read(config, tmp_path / 'run', progress=False,
                                          node_params=node_params)

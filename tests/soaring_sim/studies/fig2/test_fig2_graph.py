@@ -1,5 +1,6 @@
 """The Fig. 2 table of one species is the same through the ROS 2 graph as in-process (both
-objectives at the two ends of the roll set: four graph runs)."""
+objectives at the widest roll angle of the set: two graph runs; the graph against the in-process
+loop at phi = 10 deg is tests/soaring_sim/graph/test_graph_run.py's)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import pytest
 
 from soaring_sim.studies.fig2.study import PHI_DEG
 
-ENDS_DEG = (str(PHI_DEG[0]), str(PHI_DEG[-1]))
+ENDS_DEG = (str(PHI_DEG[-1]),)
 
 pytestmark = pytest.mark.graph
 NUMERIC = ('t_f_s', 'delta_E_J', 'CL_min', 'CL_max', 'n_max', 'across_wind_m', 'upwind_m')
