@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from esc_controller.law import EscGains, LiftRateController, lift_rate_command
 
@@ -43,3 +44,34 @@ def test_the_law_is_linear_in_J_with_slope_the_weighted_dither() -> None:
     slope = float(lift_rate_command(t, 1.0, gains)) - at_0
     assert math.isclose(at_0, 3.0 * 2.0 * math.cos(phase), rel_tol=1e-12)
     assert math.isclose(slope, 3.0 * 0.4 * math.sin(phase), rel_tol=1e-9)
+
+
+def test_the_default_gains_are_the_documented_universal_tuning() -> None:
+    """docs/fig2.md and docs/seeking.md: omega 10 rad/s, a1 0.05, a2 1, phase 0 (typed here)."""
+    from esc_controller.law import DEFAULT_GAINS
+
+    gains = DEFAULT_GAINS
+    assert (gains.omega_radps, gains.a1, gains.a2, gains.dither_phase_deg) == (10.0, 0.05, 1.0,
+                                                                               0.0)
+
+
+@pytest.mark.parametrize('gains, accepted', [
+    ({'a1': 0.0, 'a2': 0.0}, True),            # both ends closed at 0: C_L held
+    ({'dither_phase_deg': -360.0}, True),      # the phase range is closed at both ends
+    ({'dither_phase_deg': 360.0}, True),
+    ({'omega_radps': 0.0}, False),             # open at 0: a dither needs a frequency
+    ({'a1': -1e-12}, False),
+    ({'a2': -1e-12}, False),
+    ({'dither_phase_deg': -360.001}, False),
+    ({'dither_phase_deg': 360.001}, False),
+    ({'a1': float('inf')}, False),
+])
+def test_the_gain_ranges_hold_at_their_edges(gains: dict[str, float], accepted: bool) -> None:
+    from esc_controller.law import EscGains
+
+    values = {'omega_radps': 10.0, 'a1': 0.05, 'a2': 1.0} | gains
+    if accepted:
+        EscGains(**values)
+    else:
+        with pytest.raises(ValueError, match='ESC gain'):
+            EscGains(**values)

@@ -251,3 +251,22 @@ def test_ground_speed_by_hand_in_wind() -> None:
     state = np.array([0.0, 0.0, 10.0, 20.0, math.radians(30.0), math.radians(90.0), 0.0, 1.0])
     by_hand = math.sqrt((20 * math.cos(math.radians(30)) - 10) ** 2 + 10.0 ** 2)
     assert float(ground_speed_mps(state, wind)) == pytest.approx(by_hand, rel=1e-12)
+
+
+def test_total_energy_by_hand() -> None:
+    """E = m g (z + V_a^2 / (2 g)), eq. (6) times m g: BBA at 5 m and 10 m/s, g = 9.81 typed."""
+    from soaring_sim.core.model import total_energy_J
+    from soaring_sim.core.species import get_airframe
+
+    airframe = get_airframe('BBA')
+    state = np.array([0.0, 0.0, 5.0, 10.0, 0.0, 1.0, 0.0, 1.0])
+    by_hand = airframe.m_kg * 9.81 * (5.0 + 100.0 / (2 * 9.81))
+    assert float(total_energy_J(state, airframe, g_mps2=9.81)) == pytest.approx(by_hand,
+                                                                                rel=1e-12)
+
+
+@pytest.mark.parametrize('a, b, larger', [(1.0, 2.0, 2.0), (2.0, 1.0, 2.0), (-3.0, -3.0, -3.0)])
+def test_the_one_state_maximum_is_the_larger(a: float, b: float, larger: float) -> None:
+    from soaring_sim.core.model import SCALAR_MATH
+
+    assert SCALAR_MATH.maximum(a, b) == larger
