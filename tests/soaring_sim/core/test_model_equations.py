@@ -270,3 +270,17 @@ def test_the_one_state_maximum_is_the_larger(a: float, b: float, larger: float) 
     from soaring_sim.core.model import SCALAR_MATH
 
     assert SCALAR_MATH.maximum(a, b) == larger
+
+
+def test_one_state_math_gives_nan_rows_where_numpy_gives_nan() -> None:
+    """math.sqrt(-1) raises where np.sqrt(-1) is NaN: on_one_state turns the raise into NaN rows,
+    and passes a finite answer through as floats."""
+    from soaring_sim.core.model import on_one_state
+
+    def root_rows(x: list[float], *, xp) -> list[float]:
+        return [xp.sqrt(x[0]), 2.0 * x[0]]
+
+    assert np.isnan(on_one_state(root_rows, np.array([-1.0]), 2)).all()
+    with np.errstate(invalid='ignore'):
+        assert np.isnan(np.sqrt(-1.0))  # what the batch path gives for the same state
+    np.testing.assert_array_equal(on_one_state(root_rows, np.array([4.0]), 2), [2.0, 8.0])
