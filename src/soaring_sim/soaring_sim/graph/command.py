@@ -214,10 +214,9 @@ def _write_interrupted(config: ClimbConfig, out: Path, bag: Path) -> str:
         record, stream = None, None
     if stream is None or len(stream) < 2:
         out.mkdir(parents=True, exist_ok=True)
-        summary = {'species': config.species, 'vehicle': config.vehicle,
-                   'objective': config.objective, 'phi_deg': config.phi_deg, 'steps': 0,
-                   'initial_state': initial_state_of(config), 'code_version': code_version(),
-                   'message_counts': record.counts if record else {}} | extra
+        summary = run_identity(config) | {
+            'steps': 0, 'initial_state': initial_state_of(config), 'code_version': code_version(),
+            'message_counts': record.counts if record else {}} | extra
         (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
         return 'no states: summary.json only'
     _write_outputs(config, out, stream.columns(), float('nan'),
@@ -229,6 +228,12 @@ def start_text(config: ClimbConfig) -> str:
     """The start flown, one line: 'VW_ref 10 m/s, z0 1.5 m, V0 20 m/s, ...'."""
     return (f'VW_ref {config.VW_ref_mps:g} m/s, z0 {config.z0_m:g} m, V0 {config.V0_mps:g} m/s, '
             f'gamma0 {config.gamma0_deg:g} deg, psi0 {config.psi0_deg:g} deg, C_L0 {config.CL0:g}')
+
+
+def run_identity(config: ClimbConfig) -> dict[str, Any]:
+    """What summary.json first says of a run: species, vehicle, objective, phi_deg."""
+    return {'species': config.species, 'vehicle': config.vehicle,
+            'objective': config.objective, 'phi_deg': config.phi_deg}
 
 
 def initial_state_of(config: ClimbConfig) -> dict[str, float]:
@@ -250,9 +255,7 @@ def _write_outputs(config: ClimbConfig, out: Path, c: dict[str, Any], wall_s: fl
     print(f'graph: writing {out}/summary.json and climb.png ...', file=sys.stderr, flush=True)
     out.mkdir(parents=True, exist_ok=True)
     climb = climb_summary_of(c)
-    summary = {'species': config.species, 'vehicle': config.vehicle,
-               'objective': config.objective, 'phi_deg': config.phi_deg,
-               'initial_state': initial_state_of(config)} | climb | {
+    summary = run_identity(config) | {'initial_state': initial_state_of(config)} | climb | {
         'wall_s': wall_s, 'rtf': climb['t_f_s'] / wall_s if wall_s > 0 else float('nan'),
         'dt_s': config.dt_s, 'code_version': code_version()} | extra
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
