@@ -161,11 +161,13 @@ class RecorderNode(Node):
         return write
 
     def _late_writer_for(self, topic: str, type_name: str, qos: Any):
+        write_message = self._writer_for(topic)  # once, not a new closure per message
+
         def write(data: bytes) -> None:
             if topic not in self.bag.counts:
                 self.bag.add_topic(topic, type_name, qos)
                 self.topics[topic] = LATE_TOPICS[topic]
-            self._writer_for(topic)(data)
+            write_message(data)
         return write
 
     def _report_writer_for(self, topic: str):
