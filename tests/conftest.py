@@ -74,3 +74,18 @@ def kept_figures(monkeypatch: pytest.MonkeyPatch) -> Iterator[list]:
         savefig(figure, *args, **kwargs)
     monkeypatch.setattr(Figure, 'savefig', keep)
     yield kept
+
+
+@pytest.fixture(scope='session')
+def sweep_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The bag of the small sweep the comparison tests read (tests/small_sweep.py), flown
+    once per session."""
+    from small_sweep import SMALL
+
+    from soaring_sim.sweep import run_sweep
+    from soaring_sim.sweep.config import sweep_config_from_mapping
+
+    outcome = run_sweep(sweep_config_from_mapping(SMALL), tmp_path_factory.mktemp('sweep'),
+                        progress=False)
+    assert outcome.bag is not None
+    return outcome.bag

@@ -4,40 +4,17 @@ from __future__ import annotations
 
 import csv
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from small_sweep import COMPARE, SMALL
 
 from bio_compare import pennycuick, richardson
 from bio_compare.datasets import Dataset, sweep_datasets
 from bio_compare.richardson import FIELD_VW_REF_BELOW_MPS, below_reference_wind
 from soaring_sim.sweep import run_sweep
 from soaring_sim.sweep.config import sweep_config_from_mapping
-
-COMPARE = [sys.executable, '-m', 'bio_compare.compare_cli']
-SMALL = {
-    'name': 'small', 'species': ['WAN_b'], 'objectives': ['edot', 'wdot'],
-    'axes': {'VW_ref_mps': {'min': 7, 'max': 13, 'step': 2},
-             'z0_m': {'min': 0.5, 'max': 1.0, 'step': 0.5},
-             'V0_mps': {'min': 16, 'max': 18, 'step': 2},
-             'phi_deg': {'min': -22.5, 'max': 22.5, 'step': 22.5},
-             'psi0_deg': {'min': 67.5, 'max': 112.5, 'step': 22.5},
-             'CL0': {'min': 0.75, 'max': 0.75, 'step': 0.25}},
-    'fixed': {'z_ref_m': 10.0, 'h0_m': 0.03, 'dt_s': 0.01},
-    'selection': {'n_max_below': 3.0, 'VW_ref_below_mps': 15.0, 'sample_filter': 'upwind'},
-    'samples': {'resamples': 10, 'seed': 0, 'every_steps': 1},
-    'chunk_size': 50,
-}
-
-
-@pytest.fixture(scope='module')
-def sweep_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp('sweep')
-    outcome = run_sweep(sweep_config_from_mapping(SMALL), out, progress=False)
-    assert outcome.bag is not None
-    return outcome.bag
 
 
 def _field_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
@@ -194,9 +171,13 @@ def test_dataset_against_dataset(sweep_bag: Path, tmp_path: Path) -> None:
     assert list(rows) == ['J_Wdot', 'J_edot']  # the reference first
     # the paper's Table 3 beside ours: D_W of VW_ref 0.512 and 1.955 m/s against the same field
     # data put its two datasets at least 1.955 - 0.512 = 1.443 m/s apart (triangle inequality)
-    assert 'VW_ref: paper J_edot 0.111, 0.512; J_Wdot 0.278, 1.955 (so D_W between them >= ' \
-           '1.443); ours J_edot against J_Wdot ' in result.stdout
-    assert f"{float(rows['J_edot']['DW_V_a']):.3f}" in result.stdout.split('V_a: paper')[1]
+    assert 'VW_ref: D_W(J_edot, J_Wdot) >= 1.443 m/s in the paper; ours ' in result.stdout
+    assert f"V_a: D_W(J_edot, J_Wdot) >= 0.757 m/s in the paper; ours " \
+           f"{float(rows['J_edot']['DW_V_a']):.3f} m/s" in result.stdout
+    # and the paper's own rows, with ours against J_Wdot beside them
+    assert '| J_edot | field (Richardson et al. 2018) | paper, Table 3 | 4.83 | 2.36 | 0.111 | ' \
+           '0.166 | 0.203 | 0.512 | 1.007 | 1.209 |' in result.stdout
+    assert '| J_edot | J_Wdot | ours |' in result.stdout
     datasets = {d.name: d for d in sweep_datasets(sweep_bag)}
     ref_slope, ref_intercept = _richardson_line(datasets['J_Wdot'])
     slope, intercept = _richardson_line(datasets['J_edot'])
@@ -269,6 +250,12 @@ def test_pennycuick_style_with_published_lines(sweep_bag: Path, tmp_path: Path) 
         mean_va = np.mean([np.mean(mine.resample(r)['V_a']) for r in mine.resamples])
         assert float(row['mean_V_a_error_mps']) == pytest.approx(abs(mean_va - 15.5),
                                                                  rel=1e-9)
+    # the paper's Table 4, typed from the paper, printed beside every Table 4 comparison
+    for paper in ('| WAN | J_edot | paper, Table 4 | 10.31 | -1.09 | 1.06 |',
+                  '| BBA | J_edot | paper, Table 4 | 6.76 | 2.14 | 1.58 |',
+                  '| GHA | J_edot | paper, Table 4 | -6.61 | -0.2 | 1.22 |'):
+        assert paper in result.stdout
+    assert '| WAN_b | J_edot | ours |' in result.stdout
 
 
 def test_a_bad_field_file_gets_one_line_naming_the_column(sweep_bag: Path,

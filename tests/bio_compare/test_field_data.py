@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from bio_compare.field_data import FieldDataError, read_lines, read_samples
+from bio_compare.field_data import FieldDataError, read_samples
 
 
 def _csv(tmp_path: Path, text: str) -> Path:
@@ -42,16 +42,3 @@ def test_bad_csv_is_refused_naming_the_column(text: str, named: str, tmp_path: P
 def test_pennycuick_needs_species(tmp_path: Path) -> None:
     with pytest.raises(FieldDataError, match="'species'"):
         read_samples(_csv(tmp_path, 'V_a,V_g\n10,12\n'), 'pennycuick')
-
-
-def test_published_lines_yaml(tmp_path: Path) -> None:
-    path = tmp_path / 'lines.yaml'
-    path.write_text('- {dataset: WAN, slope: -0.3, intercept: 15.2, mean_V_a: 15.0, '
-                    'source: Pennycuick 1982 Fig. 11}\n- {dataset: BBA, slope: -0.2, '
-                    'intercept: 12.1}\n')
-    lines, means = read_lines(path)
-    assert lines['WAN'].slope == -0.3 and lines['BBA'].intercept == 12.1
-    assert means == {'WAN': 15.0}
-    path.write_text('- {dataset: WAN, slope: steep}\n')
-    with pytest.raises(FieldDataError, match="'intercept'"):
-        read_lines(path)

@@ -12,8 +12,6 @@ import pytest
 
 from bag_factory import write_run_bag
 from soaring_sim.core.config import ClimbConfig
-from soaring_sim.sweep import run_sweep
-from soaring_sim.sweep.config import sweep_config_from_mapping
 
 NO_ROS = '''
 import importlib.abc
@@ -42,21 +40,10 @@ else:
 ANALYSIS_MODULES = ['bio_compare.compare_cli', 'bio_compare.run_table', 'bio_compare.datasets',
                     'bio_compare.field_data', 'bio_compare.histograms', 'bio_compare.metrics',
                     'bio_compare.richardson', 'bio_compare.pennycuick', 'bio_compare.plots',
+                    'bio_compare.movebank', 'bio_compare.reference_lines',
+                    'bio_compare.published_tables',
                     'soaring_common.cli', 'soaring_common.exit_codes', 'soaring_common.topics',
                     'soaring_sim.bags.run_bag', 'soaring_sim.sweep.bag']
-SMALL = {
-    'name': 'tiny', 'species': ['WAN_b'], 'objectives': ['edot', 'wdot'],
-    'axes': {'VW_ref_mps': {'min': 7, 'max': 11, 'step': 2},
-             'z0_m': {'min': 0.5, 'max': 0.5, 'step': 0.5},
-             'V0_mps': {'min': 16, 'max': 18, 'step': 2},
-             'phi_deg': {'min': 0, 'max': 0, 'step': 22.5},
-             'psi0_deg': {'min': 67.5, 'max': 112.5, 'step': 22.5},
-             'CL0': {'min': 0.75, 'max': 0.75, 'step': 0.25}},
-    'fixed': {'z_ref_m': 10.0, 'h0_m': 0.03, 'dt_s': 0.01},
-    'selection': {'n_max_below': 3.0, 'VW_ref_below_mps': 15.0, 'sample_filter': 'upwind'},
-    'samples': {'resamples': 4, 'seed': 0, 'every_steps': 1},
-    'chunk_size': 50,
-}
 
 
 def _without_ros(code: str) -> subprocess.CompletedProcess[str]:
@@ -77,14 +64,12 @@ assert not loaded
     assert 'loaded ROS modules: []' in result.stdout
 
 
-def test_compare_and_run_table_run_without_ros(tmp_path: Path) -> None:
-    sweep = run_sweep(sweep_config_from_mapping(SMALL), tmp_path / 'sweep', progress=False)
-    assert sweep.bag is not None
+def test_compare_and_run_table_run_without_ros(sweep_bag: Path, tmp_path: Path) -> None:
     write_run_bag(tmp_path / 'run', ClimbConfig(species='BBA'))
     out = tmp_path / 'cmp'
     result = _without_ros(f'''
 from bio_compare import compare_cli, run_table
-code = compare_cli.main([{str(sweep.bag)!r}, '--reference-dataset', 'J_Wdot',
+code = compare_cli.main([{str(sweep_bag)!r}, '--reference-dataset', 'J_Wdot',
                          '--out', {str(out)!r}])
 assert code == 0, code
 assert run_table.main([{str(tmp_path / 'run')!r}, '--format', 'csv']) == 0

@@ -2,6 +2,7 @@
 Fig. 3 / Table 3 (Richardson) and Fig. 4 / Table 4 (Pennycuick).
 
     compare SWEEP_BAG --field birds.csv --out runs/cmp                 # Richardson style
+    compare SWEEP_BAG --field movebank:tracks.csv.gz --out runs/cmp    # GPS tracks + wind
     compare SWEEP_BAG --style pennycuick --lines pennycuick.yaml --out runs/cmp4
     compare SWEEP_BAG --reference-dataset J_Wdot --out runs/cmp_obj   # J_edot against J_Wdot
     compare SWEEP_BAG --reference-dataset J_Wdot --bin-width-mps 0.5 --l2 probability
@@ -11,12 +12,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+import textwrap
 from pathlib import Path
 from typing import Any
 
-from soaring_common.cli import OneLineParser
+from soaring_common.cli import OneLineParser, parse_assignments
 from soaring_common.command_errors import refusing, run_command
-from soaring_common.tables import markdown_table, write_csv_and_markdown
+from soaring_common.jsonio import dumps
+from soaring_common.tables import markdown_table, write_csv, write_csv_and_markdown
 from soaring_sim.bags.inspect import bag_problem
 from soaring_sim.bags.run_bag import BagError
 from soaring_sim.core.sample_quantities import (
@@ -27,27 +30,37 @@ from soaring_sim.core.sample_quantities import (
 )
 
 from . import histograms, pennycuick, richardson
-from .datasets import Dataset, field_dataset, sweep_datasets
-from .field_data import FieldDataError, read_lines, read_samples
+from .datasets import Dataset, sweep_datasets
+from .field_data import FieldDataError
+from .field_reference import MOVEBANK_PREFIX, FieldReference, movebank_settings, read_field
 from .metrics import L2_DEFINITIONS
-from .paper_table3 import objective_lines
+from .movebank import SETTINGS as MOVEBANK_SETTINGS
 from .plots import plot_fig3, plot_fig4
+from .published_tables import TABLE3_NOTE, objective_lines, table3_rows, table4_rows
+from .reference_lines import SCHEMA_TEXT, read_lines
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
         prog='soaring compare', description='Compare ESC sweep datasets with field data or with '
         'each other, as the paper does (Fig. 3/Table 3, Fig. 4/Table 4).',
-        epilog=__doc__.split('\n\n')[1])
+        epilog=__doc__.split('\n\n')[1] + '\n' + _field_set_help() + '\n\n' + SCHEMA_TEXT)
     parser.add_argument('bags', nargs='+', type=Path, metavar='SWEEP_BAG',
                         help='sweep bag(s) written by `sweep` (one dataset per objective)')
     parser.add_argument('--style', choices=('richardson', 'pennycuick'), default='richardson',
                         help='which comparison (default richardson)')
     ref = parser.add_mutually_exclusive_group(required=True)
-    ref.add_argument('--field', type=Path, help='field samples CSV (see docs/comparison.md)')
-    ref.add_argument('--lines', type=Path, help='published lines YAML (pennycuick style)')
+    ref.add_argument('--field', metavar='PATH|movebank:PATH',
+                     help='field samples: a CSV of V_a, V_g, V_wf, VW_ref columns, or '
+                          'movebank:PATH, a Movebank export (CSV or .csv.gz) of GPS tracks with '
+                          'a wind annotation, read by Richardson et al.\'s (2018) definitions '
+                          '(docs/comparison.md)')
+    ref.add_argument('--lines', type=Path, help='published lines YAML (pennycuick style; its '
+                                                'schema below)')
     ref.add_argument('--reference-dataset', metavar='NAME',
                      help='compare against one of the bags\' datasets, e.g. J_Wdot')
+    parser.add_argument('--field-set', action='append', default=[], metavar='KEY=VALUE',
+                        help='a setting of the Movebank reading (listed below); repeatable')
     parser.add_argument('--out', type=Path, default=Path('runs/compare'),
                         help='output directory (default runs/compare)')
     parser.add_argument('--ground-speed', choices=GROUND_SPEEDS, default=DEFAULT_GROUND_SPEED,
@@ -75,6 +88,17 @@ def build_parser() -> argparse.ArgumentParser:
                              f'(default {histograms.L2.default}): '
                              + '; '.join(f'{n}: {d}' for n, (_, d) in L2_DEFINITIONS.items()))
     return parser
+
+
+def _field_set_help() -> str:
+    """The Movebank settings, for the epilog."""
+    lines = ['settings of --field movebank:PATH (--field-set KEY=VALUE):']
+    for setting in MOVEBANK_SETTINGS.values():
+        default = 'none' if setting.default is None else repr(setting.default)
+        lines.append(textwrap.fill(f'{setting.name} (default {default}; '
+                                   f'{setting.range_text()}): {setting.doc}', width=96,
+                                   initial_indent='  ', subsequent_indent='      '))
+    return '\n'.join(lines)
 
 
 def _bin_widths(text: str) -> dict[str, float]:
@@ -109,13 +133,18 @@ def _compare(args: argparse.Namespace) -> int:
     bad bag, field file or option is refused."""
     after: list[str] = []
     with refusing(FieldDataError, BagError, ValueError):
+        if args.field_set and not (args.field or '').startswith(MOVEBANK_PREFIX):
+            raise ValueError('--field-set is for --field movebank:PATH')
         datasets = [d for bag in args.bags for d in _sweep_datasets(bag, args)]
-        reference, lines, means = _reference(args, datasets)
+        field = _field(args)
+        reference, lines, means = _reference(args, datasets, field)
         if reference is not None:
             datasets = [d for d in datasets if d is not reference]
         if not datasets:
             raise ValueError('nothing left to compare with the reference')
         args.out.mkdir(parents=True, exist_ok=True)
+        if field is not None and field.summary.get('source'):
+            _write_field_summary(field, args.out)
         if args.style == 'richardson':
             if reference is None:
                 raise ValueError('the richardson style needs --field or --reference-dataset')
@@ -125,6 +154,8 @@ def _compare(args: argparse.Namespace) -> int:
             rows = richardson.table_rows(compared, reference)
             plot_fig3([reference, *datasets], args.out / 'fig3.png', reading.widths)
             _write(rows, args.out / 'table3')
+            paper = table3_rows(rows, reference.name)
+            _write(paper, args.out / 'table3_paper')
             objectives = {'J_edot', 'J_Wdot'}
             if args.field is None and {reference.name, *(r.dataset for r in compared)} \
                     == objectives:
@@ -138,7 +169,13 @@ def _compare(args: argparse.Namespace) -> int:
                 raise ValueError('no species in common between the datasets and the reference')
             plot_fig4(datasets, lines, args.out / 'fig4.png')
             _write(rows, args.out / 'table4')
+            paper = table4_rows(rows)
+            _write(paper, args.out / 'table4_paper')
     print(_markdown(rows))
+    print('the paper\'s rows beside ours (signed percent errors; D_W in m/s):')
+    print(_markdown(paper))
+    if args.style == 'richardson':
+        print(f'({TABLE3_NOTE})')
     for line in after:
         print(line)
     print(f'wrote {args.out}')
@@ -155,18 +192,27 @@ def _sweep_datasets(bag: Path, args: argparse.Namespace) -> list[Dataset]:
         raise BagError(bag_problem(bag) or str(exc)) from None
 
 
-def _reference(args: argparse.Namespace, datasets: list[Dataset]):
-    if args.field is not None:
-        field = field_dataset(read_samples(args.field, args.style))
-        if args.style == 'richardson' and args.field_vwref_below is not None:
-            kept = richardson.below_reference_wind(field, args.field_vwref_below)
-            print(f'field samples: {len(kept):,} of {len(field):,} with VW_ref < '
-                  f'{args.field_vwref_below:g} m/s')
-            if len(kept) < 2:
-                raise ValueError(f'{args.field}: fewer than 2 samples with VW_ref < '
-                                 f'{args.field_vwref_below:g} m/s')
-            field = kept
-        return field, {}, {}
+def _field(args: argparse.Namespace) -> FieldReference | None:
+    """The field reference of ``--field`` (read and printed), or None without one."""
+    if args.field is None:
+        return None
+    settings = movebank_settings(parse_assignments(args.field_set))
+    field = read_field(args.field, args.style, settings, args.field_vwref_below)
+    for line in field.lines:
+        print(line)
+    return field
+
+
+def _write_field_summary(field: FieldReference, out: Path) -> None:
+    """field_summary.json (what was read and left out) and field_tracks.csv (per track)."""
+    (out / 'field_summary.json').write_text(dumps(field.summary))
+    write_csv(field.tracks, out / 'field_tracks.csv', list(field.tracks[0]))
+
+
+def _reference(args: argparse.Namespace, datasets: list[Dataset],
+               field: FieldReference | None):
+    if field is not None:
+        return field.dataset, {}, {}
     if args.lines is not None:
         if args.style != 'pennycuick':
             raise ValueError('--lines is for the pennycuick style (use --field for richardson)')

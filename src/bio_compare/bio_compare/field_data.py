@@ -1,11 +1,11 @@
-"""Field data the user brings: samples as CSV, or published regression lines as YAML.
+"""Field samples the user brings, as a CSV of derived columns (Movebank tracks: the
+``movebank`` package; published lines: ``reference_lines``).
 
 Samples CSV: one row per observation, a header of ``name [unit]`` columns (unit optional, then
 m/s). Known names: ``V_a`` airspeed, ``V_g`` ground speed, ``V_wf`` wind in the direction of
 flight (tailwind positive), ``VW_ref`` reference wind speed, ``species`` (text, optional).
 Speed units: m/s, km/h, kn, mph. Which names are required depends on the comparison
-(``REQUIRED``). Lines YAML: a list of ``{dataset, slope, intercept, source, mean_V_a}``
-(``mean_V_a`` optional; m/s): for Pennycuick's Fig. 11, V_a = slope (V_g - V_a) + intercept.
+(``REQUIRED``).
 """
 
 from __future__ import annotations
@@ -15,12 +15,8 @@ import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
-import yaml
-
-from .metrics import Line
 
 SPEED_UNITS_MPS = {'m/s': 1.0, 'km/h': 1.0 / 3.6, 'kn': 0.514444, 'mph': 0.44704}
 NUMERIC = ('V_a', 'V_g', 'V_wf', 'VW_ref')
@@ -102,33 +98,3 @@ def _parse_header(header: list[str], path: Path) -> tuple[list[str], dict[str, f
             scales[name] = SPEED_UNITS_MPS[unit]
         names.append(name)
     return names, scales
-
-
-def read_lines(path: Path) -> tuple[dict[str, Line], dict[str, float]]:
-    """Published regression lines by dataset name (e.g. the species), and their mean airspeeds
-    (m/s) where an item gives ``mean_V_a``."""
-    path = Path(path)
-    if not path.is_file():
-        raise FieldDataError(f'no such lines file: {path}')
-    try:
-        doc: Any = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise FieldDataError(f'{path} is not YAML: {str(exc).splitlines()[0]}') from None
-    if not isinstance(doc, list) or not doc:
-        raise FieldDataError(f'{path} must be a non-empty list of lines')
-    lines, means = {}, {}
-    for i, item in enumerate(doc):
-        if not isinstance(item, dict):
-            raise FieldDataError(f'{path} item {i}: not a mapping')
-        for key in ('dataset', 'slope', 'intercept'):
-            if key not in item:
-                raise FieldDataError(f'{path} item {i}: missing key {key!r}')
-        try:
-            slope, intercept = float(item['slope']), float(item['intercept'])
-        except (TypeError, ValueError):
-            raise FieldDataError(f'{path} item {i}: slope and intercept must be numbers') from None
-        lines[str(item['dataset'])] = Line(slope=slope, intercept=intercept,
-                                           source=str(item.get('source', path)))
-        if 'mean_V_a' in item:
-            means[str(item['dataset'])] = float(item['mean_V_a'])
-    return lines, means
