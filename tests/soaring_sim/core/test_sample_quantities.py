@@ -54,3 +54,40 @@ def test_definitions_by_name_on_stored_columns() -> None:
         ground_speed(columns, 'gps')
     with pytest.raises(ValueError, match=r"unknown wind along the flight 'course'"):
         wind_along_flight(columns, 'course')
+
+
+@pytest.mark.parametrize('name', ['zzz', '2d', 'a', 'track', 'Horizontal'])
+def test_only_the_named_ground_speeds_are_known(name: str) -> None:
+    """A name that sorts before, between or after the known ones is refused, not taken for
+    a neighbour (and names are not case-folded)."""
+    columns = {'xdot': np.array([3.0]), 'ydot': np.array([4.0]), 'zdot': np.array([12.0])}
+    with pytest.raises(ValueError, match='unknown ground speed'):
+        ground_speed(columns, name)
+
+
+@pytest.mark.parametrize('name', ['zzz', 'a', 'horizontal', 'tracks', 'Track'])
+def test_only_the_named_winds_along_the_flight_are_known(name: str) -> None:
+    columns = {'xdot': np.array([3.0]), 'ydot': np.array([4.0]), 'psi_deg': np.array([90.0]),
+               'VW_ref_mps': np.array([10.0])}
+    with pytest.raises(ValueError, match='unknown wind along the flight'):
+        wind_along_flight(columns, name)
+
+
+def test_a_slow_track_has_its_direction_too() -> None:
+    """At 0.5 m/s over the ground (below 1 m/s) straight upwind, the wind along the track is
+    still the whole headwind: only a bird at rest has no track."""
+    assert wind_along_track_mps(0.0, 0.5, 10.0) == pytest.approx(-10.0)
+    assert wind_along_track_mps(0.3, -0.4, 10.0) == pytest.approx(8.0)
+
+
+def test_a_definition_given_as_a_new_string_is_still_known() -> None:
+    """Names compared by value, not identity: a name built at run time (as argparse gives
+    one) reads as its literal."""
+    columns = {'xdot': np.array([3.0]), 'ydot': np.array([4.0]), 'zdot': np.array([12.0]),
+               'psi_deg': np.array([90.0]), 'VW_ref_mps': np.array([10.0])}
+    built = {n: ''.join(list(n)) for n in ('horizontal', '3d', 'track', 'heading')}
+    assert all(built[n] is not n for n in built)
+    np.testing.assert_allclose(ground_speed(columns, built['horizontal']), [5.0])
+    np.testing.assert_allclose(ground_speed(columns, built['3d']), [13.0])
+    np.testing.assert_allclose(wind_along_flight(columns, built['track']), [-8.0])
+    np.testing.assert_allclose(wind_along_flight(columns, built['heading']), [-10.0])
