@@ -175,3 +175,39 @@ def test_mixed_shared_settings_and_sensor_faults_are_refused() -> None:
         fly_batch([])
     with pytest.raises(ValueError, match=r'sample order must be one of'):
         SampleSpec(order='shuffle')
+
+
+def test_the_upwind_filter_at_its_edges() -> None:
+    """Heading in (0, 180) deg, any number of turns away, and moving upwind (dy/dt > 0): at
+    psi = 0 and 180 deg, at ydot = 0 and at ydot = -0.5 m/s the instant is not upwind."""
+    plant = Plant.from_config(BASE)
+    W = float(plant.wind.speed_mps(1.0))
+    psi_deg = [0.0, 180.0, 450.0, -270.0, -90.0, 90.0, 90.0, 89.0]
+    V_a = [15.0] * 5 + [W, W - 0.5, 15.0]  # at 90 deg: ydot = V_a - W(1 m)
+    x = np.zeros((8, len(psi_deg)))
+    x[Z], x[VA], x[GAMMA], x[PSI] = 1.0, V_a, 0.0, np.radians(psi_deg)
+    floor = np.zeros(len(psi_deg))
+    got = upwind_instants(x, np.zeros((6, len(psi_deg))), plant, floor).tolist()
+    assert got == [False, False, True, True, False, False, False, True]
+
+
+def test_an_airspeed_at_the_floor_passes() -> None:
+    """The floor is a minimum: V_a >= floor (Pennycuick's Fig. 15 minima)."""
+    plant = Plant.from_config(BASE)
+    x = np.zeros((8, 3))
+    x[Z], x[VA] = 1.0, [8.97, 8.98, 8.99]
+    passes = airspeed_floor_instants(x, np.zeros((6, 3)), plant, np.full(3, 8.98))
+    assert passes.tolist() == [False, True, True]
+
+
+def test_ten_resamplings_by_default() -> None:
+    """The paper: the lines and means are "the mean of 10 different uniform sampling"."""
+    assert SampleSpec().resamples == 10
+
+
+def test_a_refusal_names_the_setting_that_differs() -> None:
+    """Settings compared by value: a dt_s equal to the first's but a different float object is
+    shared, and the refusal names h0_m, the one that differs."""
+    same_dt = dataclasses.replace(BASE, dt_s=float('0.01'), h0_m=0.1)
+    with pytest.raises(ValueError, match='climbs of one batch must share h0_m'):
+        fly_batch([BASE, same_dt])

@@ -27,7 +27,9 @@ which may differ in the last bit on some CPUs (soaring_sim.core.compiled.equalit
 
 
 def _groups() -> dict[str, list[ClimbConfig]]:
-    groups = {'hand-picked': HAND_PICKED}
+    groups = {'hand-picked': HAND_PICKED,
+              # ended by the time limit mid-climb: the batch's end step is the climb's own
+              'time-limited': [dataclasses.replace(c, t_max_s=0.37) for c in HAND_PICKED]}
     for name in ('pennycuick', 'richardson'):
         config = load_sweep_config(CONFIGS / f'{name}.yaml')
         climbs = [dataclasses.replace(point_config(config, g, c), dt_s=0.01)
