@@ -148,6 +148,7 @@ def test_end_reason_on_hand_made_states() -> None:
     assert end_reason(*_pair(z=PLANT.wind.h0_m), mid, PLANT) == 'ground_strike'
     assert end_reason(*_pair(z=-1.0), mid, PLANT) == 'ground_strike'
     assert end_reason(*_pair(V_a=PLANT.V_min_mps), mid, PLANT) == 'stall'
+    assert end_reason(*_pair(V_a=0.5 * PLANT.V_min_mps), mid, PLANT) == 'stall'  # below too
     assert end_reason(*_pair(gamma=0.0), mid, PLANT) == 'climb_end'
     assert end_reason(*_pair(gamma=-0.01), mid, PLANT) == 'climb_end'
     assert end_reason(*_pair(), DEFAULT.t_max_s, PLANT) == 'time_limit'
