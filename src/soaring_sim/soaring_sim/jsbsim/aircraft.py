@@ -44,14 +44,26 @@ def root_dir() -> Path:
     return Path(jsbsim_module().get_default_root_dir())
 
 
-def aircraft_xml(name: str) -> Path:
-    """The model file of aircraft ``name``; ValueError when JSBSim ships no such aircraft."""
+def aircraft_root(name: str) -> Path:
+    """The JSBSim root that holds aircraft ``name``: the project's file of a bird of the paper
+    (written on demand, soaring_sim.jsbsim.birds), else JSBSim's shipped data; ValueError when
+    there is no such aircraft."""
+    from soaring_sim.jsbsim.birds.files import bird_root
+    from soaring_sim.jsbsim.birds.spec import BIRDS
+
+    if name in BIRDS:
+        return bird_root(name)
+    known = ', '.join([*BIRDS, *GLIDERS])
     if not name or '/' in name or name.startswith('.'):
-        raise ValueError(f'unknown JSBSim aircraft {name!r} (gliders: {", ".join(GLIDERS)})')
-    path = root_dir() / 'aircraft' / name / f'{name}.xml'
-    if not path.is_file():
-        raise ValueError(f'unknown JSBSim aircraft {name!r} (gliders: {", ".join(GLIDERS)})')
-    return path
+        raise ValueError(f'unknown JSBSim aircraft {name!r} (gliders: {known})')
+    if not (root_dir() / 'aircraft' / name / f'{name}.xml').is_file():
+        raise ValueError(f'unknown JSBSim aircraft {name!r} (gliders: {known})')
+    return root_dir()
+
+
+def aircraft_xml(name: str) -> Path:
+    """The model file of aircraft ``name``; ValueError when there is no such aircraft."""
+    return aircraft_root(name) / 'aircraft' / name / f'{name}.xml'
 
 
 @contextlib.contextmanager
@@ -69,11 +81,11 @@ def _quiet_stdout() -> Any:
 
 def load_fdm(name: str, dt_s: float) -> Any:
     """A fresh ``FGFDMExec`` with aircraft ``name`` loaded, stepping at ``dt_s`` seconds."""
-    aircraft_xml(name)  # one-line error for a bad name before JSBSim prints anything
+    root = aircraft_root(name)  # one-line error for a bad name before JSBSim prints anything
     jsbsim = jsbsim_module()
     jsbsim.FGJSBBase().debug_lvl = 0
     with _quiet_stdout():
-        fdm = jsbsim.FGFDMExec(str(root_dir()))
+        fdm = jsbsim.FGFDMExec(str(root))
         fdm.set_debug_level(0)
         loaded = fdm.load_model(name)
     if not loaded:

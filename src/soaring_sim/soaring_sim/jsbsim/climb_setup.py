@@ -25,6 +25,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from soaring_sim.core.paper_reading import DEFAULT_REGIME, esc_regime, fig2_state
+from soaring_sim.jsbsim.birds.spec import BIRDS
+
 CLIMB_SETUPS: dict[str, dict[str, Any]] = {
     'minisgs': {'species': 'minisgs', 'VW_ref_mps': 8.0, 'z_ref_m': 10.0, 'h0_m': 0.03,
                 'z0_m': 2.0, 'V0_mps': 10.0, 'gamma0_deg': 0.0, 'psi0_deg': 90.0,
@@ -36,7 +39,12 @@ CLIMB_SETUPS: dict[str, dict[str, Any]] = {
 
 def climb_setup(vehicle: str) -> dict[str, Any]:
     """The default climb settings of ``vehicle`` ('jsbsim:<aircraft>'; {} for the point mass),
-    with ``vehicle`` itself."""
+    with ``vehicle`` itself: a bird of the paper flies its species' featured climb (the Fig. 2
+    state and gains of the default reading, phi 10 deg)."""
     if not vehicle.startswith('jsbsim:'):
         return {}
-    return CLIMB_SETUPS.get(vehicle.removeprefix('jsbsim:'), {}) | {'vehicle': vehicle}
+    aircraft = vehicle.removeprefix('jsbsim:')
+    if aircraft in BIRDS:
+        return (esc_regime(DEFAULT_REGIME).gains | fig2_state(aircraft)
+                | {'species': aircraft, 'phi_deg': 10.0, 'vehicle': vehicle})
+    return CLIMB_SETUPS.get(aircraft, {}) | {'vehicle': vehicle}

@@ -1,11 +1,13 @@
 """The still-air glide test: JSBSim's steady glide at a held C_L against the point-mass polar.
 
-The JSBSim vehicle is started high (z0 = 200 m, no wind, wings level) at the point-mass trim
-speed and glide angle of the C_L held (u = 0, so the C_L target stays at C_L0), flies
-``settle_s`` seconds for the phugoid to die out under the elevator loop, and its airspeed, sink
-rate and L/D = V_a cos(gamma)/sink are averaged over the last ``average_s`` seconds. The point-
-mass answer of the same Airframe in a steady glide: tan(gamma) = -C_D/C_L, so L/D = C_L/C_D
-with C_D = C_D0 + k C_L^2, and V_a = sqrt(2 m g cos(gamma) / (rho S C_L)).
+The JSBSim vehicle is started at z0 = 60 m (no wind, wings level: low enough that JSBSim's
+air, matched to rho = 1.24 kg/m^3 at sea level, is within 0.6% of it over the glide; from
+200 m the airspeed came out 0.9% fast) at the point-mass trim speed and glide angle of the
+C_L held (u = 0, so the C_L target stays at C_L0), flies ``settle_s`` seconds for the
+phugoid to die out under the elevator loop, and its airspeed, sink rate and
+L/D = V_a cos(gamma)/sink are averaged over the last ``average_s`` seconds. The point-mass
+answer of the same Airframe in a steady glide: tan(gamma) = -C_D/C_L, so L/D = C_L/C_D with
+C_D = C_D0 + k C_L^2, and V_a = sqrt(2 m g cos(gamma) / (rho S C_L)).
 """
 
 from __future__ import annotations
@@ -37,19 +39,23 @@ def point_mass_glide(airframe: Airframe, CL: float, rho_kgpm3: float = RHO_KGPM3
     return Glide(V_a_mps=V, sink_mps=-V * math.sin(gamma), L_over_D=CL / CD)
 
 
-def glide_config(airframe: Airframe, CL: float, *, t_s: float) -> ClimbConfig:
-    """Still air, controller off, started in the point-mass glide at ``CL``."""
+def glide_config(airframe: Airframe, CL: float, *, t_s: float,
+                 dt_s: float | None = None) -> ClimbConfig:
+    """Still air, controller off, started in the point-mass glide at ``CL`` (time step
+    ``dt_s``; None: the climbs' default)."""
     start = point_mass_glide(airframe, CL)
-    return ClimbConfig(
-        species=airframe.name, VW_ref_mps=0.0, z0_m=200.0, V0_mps=start.V_a_mps,
+    step = {} if dt_s is None else {'dt_s': dt_s}
+    return ClimbConfig(**step,
+        species=airframe.name, VW_ref_mps=0.0, z0_m=60.0, V0_mps=start.V_a_mps,
         gamma0_deg=-math.degrees(math.atan(1.0 / start.L_over_D)), phi_deg=0.0, CL0=CL,
         CL_min=0.0, CL_max=max(1.5, CL), V_min_mps=min(1.0, start.V_a_mps / 2), t_max_s=t_s)
 
 
 def jsbsim_glide(aircraft: str, airframe: Airframe, CL: float, *, settle_s: float = 40.0,
-                 average_s: float = 10.0, options: JSBSimOptions | None = None) -> Glide:
+                 average_s: float = 10.0, options: JSBSimOptions | None = None,
+                 dt_s: float | None = None) -> Glide:
     """JSBSim's steady glide at C_L target ``CL`` (see the module text)."""
-    config = glide_config(airframe, CL, t_s=settle_s + average_s + 1.0)
+    config = glide_config(airframe, CL, t_s=settle_s + average_s + 1.0, dt_s=dt_s)
     vehicle = JSBSimVehicle(config, aircraft, options)
     n_settle, n_avg = round(settle_s / config.dt_s), round(average_s / config.dt_s)
     V, sink, horizontal = np.empty(n_avg), np.empty(n_avg), np.empty(n_avg)

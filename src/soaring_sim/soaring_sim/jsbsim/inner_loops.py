@@ -62,6 +62,9 @@ class InnerLoopGains:
     """elevator per unit C_L error, rad"""
     k_i_radps: float = 10.0
     """elevator per unit C_L error and second, rad/s"""
+    k_q_s: float = 0.0
+    """elevator per pitch rate, rad/(rad/s): a pitch damper (0 for minisgs, whose short period
+    is damped; the birds' is not, birds/tuning.py)"""
     k_phi: float = 1.0
     """aileron per bank error, rad/rad"""
     k_p_roll_s: float = 0.05
@@ -86,27 +89,33 @@ def to_norm(angle_rad: float, travel_rad: tuple[float, float]) -> float:
 class ElevatorTracker:
     """Elevator angle (rad) that makes the flown C_L follow the target C_L*."""
 
-    def __init__(self, gains: InnerLoopGains, dt_s: float) -> None:
+    def __init__(self, gains: InnerLoopGains, dt_s: float,
+                 travel_rad: tuple[float, float] = ELEVATOR_RANGE_RAD) -> None:
         self.gains = gains
         self.dt_s = dt_s
+        self.travel_rad = travel_rad
         self.integral = 0.0
         """integral of the C_L error, s"""
 
-    def command(self, CL_target: float, CL_rate_per_s: float, CL_flown: float) -> float:
-        """Elevator angle in rad for the target, its rate and the C_L measured now."""
+    def command(self, CL_target: float, CL_rate_per_s: float, CL_flown: float,
+                q_radps: float = 0.0) -> float:
+        """Elevator angle in rad for the target, its rate, the C_L measured now and the pitch
+        rate (rad/s, nose up positive)."""
         g = self.gains
         error = CL_target - CL_flown
         feed_forward = -(CL_target + g.tau_lead_s * CL_rate_per_s) / g.K_e_per_rad
-        angle = feed_forward - g.k_p_rad * error - g.k_i_radps * self.integral
-        low, high = ELEVATOR_RANGE_RAD
+        angle = (feed_forward - g.k_p_rad * error - g.k_i_radps * self.integral
+                 + g.k_q_s * q_radps)
+        low, high = self.travel_rad
         if low < angle < high or (angle <= low and error < 0.0) or (angle >= high and error > 0.0):
             self.integral += error * self.dt_s  # no wind-up against a stop
         return min(high, max(low, angle))
 
 
 def aileron_command(gains: InnerLoopGains, phi_target_rad: float, phi_rad: float,
-                    p_radps: float) -> float:
+                    p_radps: float,
+                    travel_rad: tuple[float, float] = AILERON_RANGE_RAD) -> float:
     """Aileron angle in rad holding bank ``phi_target_rad`` (JSBSim's sign convention)."""
     angle = gains.k_phi * (phi_target_rad - phi_rad) - gains.k_p_roll_s * p_radps
-    low, high = AILERON_RANGE_RAD
+    low, high = travel_rad
     return min(high, max(low, angle))

@@ -13,7 +13,7 @@ wind is exactly d/dt (z + V_a^2/(2g)) when D is the aerodynamic drag along the a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,17 +33,14 @@ from soaring_sim.core.model import (
 from soaring_sim.core.vehicle import VehicleReport
 from soaring_sim.jsbsim import aircraft as ac
 from soaring_sim.jsbsim.inner_loops import (
-    AILERON_RANGE_RAD,
-    ELEVATOR_RANGE_RAD,
     ElevatorTracker,
     InnerLoopGains,
     aileron_command,
     to_norm,
 )
 from soaring_sim.jsbsim.names import JSBSIM_PREFIX
+from soaring_sim.jsbsim.profiles import aircraft_profile
 
-TRIM_ALPHA_RANGE_RAD = (-0.157, 0.227)
-"""Where the initial state's alpha is searched: minisgs' lift table from C_L 0 to its peak."""
 TRIM_ITERATIONS = 40
 """Bisection steps (the bracket shrinks to about 1e-13 rad)."""
 INNER_LOOP_NAMES = ('C_L_target', 'C_L_flown', 'alpha_rad', 'elevator_rad', 'aileron_rad')
@@ -55,18 +52,20 @@ attack, elevator and left-aileron angles in rad."""
 class JSBSimOptions:
     """Settings of the JSBSim vehicle beyond ClimbConfig."""
 
-    gains: InnerLoopGains = field(default_factory=InnerLoopGains)
+    gains: InnerLoopGains | None = None
+    """the inner loops' gains; None: the aircraft's own (soaring_sim.jsbsim.profiles)"""
     latitude_deg: float = 47.0
     """where the flight takes place (JSBSim's gravity and Earth rotation), deg"""
     match_density: bool = True
     """bias JSBSim's air temperature so the air density is the project's rho = 1.24 kg/m^3"""
-    alpha_stall_deg: float = 13.0
-    """the climb ends as 'stall' above this angle of attack (minisgs: C_L peaks at 13 deg)"""
+    alpha_stall_deg: float | None = None
+    """the climb ends as 'stall' above this angle of attack; None: where the aircraft's C_L
+    peaks (minisgs 13 deg)"""
 
     def __post_init__(self) -> None:
         if not -80.0 <= self.latitude_deg <= 80.0:
             raise ValueError(f'latitude_deg must lie in [-80, 80], got {self.latitude_deg!r}')
-        if not 0.0 < self.alpha_stall_deg < 90.0:
+        if self.alpha_stall_deg is not None and not 0.0 < self.alpha_stall_deg < 90.0:
             raise ValueError(f'alpha_stall_deg must lie in (0, 90), got {self.alpha_stall_deg!r}')
 
 
@@ -80,6 +79,10 @@ class JSBSimVehicle:
         self.name = f'{JSBSIM_PREFIX}{aircraft}'
         self.inner_loops = _InnerLoops(self)
         self.options = options or JSBSimOptions()
+        self.profile = aircraft_profile(aircraft)
+        self.gains = self.options.gains or self.profile.gains
+        self.alpha_stall_rad = math.radians(self.options.alpha_stall_deg
+                                            or self.profile.alpha_stall_deg)
         self.plant = Plant.from_config(config)
         self.wind = config.wind()
         self.dt_s = config.dt_s
@@ -91,7 +94,7 @@ class JSBSimVehicle:
         """A fresh JSBSim instance at the configured initial state (bit-identical laps)."""
         self.fdm = ac.load_fdm(self.aircraft, self.dt_s)
         self.m_kg = ac.mass_kg(self.fdm)
-        self.tracker = ElevatorTracker(self.options.gains, self.dt_s)
+        self.tracker = ElevatorTracker(self.gains, self.dt_s, self.profile.elevator_travel_rad)
         self.CL_target = self.config.CL0
         self.k = 0
         self._start()
@@ -125,7 +128,7 @@ class JSBSimVehicle:
         x_prev, self._x = self._x, self._state()
         reason = end_reason(x_prev, self._x, self.k * self.dt_s, self.plant)
         if reason in (None, 'time_limit', 'climb_end') and (
-                fdm['aero/alpha-rad'] >= math.radians(self.options.alpha_stall_deg)):
+                fdm['aero/alpha-rad'] >= self.alpha_stall_rad):
             reason = 'stall'
         return reason
 
@@ -164,13 +167,15 @@ class JSBSimVehicle:
         self.fdm.resume_integration()
 
     def _set_surfaces(self, u_CL_per_s: float) -> None:
-        fdm, gains = self.fdm, self.options.gains
+        fdm, gains, profile = self.fdm, self.gains, self.profile
         elevator = self.tracker.command(self.CL_target, u_CL_per_s,
-                                        ac.wing_body_lift_coefficient(fdm))
+                                        ac.wing_body_lift_coefficient(fdm),
+                                        fdm['velocities/q-rad_sec'])
         aileron = aileron_command(gains, -math.radians(self.config.phi_deg),
-                                  fdm['attitude/phi-rad'], fdm['velocities/p-rad_sec'])
-        fdm['fcs/elevator-cmd-norm'] = to_norm(elevator, ELEVATOR_RANGE_RAD)
-        fdm['fcs/aileron-cmd-norm'] = to_norm(aileron, AILERON_RANGE_RAD)
+                                  fdm['attitude/phi-rad'], fdm['velocities/p-rad_sec'],
+                                  profile.aileron_travel_rad)
+        fdm['fcs/elevator-cmd-norm'] = to_norm(elevator, profile.elevator_travel_rad)
+        fdm['fcs/aileron-cmd-norm'] = to_norm(aileron, profile.aileron_travel_rad)
 
     def _start(self) -> None:
         """Initial conditions: the configured air-relative state, alpha trimmed to C_L0."""
@@ -192,7 +197,7 @@ class JSBSimVehicle:
         # Bisection on alpha for a total C_L of C_L0 over the rising part of the lift table,
         # the surfaces where the loops put them at each alpha (the wing-body C_L that the
         # elevator loop reads depends on alpha alone), so that the first step starts trimmed.
-        low, high = TRIM_ALPHA_RANGE_RAD
+        low, high = self.profile.trim_alpha_rad
         for _ in range(TRIM_ITERATIONS):
             alpha = 0.5 * (low + high)
             fdm['ic/theta-rad'] = gamma + alpha * math.cos(phi)
