@@ -75,3 +75,43 @@ def test_mapping_values_are_coerced_to_field_types() -> None:
     config = config_from_mapping({'dt_s': '0.01', 'seed': 3, 'species': 'BBA'})
     assert (config.dt_s, config.seed, config.species) == (0.01, 3, 'BBA')
     assert config.airframe().m_kg == 3.79
+
+
+def test_the_relations_at_their_edges() -> None:
+    """Equal is allowed where the bound is inclusive (t_max = dt; C_L0 on either limit) and
+    refused where it is strict (z_ref = h0; V0 = V_min, given as equal values of separate
+    objects)."""
+    assert validate(ClimbConfig(dt_s=0.01, t_max_s=0.01)).t_max_s == 0.01
+    assert validate(ClimbConfig(CL_min=0.2, CL0=0.2, CL_max=1.2)).CL0 == 0.2
+    assert validate(ClimbConfig(CL_min=0.2, CL0=1.2, CL_max=1.2)).CL0 == 1.2
+    with pytest.raises(ValueError, match='z_ref_m .* must be above h0_m'):
+        validate(ClimbConfig(z_ref_m=0.5, h0_m=0.5, z0_m=1.0))
+    with pytest.raises(ValueError, match='V0_mps .* must exceed V_min_mps'):
+        validate(ClimbConfig(V0_mps=float('7.5'), V_min_mps=float('7.5')))
+
+
+@pytest.mark.parametrize('name', ['phi_deg', 'gamma0_deg'])
+def test_angles_lie_strictly_within_90_deg(name: str) -> None:
+    for inside in (-89.9, 89.9):
+        assert getattr(config_from_mapping({name: inside}), name) == inside
+    for outside in (-90.0, 90.0, -90.5, 90.5):
+        with pytest.raises(ValueError, match=name):
+            config_from_mapping({name: outside})
+
+
+def test_rates_are_positive_and_at_most_1000_Hz() -> None:
+    assert config_from_mapping({'rate_hz': 1000.0}).rate_hz == 1000.0
+    for bad in (0.0, 1000.5):
+        with pytest.raises(ValueError, match='rate_hz'):
+            config_from_mapping({'rate_hz': bad})
+    assert config_from_mapping({'rate_hz': 0.5}).rate_hz == 0.5
+
+
+def test_the_defaults_the_paper_gives() -> None:
+    """A pure windward climb (psi0 = 90 deg, the wind toward -y) at the paper's featured roll
+    angle (phi = 10 deg), C_L within the paper's [0, 1.5]; stall below 4 m/s and a 30 s limit
+    (the project's, docs/nodes.md)."""
+    c = ClimbConfig()
+    assert (c.psi0_deg, c.phi_deg, c.CL_min, c.CL_max) == (90.0, 10.0, 0.0, 1.5)
+    assert (c.V_min_mps, c.t_max_s, c.rate_hz) == (4.0, 30.0, 200.0)
+    assert config_from_mapping({'V_min_mps': 0.5}).V_min_mps == 0.5
