@@ -107,7 +107,9 @@ def test_the_figure_keeps_each_vehicle_one_colour_and_the_targets_on_top(
     from soaring_sim.jsbsim.plot import VEHICLE_COLOURS, plot_comparison
     flights = {v: {part: by_hand[(v, label)] for part, label in PART_LABELS.items()}
                for v in VEHICLES}
-    assert plot_comparison(flights, tmp_path / 'c.png').stat().st_size > 20_000
+    from soaring_sim.core.species import get_airframe
+    assert plot_comparison(flights, tmp_path / 'c.png', get_airframe('minisgs'),
+                           'minisgs').stat().st_size > 20_000
     (fig,) = kept_figures
     cl_panel, angle_panel = fig.axes[1], fig.axes[2]
     by_label = {line.get_label(): line for line in cl_panel.get_lines()}

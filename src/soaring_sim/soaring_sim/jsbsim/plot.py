@@ -1,7 +1,9 @@
 """The comparison figure: the same climb flown by the point mass and by the JSBSim aircraft;
 the energy panel shows each vehicle's three flights (ESC, dither alone, constant C_L), the
-others the ESC flights. Colour is the vehicle in every panel; line style tells the rest (the
-part flown, C_L target against flown, alpha against elevator)."""
+others the ESC flights; the last row, the two drag polars (the point mass's C_D0 + k C_L^2 and
+the one JSBSim computes, soaring_sim.jsbsim.polar) and JSBSim's lift curve with the angles of
+attack and C_L the ESC climb flew. Colour is the vehicle in every panel; line style tells the
+rest (the part flown, C_L target against flown, alpha against elevator)."""
 
 from __future__ import annotations
 
@@ -10,26 +12,31 @@ from pathlib import Path
 import numpy as np
 
 from soaring_sim.core.ablation import PART_LABELS
+from soaring_sim.core.model import Airframe
 from soaring_sim.jsbsim.compare import Flights, inner_loop_of
+from soaring_sim.jsbsim.polar import jsbsim_polar
 
 VEHICLE_COLOURS = ('tab:blue', 'tab:orange')
 PANELS = [('t (s)', 'E - E0 (J)'), ('t (s)', 'C_L: flown (wide), target (dashed)'),
           ('t (s)', 'alpha, elevator (deg)'), ('t (s)', 'load factor n'),
-          ('y upwind (m)', 'z (m)'), ('x across wind (m)', 'y upwind (m)')]
+          ('y upwind (m)', 'z (m)'), ('x across wind (m)', 'y upwind (m)'),
+          ('C_D', 'C_L'), ('alpha (deg)', 'C_L')]
 PART_STYLES = {'esc': '-', 'dither': '--', 'constant': ':'}
 """Line style of each part's energy curve."""
 ANGLE_STYLES = {'alpha_rad': ('-', 'alpha'), 'elevator_rad': ('-.', 'elevator')}
 """Line style and name of each angle of the JSBSim inner loop."""
 
 
-def plot_comparison(flights: Flights, path: Path) -> Path:
+def plot_comparison(flights: Flights, path: Path, airframe: Airframe, aircraft: str) -> Path:
     """Energy of all flights; C_L flown (wide, pale) under its target (dashed, on top), alpha
-    (solid) and elevator (dash-dot) of the vehicles that report them, load factor, and the path
-    of the ESC flights; one colour per vehicle throughout."""
+    (solid) and elevator (dash-dot) of the vehicles that report them, load factor, the path
+    of the ESC flights; the polars of the point mass (``airframe``) and of JSBSim's
+    ``aircraft``, and its lift curve under the climb; one colour per vehicle throughout."""
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(11, 10))
-    axes = fig.subplots(3, 2)
+    fig = Figure(figsize=(11, 13))
+    axes = fig.subplots(4, 2)
+    _polars(axes[3], airframe, aircraft, flights)
     for i, (colour, (name, parts)) in enumerate(zip(VEHICLE_COLOURS, flights.items(),
                                                     strict=False)):
         for part, tr in parts.items():
@@ -62,7 +69,25 @@ def plot_comparison(flights: Flights, path: Path) -> Path:
     axes[0, 1].set_ylim(low, high + 0.4 * (high - low))
     axes[0, 1].legend(fontsize=7, ncol=2, loc='upper center')
     fig.suptitle('The same climb and ESC: point mass against JSBSim (other panels: the ESC '
-                 'flights)')
+                 'flights; last row: the two polars)')
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return path
+
+
+def _polars(axes, airframe: Airframe, aircraft: str, flights: Flights) -> None:
+    """The two polars, and JSBSim's lift curve under the (alpha, C_L) the ESC climb flew."""
+    polar = jsbsim_polar(aircraft, np.linspace(-6.0, 30.0, 73))
+    CL = np.linspace(0.0, 1.5, 61)
+    axes[0].plot(airframe.CD0 + airframe.k_induced * CL * CL, CL, color=VEHICLE_COLOURS[0],
+                 lw=3, alpha=0.5, label=f'point mass {airframe.name}: C_D0 {airframe.CD0:g}, '
+                 f'e {airframe.oswald_e:g}')
+    axes[0].plot(polar[:, 2], polar[:, 1], '.-', color=VEHICLE_COLOURS[1], ms=3,
+                 label=f'JSBSim {aircraft} (from its forces)')
+    axes[0].set_xlim(0.0, 2.0 * float(airframe.CD0 + airframe.k_induced * 1.5 ** 2))
+    axes[1].plot(polar[:, 0], polar[:, 1], color=VEHICLE_COLOURS[1], label='JSBSim lift curve')
+    for name, parts in flights.items():
+        inner = inner_loop_of(parts['esc'])
+        if 'alpha_rad' in inner:
+            axes[1].plot(np.degrees(inner['alpha_rad']), inner['C_L_flown'], '.', ms=2,
+                         color='black', label=f'{name} ESC climb')
