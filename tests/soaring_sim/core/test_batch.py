@@ -18,6 +18,7 @@ from soaring_sim.core.batch import (
     all_instants,
     fly_batch,
     instant_columns,
+    instant_key,
     instant_keys,
     upwind_instants,
     wind_along_flight_mps,
@@ -162,6 +163,52 @@ def test_instant_keys_are_fixed_nonzero_and_distinct() -> None:
     assert keys.shape == (3, 10) and np.all(keys > 0)
     np.testing.assert_array_equal(keys, instant_keys(7, np.array([0, 1, 2]), 5, 10))
     assert len(np.unique(keys)) == keys.size
+
+
+def _splitmix64_by_hand(seed: int, climb_id: int, step: int, resample: int) -> int:
+    """The key on Python integers mod 2^64: splitmix64's finaliser (Steele, Lea & Flood
+    2014; Vigna's splitmix64.c) on seed M1 + id G + step M2 + resample G M1."""
+    m, g, m1, m2 = (1 << 64) - 1, 0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB
+    z = (seed * m1 + climb_id * g + step * m2 + resample * g * m1) & m
+    z = ((z ^ (z >> 30)) * m1) & m
+    z = ((z ^ (z >> 27)) * m2) & m
+    return (z ^ (z >> 31)) | 1
+
+
+def test_instant_keys_are_splitmix64() -> None:
+    """The published first outputs of splitmix64 from state 0 (0xe220a8397b1dcdaf,
+    0x6e789e6aa1b965f4) are the keys of climbs 1 and 2 (seed, step and resample 0), and any
+    key is the one worked on Python integers."""
+    with np.errstate(over='ignore'):
+        first = instant_key(np.uint64(0), np.array([1, 2], np.uint64), np.uint64(0),
+                            np.uint64(0))
+    assert [int(k) for k in first] == [0xE220A8397B1DCDAF, 0x6E789E6AA1B965F4 | 1]
+    rng = np.random.default_rng(5)
+    ids = rng.integers(0, 2**40, 20)
+    keys = instant_keys(11, ids, 1234, 3)
+    for i, climb in enumerate(ids):
+        for r in range(3):
+            assert int(keys[i, r]) == _splitmix64_by_hand(11, int(climb), 1234, r + 1)
+
+
+def test_the_default_draw_is_the_papers() -> None:
+    """Draw, then filter (the paper's order: select one random instant, then isolate the
+    samples), from seed 0, among every 4th step."""
+    spec = SampleSpec()
+    assert (spec.order, spec.seed, spec.every_steps) == ('draw_then_filter', 0, 4)
+
+
+def test_the_wind_along_a_slanting_track() -> None:
+    """Heading 30 deg, climbing at 10 deg: V_wf = -VW_ref ydot / sqrt(xdot^2 + ydot^2) of
+    the horizontal ground velocity, worked here from V_a, gamma, psi and W(z)."""
+    plant = Plant.from_config(BASE)
+    x = np.zeros((8, 1))
+    x[Z], x[VA], x[GAMMA], x[PSI] = 3.0, 15.0, np.radians(10.0), np.radians(30.0)
+    W = float(plant.wind.speed_mps(3.0))
+    xdot = 15.0 * np.cos(np.radians(10.0)) * np.cos(np.radians(30.0))
+    ydot = 15.0 * np.cos(np.radians(10.0)) * np.sin(np.radians(30.0)) - W
+    expected = -plant.wind.VW_ref_mps * ydot / np.hypot(xdot, ydot)
+    assert wind_along_flight_mps(x, plant.wind)[0] == pytest.approx(expected, rel=1e-12)
 
 
 def test_mixed_shared_settings_and_sensor_faults_are_refused() -> None:
