@@ -115,3 +115,5 @@ def test_the_defaults_the_paper_gives() -> None:
     assert (c.psi0_deg, c.phi_deg, c.CL_min, c.CL_max) == (90.0, 10.0, 0.0, 1.5)
     assert (c.V_min_mps, c.t_max_s, c.rate_hz) == (4.0, 30.0, 200.0)
     assert config_from_mapping({'V_min_mps': 0.5}).V_min_mps == 0.5
+    with pytest.raises(ValueError, match='V_min_mps'):
+        config_from_mapping({'V_min_mps': -0.5})
