@@ -86,6 +86,8 @@ def test_no_fix_no_wind_and_no_flight_say_why(tmp_path: Path) -> None:
                                  + [','.join(c[:10]) for c in cells]))
     with pytest.raises(FieldDataError, match='no wind annotation'):
         read_movebank(no_wind)
+    bare = read_tracks(no_wind)  # the tracks themselves read without the annotation
+    assert bare.wind is None and len(bare.tracks[0]) == n
     sitting = tmp_path / 'sitting.csv'
     sitting.write_text('\n'.join([header] + [','.join(c[:6] + ['sitting'] + c[7:])
                                              for c in cells]))
