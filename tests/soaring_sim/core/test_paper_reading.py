@@ -117,3 +117,10 @@ def test_fig2_config_takes_the_gains_and_state_of_its_regime() -> None:
     assert (config.VW_ref_mps, config.z0_m, config.V0_mps, config.CL0) == (16.0, 2.0, 16.0, 1.0)
     assert fig2_config('BBA', regime='wdot-seeking', a1=0.0).a1 == 0.0  # overrides win
     assert fig2_state('WAN', 'wdot-seeking')['VW_ref_mps'] == 14.0
+
+
+def test_the_fig2_climbs_start_straight_upwind_at_the_featured_roll() -> None:
+    """The paper's windward climb heads straight upwind (psi0 = 90 deg, the wind toward -y),
+    and its featured climb banks at phi = 10 deg."""
+    config = fig2_config('WAN')
+    assert (config.psi0_deg, config.phi_deg) == (90.0, 10.0)
