@@ -14,6 +14,7 @@ from soaring_sim.core.paper_reading import (
     FIG2_PHI_DEG,
     FIG2_STATES,
     GAMMA0_DEG,
+    PSI0_DEG,
     READINGS,
     TABLE2_PENNYCUICK_STATES,
     fig2_config,
@@ -123,4 +124,4 @@ def test_the_fig2_climbs_start_straight_upwind_at_the_featured_roll() -> None:
     """The paper's windward climb heads straight upwind (psi0 = 90 deg, the wind toward -y),
     and its featured climb banks at phi = 10 deg."""
     config = fig2_config('WAN')
-    assert (config.psi0_deg, config.phi_deg) == (90.0, 10.0)
+    assert (config.psi0_deg, config.phi_deg, PSI0_DEG) == (90.0, 10.0, 90.0)
