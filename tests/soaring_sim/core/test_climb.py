@@ -118,6 +118,11 @@ def test_limited_lift_rate_blocks_only_pushing_out_at_the_limits() -> None:
     at_max[CL] = PLANT.CL_max + 0.1
     assert float(limited_lift_rate(at_max, 1.0, PLANT)) == 0.0
     assert float(limited_lift_rate(at_max, -1.0, PLANT)) == -1.0
+    # small commands back inside pass too (the dither's are of order 0.05 1/s)
+    x[CL] = [PLANT.CL_max, PLANT.CL_max, PLANT.CL_min, PLANT.CL_min, 0.7, 0.7]
+    u = np.array([-0.05, 0.05, 0.05, -0.05, 0.05, -0.05])
+    np.testing.assert_array_equal(limited_lift_rate(x, u, PLANT),
+                                  [-0.05, 0.0, 0.05, 0.0, 0.05, -0.05])
 
 
 def test_advance_never_leaves_CL_limits() -> None:
@@ -156,9 +161,12 @@ def test_end_reason_on_hand_made_states() -> None:
 
 
 def test_end_reason_climb_end_needs_a_climb_before() -> None:
-    """gamma <= 0 ends the climb only when the previous state was still climbing."""
+    """gamma <= 0 ends the climb only when the previous state was still climbing: not from
+    level flight (the climbs start level, gamma0 = 0) into a descent."""
     x_prev, x = _pair(gamma=-0.02)
     x_prev[GAMMA] = -0.01
+    assert end_reason(x_prev, x, 1.0, PLANT) is None
+    x_prev[GAMMA] = 0.0
     assert end_reason(x_prev, x, 1.0, PLANT) is None
 
 
