@@ -42,3 +42,25 @@ def test_a_sensor_fault_or_another_vehicle_flies_one_at_a_time() -> None:
         fly_many([noisy])
     flown = fly_any([BASE, noisy])
     assert flown.delta_E_J.tolist() == fly_each([BASE, noisy]).delta_E_J.tolist()
+
+
+def test_one_at_a_time_gives_each_trajectorys_own_outcome() -> None:
+    """The outcome of a climb flown alone is its trajectory's: delta_E = E at the end less E at
+    the start, t_f its last time, n_max and the C_L range over it; and it equals the batch
+    engine's where both can fly the climb."""
+    noisy = dataclasses.replace(BASE, noise_sigma=0.05, seed=3)
+    flown = fly_each([BASE, noisy])
+    for i, config in enumerate((BASE, noisy)):
+        trajectory = fly_climb(config)
+        E = trajectory.column('E')
+        assert flown.delta_E_J[i] == pytest.approx(E[-1] - E[0], rel=1e-12)
+        assert flown.t_f_s[i] == trajectory.t_s[-1] and trajectory.t_s[-1] > 1.0
+        assert flown.n_max[i] == trajectory.column('n').max()
+    batch = fly_many([BASE], engine='numpy')
+    assert flown.delta_E_J[0] == pytest.approx(batch.delta_E_J[0], rel=1e-9)
+    assert flown.t_f_s[0] == pytest.approx(batch.t_f_s[0], rel=1e-12)
+
+
+def test_only_the_point_mass_is_batch_ready() -> None:
+    for vehicle in ('jsbsim:WAN', 'jsbsim:minisgs'):
+        assert not batch_ready(dataclasses.replace(BASE, vehicle=vehicle))
