@@ -7,7 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from wind_sensor.faults import FAULT_NAMES, FaultySensor, SensorFaults, measure_series, quantise
+from wind_sensor.faults import (
+    FAULT_NAMES,
+    SEED_SETTING,
+    FaultySensor,
+    SensorFaults,
+    measure_series,
+    quantise,
+)
 from wind_sensor.measurement import NoiseModel, measure
 
 J_TRUE = np.linspace(-1.0, 2.0, 41) ** 3 + 0.1
@@ -139,3 +146,18 @@ def test_from_mapping_takes_the_fault_names_only() -> None:
 def test_bad_faults_are_refused_in_one_line(faults: dict[str, object], reason: str) -> None:
     with pytest.raises(ValueError, match=reason):
         SensorFaults(**faults)  # type: ignore[arg-type]
+
+
+def test_a_negative_bias_is_a_fault_and_shifts_every_measurement() -> None:
+    """A bias below zero is as much a fault as one above: the sensor is not ideal and reads
+    J - 0.2 for J."""
+    faults = SensorFaults(bias=-0.2)
+    assert not faults.is_ideal
+    sensor = FaultySensor(faults, np.random.default_rng(0))
+    assert [sensor.measure(J) for J in (1.0, -3.0)] == [0.8, -3.2]
+
+
+def test_the_seed_is_a_whole_number_from_0() -> None:
+    assert SEED_SETTING.default == 0 and SEED_SETTING.check(0) == 0
+    with pytest.raises(ValueError, match='seed'):
+        SEED_SETTING.check(-1)
