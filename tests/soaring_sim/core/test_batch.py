@@ -258,3 +258,10 @@ def test_a_refusal_names_the_setting_that_differs() -> None:
     same_dt = dataclasses.replace(BASE, dt_s=float('0.01'), h0_m=0.1)
     with pytest.raises(ValueError, match='climbs of one batch must share h0_m'):
         fly_batch([BASE, same_dt])
+
+
+def test_the_point_mass_is_known_by_its_name_not_its_object() -> None:
+    """A vehicle named at run time (as YAML or a command line gives it) is the point mass."""
+    built = ''.join(['point', '_mass'])
+    result = fly_batch([dataclasses.replace(BASE, vehicle=built)])
+    assert result.end_reasons() == [fly_climb(BASE).end_reason]
