@@ -88,6 +88,15 @@ def test_the_relations_at_their_edges() -> None:
         validate(ClimbConfig(z_ref_m=0.5, h0_m=0.5, z0_m=1.0))
     with pytest.raises(ValueError, match='V0_mps .* must exceed V_min_mps'):
         validate(ClimbConfig(V0_mps=float('7.5'), V_min_mps=float('7.5')))
+    # and beyond the edge: below a bound, or limits crossed (each refused by its own words)
+    with pytest.raises(ValueError, match='V0_mps .* must exceed V_min_mps'):
+        validate(ClimbConfig(V0_mps=5.0, V_min_mps=6.0))
+    for z_ref in (float('0.5'), 0.4):
+        with pytest.raises(ValueError, match='z_ref_m .* must be above h0_m'):
+            validate(ClimbConfig(z_ref_m=z_ref, h0_m=float('0.5'), z0_m=1.0))
+    for low, high in ((float('0.8'), float('0.8')), (1.0, 0.5)):
+        with pytest.raises(ValueError, match='CL_min .* must be below CL_max'):
+            validate(ClimbConfig(CL_min=low, CL_max=high, CL0=high))
 
 
 @pytest.mark.parametrize('name', ['phi_deg', 'gamma0_deg'])
