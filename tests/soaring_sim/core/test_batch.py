@@ -265,3 +265,14 @@ def test_the_point_mass_is_known_by_its_name_not_its_object() -> None:
     built = ''.join(['point', '_mass'])
     result = fly_batch([dataclasses.replace(BASE, vehicle=built)])
     assert result.end_reasons() == [fly_climb(BASE).end_reason]
+
+
+@pytest.mark.parametrize('order', SAMPLE_ORDERS)
+def test_a_draw_order_named_at_run_time_is_that_order(order: str) -> None:
+    """The order is read by its name, as YAML gives it, not by the object of the literal."""
+    built = ''.join(list(order))
+    config = dataclasses.replace(CONFIGS[1], dt_s=0.02)
+    spec = SampleSpec(resamples=6, seed=9, every_steps=3, keep=upwind_instants, order=order)
+    literal = fly_batch([config], samples=spec)
+    named = fly_batch([config], samples=dataclasses.replace(spec, order=built))
+    np.testing.assert_array_equal(named.samples['t_s'], literal.samples['t_s'])
