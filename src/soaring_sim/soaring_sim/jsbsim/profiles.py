@@ -45,4 +45,4 @@ def aircraft_profile(name: str) -> AircraftProfile:
     return AircraftProfile(elevator_travel_rad=(-de, de), aileron_travel_rad=(-da, da),
                            trim_alpha_rad=(spec.alpha_zero_lift_rad, spec.alpha_stall_rad),
                            alpha_stall_deg=math.degrees(spec.alpha_stall_rad),
-                           gains=bird_gains(spec.K_e_per_rad))
+                           gains=bird_gains(name, spec.K_e_per_rad))

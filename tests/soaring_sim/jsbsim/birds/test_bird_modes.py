@@ -31,7 +31,7 @@ def test_modes_are_the_textbooks_for_a_bird_of_that_size(bird: str) -> None:
 
 def test_the_wan_loop_follows_the_dither_without_reaching_a_stop() -> None:
     """At 10 rad/s the flown C_L keeps its swing (gain within 10%) and phase (within 15 deg),
-    its rms error within 15% of the swing's (measured 9.6%), the elevator far from its 20 deg
+    its rms error within 15% of the swing's (measured 5.1%), the elevator far from its 20 deg
     stops."""
     at = track('WAN', 10.0)
     assert at.gain == pytest.approx(1.0, abs=0.1)
