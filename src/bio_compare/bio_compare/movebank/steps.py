@@ -68,10 +68,9 @@ def _one_track(track: Track, wind_height_m: float,
     if settings.ground_speed_from == 'fixes':
         V_g = np.asarray(distance_m) / dt_s
     else:
-        V_g = 0.5 * (track.logger_speed_mps[:-1] + track.logger_speed_mps[1:])
+        V_g = _midpoints(track.logger_speed_mps)
     east, north = V_g * np.sin(track_rad), V_g * np.cos(track_rad)
-    u = 0.5 * (track.u_mps[:-1] + track.u_mps[1:])
-    v = 0.5 * (track.v_mps[:-1] + track.v_mps[1:])
+    u, v = _midpoints(track.u_mps), _midpoints(track.v_mps)
     wind_mps = np.hypot(u, v)
 
     reasons = {'gap': dt_s > settings.max_gap_s, 'no ground speed': ~np.isfinite(V_g),
@@ -89,16 +88,14 @@ def _one_track(track: Track, wind_height_m: float,
     annotated = LogWind(VW_ref_mps=wind_mps, z_ref_m=wind_height_m, h0_m=settings.h0_m)
     VW_ref = annotated.speed_mps(settings.z_ref_m)
     leeway_mps = settings.leeway_factor * annotated.speed_mps(settings.leeway_height_m)
-    toward_e, toward_n = u / wind_mps, v / wind_mps
-    # the ESC samples' frame: y upwind (against the wind), x to its right, z up
-    ydot = -(east * toward_e + north * toward_n)
-    xdot = -(east * toward_n - north * toward_e)
-    air_e, air_n = east - leeway_mps * toward_e, north - leeway_mps * toward_n
-    air_y = -(air_e * toward_e + air_n * toward_n)
-    air_x = -(air_e * toward_n - air_n * toward_e)
+    toward = (u / wind_mps, v / wind_mps)
+    xdot, ydot = _wind_frame(east, north, toward)
+    air_e, air_n = east - leeway_mps * toward[0], north - leeway_mps * toward[1]
+    air_x, air_y = _wind_frame(air_e, air_n, toward)
     psi_deg = np.degrees(np.arctan2(air_y, air_x))
     # batch.upwind_instants: psi in (0, 180) deg and moving upwind
-    upwind = (np.mod(psi_deg, 360.0) > 0.0) & (np.mod(psi_deg, 360.0) < 180.0) & (ydot > 0.0)
+    heading_deg = np.mod(psi_deg, 360.0)
+    upwind = (heading_deg > 0.0) & (heading_deg < 180.0) & (ydot > 0.0)
     n = int(keep.sum())
     columns = {
         'V_g': V_g[keep], 'V_wf': wind_along_track_mps(xdot, ydot, VW_ref),
@@ -106,8 +103,21 @@ def _one_track(track: Track, wind_height_m: float,
         'psi_deg': psi_deg, 'ydot': ydot, 'upwind': upwind,
         'species': np.full(n, track.species, dtype=object),
         'individual': np.full(n, track.individual, dtype=object),
-        't_s': (0.5 * (track.t_s[:-1] + track.t_s[1:]))[keep]}
+        't_s': _midpoints(track.t_s)[keep]}
     return columns, dropped
+
+
+def _midpoints(per_fix: np.ndarray) -> np.ndarray:
+    """The mean of each two consecutive fixes' values: one per step."""
+    return 0.5 * (per_fix[:-1] + per_fix[1:])
+
+
+def _wind_frame(east: np.ndarray, north: np.ndarray,
+                toward: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """(x, y) of a horizontal vector in the ESC samples' frame: y upwind (against the unit
+    vector ``toward`` the wind blows), x to its right, z up."""
+    toward_e, toward_n = toward
+    return -(east * toward_n - north * toward_e), -(east * toward_e + north * toward_n)
 
 
 def _mean_angle(a_rad: np.ndarray, b_rad: np.ndarray) -> np.ndarray:
