@@ -14,8 +14,8 @@ from soaring_sim.jsbsim.birds.template import aircraft_xml_text
 
 
 def cache_root() -> Path:
-    """``$XDG_CACHE_HOME/soaring/jsbsim`` (default ``~/.cache``), or a temporary directory when
-    that cannot be written."""
+    """``$XDG_CACHE_HOME/soaring/jsbsim`` (default ``~/.cache``); ``bird_root`` falls back to
+    the temporary directory when it cannot be written."""
     base = Path(os.environ.get('XDG_CACHE_HOME') or Path.home() / '.cache')
     return base / 'soaring' / 'jsbsim'
 

@@ -73,14 +73,7 @@ _TEMPLATE = """<?xml version="1.0"?>
       </table>
     </function>
     <axis name="LIFT">
-      <function name="aero/coefficient/CLwbh">
-        <description>lift of the wing</description>
-        <product>
-          <property>aero/qbar-psf</property>
-          <property>metrics/Sw-sqft</property>
-          <property>aero/function/CL-wing</property>
-        </product>
-      </function>
+{lift}
     </axis>
     <axis name="DRAG">
       <function name="aero/coefficient/CDwbh">
@@ -106,15 +99,7 @@ _TEMPLATE = """<?xml version="1.0"?>
       </function>
     </axis>
     <axis name="SIDE">
-      <function name="aero/coefficient/CYb">
-        <description>side force of sideslip</description>
-        <product>
-          <property>aero/qbar-psf</property>
-          <property>metrics/Sw-sqft</property>
-          <property>aero/beta-rad</property>
-          <value>{Cy_beta:.6f}</value>
-        </product>
-      </function>
+{side}
     </axis>
     <axis name="ROLL">
 {roll}
@@ -142,17 +127,17 @@ _TERM = """      <function name="aero/coefficient/{name}">
         <product>
           <property>aero/qbar-psf</property>
           <property>metrics/Sw-sqft</property>
-          <property>{length}</property>
 {factors}
         </product>
       </function>"""
 
 
-def _term(name: str, description: str, length: str, *factors: str | float) -> str:
+def _term(name: str, description: str, *factors: str | float) -> str:
+    """One aerodynamic function: qbar S times ``factors`` (property names, or numbers; a
+    moment's reference length first)."""
     lines = [f'          <value>{f:.6f}</value>' if isinstance(f, float)
              else f'          <property>{f}</property>' for f in factors]
-    return _TERM.format(name=name, description=description, length=length,
-                        factors='\n'.join(lines))
+    return _TERM.format(name=name, description=description, factors='\n'.join(lines))
 
 
 def _rows(pairs: list[tuple[float, float]], indent: str) -> str:
@@ -206,4 +191,6 @@ def aircraft_xml_text(spec: BirdSpec) -> str:
         de_min=-de, de_max=de, da_min=-da, da_max=da,
         lift_rows=_rows(spec.lift_table(), ' ' * 10),
         separated_rows=_rows(separated, ' ' * 16), CD0=a.CD0, k=float(a.k_induced),
-        Cy_beta=L['Cy_beta'], roll=roll, pitch=pitch, yaw=yaw)
+        lift=_term('CLwbh', 'lift of the wing', 'aero/function/CL-wing'),
+        side=_term('CYb', 'side force of sideslip', 'aero/beta-rad', L['Cy_beta']),
+        roll=roll, pitch=pitch, yaw=yaw)
