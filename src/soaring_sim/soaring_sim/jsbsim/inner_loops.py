@@ -90,7 +90,8 @@ class ElevatorTracker:
     """Elevator angle (rad) that makes the flown C_L follow the target C_L*."""
 
     def __init__(self, gains: InnerLoopGains, dt_s: float,
-                 travel_rad: tuple[float, float] = ELEVATOR_RANGE_RAD) -> None:
+                 travel_rad: tuple[float, float]) -> None:
+        """``travel_rad``: the elevator's stops (rad, JSBSim's signs: the aircraft profile's)."""
         self.gains = gains
         self.dt_s = dt_s
         self.travel_rad = travel_rad
@@ -113,8 +114,7 @@ class ElevatorTracker:
 
 
 def aileron_command(gains: InnerLoopGains, phi_target_rad: float, phi_rad: float,
-                    p_radps: float,
-                    travel_rad: tuple[float, float] = AILERON_RANGE_RAD) -> float:
+                    p_radps: float, travel_rad: tuple[float, float]) -> float:
     """Aileron angle in rad holding bank ``phi_target_rad`` (JSBSim's sign convention)."""
     angle = gains.k_phi * (phi_target_rad - phi_rad) - gains.k_p_roll_s * p_radps
     low, high = travel_rad

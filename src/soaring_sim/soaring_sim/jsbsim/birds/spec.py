@@ -123,10 +123,8 @@ class BirdSpec:
         """(alpha rad, C_L): straight at CL_alpha to CL_LINEAR_TO, a parabola to CL_LIMIT, then
         falling to 1.0 at 10 deg past the maximum and 0.8 at 40 deg; and the mirror below."""
         a, a0 = self.CL_alpha, self.alpha_zero_lift_rad
-        knee = a0 + CL_LINEAR_TO / a
-        # a parabola from the knee (slope a) to the top (slope 0): C_L rises by a w / 2 over w
-        width = 2.0 * (CL_LIMIT - CL_LINEAR_TO) / a
-        top = knee + width
+        knee, top = a0 + CL_LINEAR_TO / a, self.alpha_stall_rad
+        width = top - knee
         rows = [(math.radians(-40.0), -0.8), (a0 - 1.0 / a, -1.0)]
         rows += [(a0, 0.0), (knee, CL_LINEAR_TO)]
         for f in (0.25, 0.5, 0.75):
@@ -137,8 +135,10 @@ class BirdSpec:
 
     @property
     def alpha_stall_rad(self) -> float:
-        """The angle of attack of the maximum C_L."""
-        return self.lift_table()[-3][0]
+        """The angle of attack of the maximum C_L: past the straight part, a parabola from the
+        knee (slope CL_alpha) to the top (slope 0) raises C_L by CL_alpha w / 2 over its width w."""
+        return (self.alpha_zero_lift_rad + CL_LINEAR_TO / self.CL_alpha
+                + 2.0 * (CL_LIMIT - CL_LINEAR_TO) / self.CL_alpha)
 
 
 def bird_spec(name: str) -> BirdSpec:
