@@ -53,7 +53,8 @@ def read_movebank(path: Path, settings: MovebankSettings | None = None) -> Moveb
         'steps': steps.steps, 'steps_dropped': steps.dropped, 'flight_steps': flight,
         'subset': int(keep.sum()), 'per_track': _per_track(tracks.tracks, steps.columns, keep)}
     if flight == 0:
-        raise FieldDataError(f'{path}: no flight left: ' + summary_lines(summary)[-2].strip())
+        raise FieldDataError(f'{path}: no flight left: of its {steps.steps:,} steps between '
+                             f'fixes, left out: {_counted(steps.dropped)}')
     if not keep.any():
         raise FieldDataError(f'{path}: none of its {flight:,} flight steps is in the paper\'s '
                              'subset (upwind or across-wind facing the wind); '
