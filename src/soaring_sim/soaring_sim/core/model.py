@@ -162,7 +162,27 @@ def state_derivative(
 ) -> FloatArray:
     """Right-hand side xdot = f(x) + b1 u1 + b2 u2 of eq. (1)-(2), in the math namespace ``xp``
     (pass g, rho and xp by keyword; numba cannot bind keyword-only arguments)."""
-    va, gamma, psi, phi = x[VA], x[GAMMA], x[PSI], x[PHI]
+    phi = x[PHI]
+    return rolled_state_derivative(x, xp.cos(phi), xp.sin(phi), u_phi_radps, u_CL_per_s,
+                                   airframe, wind, g_mps2, rho_kgpm3, xp)
+
+
+def rolled_state_derivative(
+    x: FloatArray,
+    cos_phi: FloatArray | float,
+    sin_phi: FloatArray | float,
+    u_phi_radps: FloatArray | float,
+    u_CL_per_s: FloatArray | float,
+    airframe: Airframe,
+    wind: LogWind,
+    g_mps2: float = G_MPS2,
+    rho_kgpm3: float = RHO_KGPM3,
+    xp: MathNamespace = NUMPY_MATH,
+) -> FloatArray:
+    """``state_derivative`` with the roll angle's cosine and sine given: where the roll rate is
+    0 (the paper's climbs) every RK4 stage has the step's phi, so a caller may take them once
+    per climb (the vector kernel does)."""
+    va, gamma, psi = x[VA], x[GAMMA], x[PSI]
     m = airframe.m_kg
     lift, drag = lift_drag_N(x, airframe, rho_kgpm3)
     wdot = wind_rate_mps2(x, wind, xp)
@@ -173,8 +193,8 @@ def state_derivative(
         va * cos_g * sin_p - wind.speed_mps(x[Z], xp),  # y
         va * sin_g,  # z
         (-drag - m * g_mps2 * sin_g + m * wdot * cos_g * sin_p) / m,  # V_a
-        (lift * xp.cos(phi) - m * g_mps2 * cos_g - m * wdot * sin_g * sin_p) / (m * va),  # gamma
-        (lift * xp.sin(phi) + m * wdot * cos_p) / (m * va * cos_g),  # psi
+        (lift * cos_phi - m * g_mps2 * cos_g - m * wdot * sin_g * sin_p) / (m * va),  # gamma
+        (lift * sin_phi + m * wdot * cos_p) / (m * va * cos_g),  # psi
         u_phi_radps,  # phi
         u_CL_per_s,  # C_L
     )

@@ -95,9 +95,11 @@ def climb_ids(config: SweepConfig, chunk: Chunk) -> np.ndarray:
     return chunk.group * config.combinations() + chunk.indices()
 
 
-DEFAULT_ENGINE = 'compiled'
-"""The batch engine chunks fly on: 'compiled' (soaring_sim.core.compiled, numba; numpy where
-numba is missing) or 'numpy' (soaring_sim.core.batch, the reference); the results are equal."""
+DEFAULT_ENGINE = 'vector'
+"""The batch engine chunks fly on: 'vector' (soaring_sim.core.compiled.lanes: numba, a lane per
+climb; equal to the reference within soaring_sim.core.compiled.equality's tolerances),
+'compiled' (numba, a climb at a time: bit for bit where numpy's math is libm) or 'numpy'
+(soaring_sim.core.batch, the reference); numpy where numba is missing."""
 
 
 def fly_chunk(config: SweepConfig, chunk: Chunk,

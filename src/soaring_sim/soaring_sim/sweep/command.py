@@ -100,8 +100,10 @@ def build_parser() -> argparse.ArgumentParser:
                         help=f'worker processes of the local cluster (default: cores, here '
                              f'{os.cpu_count()})')
     parser.add_argument('--engine', choices=ENGINES, default=DEFAULT_ENGINE,
-                        help='batch engine: compiled (numba, the default; numpy where numba '
-                             'is missing) or numpy (the reference); the results are equal')
+                        help='batch engine: vector (numba, climbs in lanes, the default), '
+                             'compiled (numba, a climb at a time) or numpy (the reference; '
+                             'also where numba is missing); vector equals numpy within '
+                             'tolerances (docs/sweeps.md), compiled bit for bit')
     part = parser.add_mutually_exclusive_group()
     part.add_argument('--sample', type=whole_number(1), default=None, metavar='N',
                       help='a quick look: N combinations of each species-objective drawn '

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from soaring_sim.core.compiled import resolve_engine, warm_up
+from soaring_sim.core.compiled import KERNELS, resolve_engine, warm_up
 from soaring_sim.sweep.assembly import write_bag
 from soaring_sim.sweep.bag import read_sweep
 from soaring_sim.sweep.chunks import (
@@ -61,8 +61,8 @@ def run_chunks(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk], *,
         return
     from dask.distributed import as_completed
 
-    if resolve_engine(engine) == 'compiled':  # compile (or load) here once: the workers then
-        warm_up()  # load numba's cache instead of each compiling the kernel at once
+    if resolve_engine(engine) in KERNELS:  # compile (or load) here once: the workers then
+        warm_up(resolve_engine(engine))  # load numba's cache instead of each compiling it
     futures = {client.submit(fly_chunk, config, c, engine, key=_task_key(config, c)): c
                for c in chunks}
     try:

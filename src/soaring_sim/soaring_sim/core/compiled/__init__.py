@@ -1,9 +1,12 @@
-"""The compiled batch engine: numba flies a batch of climbs in one loop over climbs and steps,
-compiled from the model's own functions.
+"""The compiled batch engines: numba flies a batch of climbs, compiled from the model's own
+functions, a climb at a time (the scalar kernel) or a lane per climb (the vector kernel).
 
-- ``twins``: the project's functions compiled from their own code objects (code twinning);
-- ``numba_types``: the numba types the twins need (one climb's state, the math namespace);
-- ``kernel``: one climb's loop and the parallel loop over climbs;
+- ``twins``: the project's functions compiled from their own code objects (code twinning), in
+  a flavor per kernel;
+- ``numba_types``: the numba types the twins need (one climb's state, the math namespaces);
+- ``kernel``: the scalar kernel: one climb's loop and the parallel loop over climbs;
+- ``vector_math``, ``lanes``: the vector kernel: branch-free sin, cos and log, and the climbs
+  stepped together in lanes;
 - ``engine``: the API (``fly_batch_compiled``, ``fly_batch_with``, ``warm_up`` ...);
 - ``equality``: whether its results equal the numpy engine's bit for bit on this host.
 
@@ -14,6 +17,7 @@ from soaring_sim.core.compiled.engine import (
     COMPILE_S,
     ENGINES,
     INLINE_THRESHOLD,
+    KERNELS,
     engine_problem,
     fly_batch_compiled,
     fly_batch_with,
@@ -23,5 +27,6 @@ from soaring_sim.core.compiled.engine import (
 )
 from soaring_sim.core.compiled.equality import numpy_math_is_libm
 
-__all__ = ['COMPILE_S', 'ENGINES', 'INLINE_THRESHOLD', 'engine_problem', 'fly_batch_compiled',
-           'fly_batch_with', 'kernel', 'numpy_math_is_libm', 'resolve_engine', 'warm_up']
+__all__ = ['COMPILE_S', 'ENGINES', 'INLINE_THRESHOLD', 'KERNELS', 'engine_problem',
+           'fly_batch_compiled', 'fly_batch_with', 'kernel', 'numpy_math_is_libm',
+           'resolve_engine', 'warm_up']

@@ -7,6 +7,10 @@ numba loads here only when a batch is first flown (``kernel``), so importing thi
 from __future__ import annotations
 
 import functools
+import os
+import subprocess
+import sys
+import threading
 import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -30,7 +34,11 @@ from soaring_sim.core.derived import DERIVED_NAMES
 from soaring_sim.core.model import Airframe, LogWind
 from wind_sensor.measurement import SOURCE_QUANTITY
 
-ENGINES = ('compiled', 'numpy')
+ENGINES = ('vector', 'compiled', 'numpy')
+"""The batch engines: the vector kernel (lanes of climbs, soaring_sim.core.compiled.lanes), the
+scalar compiled kernel (a climb at a time, libm: bit for bit the numpy engine's results where
+numpy's math is libm) and the numpy engine (the reference)."""
+KERNELS = ('vector', 'compiled')
 INLINE_THRESHOLD = 3000
 """LLVM's inline threshold while the kernel compiles. At LLVM's default (250 at numba's -O3)
 the inliner keeps rk4_step (the four right-hand sides) a call, and the sin, cos and log the
@@ -52,35 +60,49 @@ def engine_problem() -> str | None:
 
 
 def resolve_engine(name: str) -> str:
-    """``name`` if it can run here, else 'numpy' for 'compiled' (ValueError for others)."""
+    """``name`` if it can run here, else 'numpy' for a compiled one (ValueError for others)."""
     if name not in ENGINES:
         raise ValueError(f'engine must be one of {", ".join(ENGINES)}, got {name!r}')
-    return 'numpy' if name == 'compiled' and engine_problem() else name
+    return 'numpy' if name in KERNELS and engine_problem() else name
+
+
+_STARTING = threading.RLock()
+"""Held while a kernel is built, compiled or loaded: a second thread asking for it waits."""
+
+
+def kernel(which: str = 'compiled') -> Any:
+    """The dispatcher of kernel ``which`` (KERNELS), its twins built (numba compiles or loads
+    it on first call: ``warm_up``); safe to call from several threads."""
+    with _STARTING:
+        return _kernel(which)
 
 
 @functools.cache
-def kernel() -> Any:
-    """The kernel's dispatcher, its twins built (numba compiles or loads it on first call:
-    ``warm_up``)."""
+def _kernel(which: str) -> Any:
     problem = engine_problem()
     if problem:
         raise RuntimeError(f'the compiled engine cannot run: {problem}')
     began = time.perf_counter()
-    from soaring_sim.core.compiled.kernel import build_kernel  # registers the numba types
-
-    dispatcher = build_kernel()
+    if which == 'vector':
+        from soaring_sim.core.compiled.lanes import build_lane_kernel as build
+    else:
+        from soaring_sim.core.compiled.kernel import build_kernel as build  # numba types
+    dispatcher = build()
     COMPILE_S['twins'] = COMPILE_S.get('twins', 0.0) + time.perf_counter() - began
     return dispatcher
 
 
-def warm_up() -> float:
-    """Compile (or load from numba's cache) the kernel with a one-climb batch; its seconds."""
-    if 'kernel_libm' not in COMPILE_S:
-        began = time.perf_counter()
-        fly_batch_compiled([ClimbConfig(dt_s=0.05, t_max_s=0.2)],
-                           samples=SampleSpec(resamples=1, every_steps=1))
-        COMPILE_S['kernel_libm'] = time.perf_counter() - began
-    return COMPILE_S['kernel_libm']
+def warm_up(which: str = 'compiled') -> float:
+    """Compile (or load from numba's cache) kernel ``which`` with a one-climb batch; its
+    seconds (also in COMPILE_S['kernel_<which>'])."""
+    name = f'kernel_{which}'
+    with _STARTING:
+        if name not in COMPILE_S:
+            began = time.perf_counter()
+            fly_batch_compiled([ClimbConfig(dt_s=0.05, t_max_s=0.2)],
+                               samples=SampleSpec(resamples=1, every_steps=1), which=which)
+            COMPILE_S[name] = time.perf_counter() - began
+    return COMPILE_S[name]
 
 
 @contextmanager
@@ -105,16 +127,57 @@ def _llvm_inline_threshold(threshold: int) -> Iterator[None]:
             llvmlite.binding.set_option('', f'-inline-threshold={default}')
 
 
-def _run(dispatcher: Any, *args: Any) -> None:
+COMPILE_HERE = 'SOARING_COMPILE_HERE'
+"""Set in the child process that compiles the vector kernel (see ``_run``)."""
+
+
+def _run(dispatcher: Any, which: str, *args: Any) -> None:
     """Call the kernel, compiling it first (or loading numba's cache) for these types with
-    the inline threshold INLINE_THRESHOLD."""
+    the inline threshold INLINE_THRESHOLD.
+
+    The vector kernel is compiled in a child process when numba's cache lacks it, and then
+    loaded from the cache here: compiled in this process it runs about 3 times slower than the
+    same code loaded from the cache in another (measured with numba 0.68 and llvmlite 0.50,
+    fresh and cached, in one run; the scalar kernel shows no such difference; the cause was
+    not found)."""
     import numba
 
     signature = tuple(numba.typeof(arg) for arg in args)
-    if signature not in dispatcher.overloads:
-        with _llvm_inline_threshold(INLINE_THRESHOLD):
-            dispatcher.compile(signature)
+    with _STARTING:
+        _compiled_for(dispatcher, which, signature)
     dispatcher(*args)
+
+
+def _compiled_for(dispatcher: Any, which: str, signature: tuple) -> None:
+    """Compile or load kernel ``which`` for ``signature`` unless it is there (see _run)."""
+    if signature not in dispatcher.overloads:
+        if which == 'vector' and not os.environ.get(COMPILE_HERE) \
+                and not _in_cache(dispatcher, signature):
+            _compile_in_child(which)
+        if which == 'vector':  # its twins are inlined by numba: no threshold to raise
+            dispatcher.compile(signature)
+        else:
+            with _llvm_inline_threshold(INLINE_THRESHOLD):
+                dispatcher.compile(signature)
+
+
+def _in_cache(dispatcher: Any, signature: tuple) -> bool:
+    """Whether numba's cache holds the kernel for ``signature`` (numba's own index lookup;
+    True where the cache cannot be asked, so that this process compiles)."""
+    try:
+        return dispatcher._cache.load_overload(signature, dispatcher.targetctx) is not None
+    except Exception:  # a private API of numba's: any change there means compile here
+        return True
+
+
+def _compile_in_child(which: str) -> None:
+    """Compile kernel ``which`` into numba's cache in a child process (its warm_up)."""
+    code = f'from soaring_sim.core.compiled import engine; engine.warm_up({which!r})'
+    done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                          env=os.environ | {COMPILE_HERE: '1'}, check=False)
+    if done.returncode != 0:
+        lines = (done.stderr.strip() or 'no message').splitlines()
+        raise RuntimeError(f'compiling the {which} kernel failed: {lines[-1]}')
 
 
 def _column(values: Any) -> np.ndarray:
@@ -124,12 +187,12 @@ def _column(values: Any) -> np.ndarray:
 def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = None,
                        samples: SampleSpec | None = None,
                        sample_floor_mps: np.ndarray | None = None,
-                       threads: int | None = None) -> BatchResult:
-    """``batch.fly_batch`` on the compiled kernel: the same arguments and result; ``threads``
-    (default: numba's current count) run the climbs in parallel."""
+                       threads: int | None = None, which: str = 'compiled') -> BatchResult:
+    """``batch.fly_batch`` on compiled kernel ``which`` (KERNELS): the same arguments and
+    result; ``threads`` (default: numba's current count) run the climbs in parallel."""
     if not configs:
         raise ValueError('no climbs to fly')
-    run = kernel()
+    run = kernel(which)
     from soaring_sim.core.compiled.kernel import FILTER_CODES, Climbs, Results, Settings
 
     if samples is not None and samples.keep not in FILTER_CODES:
@@ -188,7 +251,7 @@ def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray 
     if threads is not None:
         numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     try:
-        _run(run, climbs, settings, out)
+        _run(run, which, climbs, settings, out)
     finally:
         numba.set_num_threads(previous)
     result.end_code = end_code.astype(np.int8)
@@ -197,9 +260,9 @@ def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray 
 
 def fly_batch_with(engine: str, configs: Sequence[ClimbConfig], *, threads: int | None = None,
                    **kwargs: Any) -> BatchResult:
-    """``fly_batch`` on ``engine`` ('compiled' or 'numpy'; 'compiled' falls back to numpy
-    where numba is missing); ``threads`` is the compiled kernel's (the numpy engine runs on
-    one)."""
-    if resolve_engine(engine) == 'compiled':
-        return fly_batch_compiled(configs, threads=threads, **kwargs)
+    """``fly_batch`` on ``engine`` (ENGINES; a compiled one falls back to numpy where numba is
+    missing); ``threads`` is a compiled kernel's (the numpy engine runs on one)."""
+    engine = resolve_engine(engine)
+    if engine in KERNELS:
+        return fly_batch_compiled(configs, threads=threads, which=engine, **kwargs)
     return fly_batch(configs, **kwargs)

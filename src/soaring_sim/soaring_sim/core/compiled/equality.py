@@ -5,12 +5,17 @@ call sin, cos and log: the compiled engine calls libm (as ``math`` does), the nu
 numpy's float64 loops, which are libm on most CPUs but numpy's own SIMD code on some (AVX-512),
 whose last bit may differ. So the engines agree bit for bit where numpy's sin, cos and log give
 libm's results (``numpy_math_is_libm``), and to RTOL/ATOL elsewhere.
+
+The vector kernel takes its own sin, cos and log (soaring_sim.core.compiled.vector_math), so it
+agrees with the numpy engine by tolerance, climb by climb (``batch_differences``).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -37,3 +42,65 @@ def numpy_math_is_libm(count: int = 20_000, seed: int = 0) -> bool:
     return (agrees_elementwise(np.sin, math.sin, angles)
             and agrees_elementwise(np.cos, math.cos, angles)
             and agrees_elementwise(np.log, math.log, positives))
+
+
+VECTOR_RTOL = 1e-6
+VECTOR_ATOL = 1e-6
+"""The vector kernel against the numpy engine, per climb: delta_E, t_f, n_max, the C_L range
+and the sampled instants' values agree to this relative (absolute: J, s, m, m/s, rad) tolerance.
+Its sin, cos and log are within a couple of ulp of libm's, not equal: about 1e-16 per call,
+grown over a climb's thousands of steps to 3e-11 at most in 1,499 of 1,500 random grid climbs,
+and to 1.1e-7 in one that grazes the ground (where the wind law's clip of z at h0 and the
+J-weighted ESC amplify a last-bit difference; measured on pennycuick's grid, seed 5)."""
+CLIMB_FIELDS = ('delta_E_J', 't_f_s', 'n_max', 'CL_min', 'CL_max')
+
+
+@dataclass(frozen=True)
+class ClimbDifference:
+    """Where one climb of a candidate batch differs from the reference: ``why`` says how;
+    ``allowed`` when the equality by tolerance admits it (an end one step apart: a crossing
+    within rounding of the step)."""
+
+    index: int
+    why: str
+    allowed: bool
+
+
+def batch_differences(reference: Any, candidate: Any, rtol: float = VECTOR_RTOL,
+                      atol: float = VECTOR_ATOL) -> list[ClimbDifference]:
+    """Every climb where ``candidate`` (a BatchResult) is not ``reference``'s within the
+    tolerances: the end reason and step equal (or the step one apart, allowed), the floats of
+    CLIMB_FIELDS and of the samples close, the drawn instants the same (both draw orders' data
+    points: ``any_passing`` and ``drawn_passing``)."""
+    out: list[ClimbDifference] = []
+    steps_apart = np.abs(reference.steps - candidate.steps)
+    for i in range(len(reference.steps)):
+        if reference.end_code[i] != candidate.end_code[i]:
+            out.append(ClimbDifference(i, f'end code {reference.end_code[i]} against '
+                                          f'{candidate.end_code[i]}', False))
+        elif steps_apart[i] == 1:
+            out.append(ClimbDifference(i, 'the end one step apart', True))
+        elif steps_apart[i] > 1:
+            out.append(ClimbDifference(i, f'the end {steps_apart[i]} steps apart', False))
+    ended_alike = steps_apart == 0
+    for name in CLIMB_FIELDS:
+        a, b = getattr(reference, name), getattr(candidate, name)
+        far = ended_alike & ~_close(a, b, rtol, atol)
+        out += [ClimbDifference(int(i), f'{name} {a[i]!r} against {b[i]!r}', False)
+                for i in np.flatnonzero(far)]
+    for name in ('any_passing', 'drawn_passing'):
+        a, b = getattr(reference, name), getattr(candidate, name)
+        rows = ended_alike & (a != b).reshape(len(a), -1).any(axis=1)
+        out += [ClimbDifference(int(i), f'{name} differs', False) for i in np.flatnonzero(rows)]
+    for name, a in reference.samples.items():
+        b = candidate.samples[name]
+        rows = ended_alike & ~_close(a, b, rtol, atol).reshape(len(a), -1).all(axis=1)
+        out += [ClimbDifference(int(i), f'sample {name} differs', False)
+                for i in np.flatnonzero(rows)]
+    return sorted(out, key=lambda d: d.index)
+
+
+def _close(a: np.ndarray, b: np.ndarray, rtol: float, atol: float) -> np.ndarray:
+    """Elementwise: within the tolerance, or the same non-finite value (NaN, +-inf)."""
+    with np.errstate(invalid='ignore'):
+        return np.isclose(a, b, rtol=rtol, atol=atol, equal_nan=True) | (a == b)

@@ -46,7 +46,7 @@ from soaring_sim.core.batch import (
     upwind_instants,
 )
 from soaring_sim.core.climb import END_CHECKS, END_REASONS, Plant, end_checks, limited_lift_rate
-from soaring_sim.core.compiled.numba_types import make_state, njit, with_cl
+from soaring_sim.core.compiled.numba_types import inline, make_state, njit, with_cl
 from soaring_sim.core.compiled.twins import TWINNED_SOURCES, twin, twin_type
 from soaring_sim.core.derived import DERIVED_NAMES, derived_rows
 from soaring_sim.core.integrator import rk4_step
@@ -140,6 +140,38 @@ def _vehicle_rhs(xs, held):  # noqa: ANN001, ANN202
     return impl
 
 
+@njit(nogil=True)
+def passes_filter(x, plant, floor_mps, filter_code):  # noqa: ANN001, ANN201
+    """Whether the instant of state ``x`` passes the sample filter ``filter_code``."""
+    if filter_code == ALL:
+        return True
+    if filter_code == UPWIND:
+        return upwind(x, 0.0, plant, floor_mps)
+    return floor_ok(x, 0.0, plant, floor_mps)
+
+
+@njit(nogil=True)
+def offer_instant(c, k, x, passes, s, climbs, out, best_any, best_passing):  # noqa: ANN001, ANN201
+    """``batch._draw`` for climb c's instant at step k (state ``x``, passing the filter or
+    not): offered to every resample as the draw among all candidates and among the passing
+    ones; ``best_any``/``best_passing`` (R,) hold the climb's largest keys so far."""
+    out.any_passing[c] |= passes
+    for r in range(s.resamples):
+        kr = key(np.uint64(s.seed), climbs.ids[c], np.uint64(k), np.uint64(r + 1))
+        take = False
+        if kr > best_any[r]:
+            best_any[r] = kr
+            out.drawn_passing[c, r] = passes
+            take = not s.filter_first
+        if passes and kr > best_passing[r]:
+            best_passing[r] = kr
+            take = take or s.filter_first
+        if take:
+            out.drawn[0, c, r] = stamp(k, s.dt_s)
+            for j in range(len(DRAWN_INDEX)):
+                out.drawn[1 + j, c, r] = x[DRAWN_INDEX[j]]
+
+
 @njit(nogil=True)  # no parfor pass here: it trips on the inlined tuples
 def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
     """Fly climb i of ``climbs`` (a Climbs) under ``s`` (Settings), writing ``out[...][i]``."""
@@ -164,27 +196,8 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
         lo = np.minimum(lo, x[CL])
         hi = np.maximum(hi, x[CL])
         if s.resamples and (k % s.every_steps == 0 or code != 0):  # batch._draw, one climb
-            if s.filter_code == ALL:
-                passes = True
-            elif s.filter_code == UPWIND:
-                passes = upwind(x, d, plant, climbs.sample_floor_mps[i])
-            else:
-                passes = floor_ok(x, d, plant, climbs.sample_floor_mps[i])
-            out.any_passing[i] |= passes
-            for r in range(s.resamples):
-                kr = key(np.uint64(s.seed), climbs.ids[i], np.uint64(k), np.uint64(r + 1))
-                take = False
-                if kr > best_any[r]:
-                    best_any[r] = kr
-                    out.drawn_passing[i, r] = passes
-                    take = not s.filter_first
-                if passes and kr > best_passing[r]:
-                    best_passing[r] = kr
-                    take = take or s.filter_first
-                if take:
-                    out.drawn[0, i, r] = stamp(k, s.dt_s)
-                    for j in range(len(DRAWN_INDEX)):
-                        out.drawn[1 + j, i, r] = x[DRAWN_INDEX[j]]
+            passes = passes_filter(x, plant, climbs.sample_floor_mps[i], s.filter_code)
+            offer_instant(i, k, x, passes, s, climbs, out, best_any, best_passing)
         if code != 0:
             out.delta_E_J[i] = d[E_ROW] - E0
             out.t_f_s[i] = stamp(k, s.dt_s)
@@ -195,13 +208,20 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
         u = law(stamp(k, s.dt_s), d[s.source], gains)
         x_next = rk4(vehicle_rhs, x, s.dt_s, (limit(x, u, plant), airframe, wind))
         x_next = with_cl(x_next, np.minimum(np.maximum(x_next[CL], s.CL_min), s.CL_max))
-        hit = checks(x, x_next, stamp(k + 1, s.dt_s), plant)
-        code = 0
-        for j in range(len(CHECK_CODES)):  # end_codes: later checks take precedence
-            if hit[j]:
-                code = CHECK_CODES[j]
+        code = end_code_of(checks(x, x_next, stamp(k + 1, s.dt_s), plant))
         x = x_next
         k += 1
+
+
+@inline
+def end_code_of(hit):  # noqa: ANN001, ANN201
+    """``climb.end_codes`` for one climb: of the ``end_checks`` hits the last in END_CHECKS
+    order wins; 0 for none."""
+    code = 0
+    for j in range(len(CHECK_CODES)):
+        if hit[j]:
+            code = CHECK_CODES[j]
+    return code
 
 
 def _fly_climbs(climbs, s, out):  # noqa: ANN001, ANN202
@@ -210,11 +230,12 @@ def _fly_climbs(climbs, s, out):  # noqa: ANN001, ANN202
         fly_one_climb(i, climbs, s, out)
 
 
-def source_digest() -> str:
-    """A hash of every source the kernel is compiled from: the twinned functions and the
-    modules of this package that shape the code."""
+def source_digest(*modules: pytypes.ModuleType) -> str:
+    """A hash of every source a kernel is compiled from: the twinned functions, the modules
+    of this package that shape the code, and ``modules``."""
     sources = [TWINNED_SOURCES[name] for name in sorted(TWINNED_SOURCES)]
-    sources += [inspect.getsource(module) for module in (numba_types, twins, sys.modules[__name__])]
+    sources += [inspect.getsource(module)
+                for module in (numba_types, twins, sys.modules[__name__], *modules)]
     return hashlib.sha256('\n'.join(sources).encode()).hexdigest()[:16]
 
 

@@ -5,10 +5,11 @@
   ``with_cl`` (the state with another C_L) and ``all_finite``; an (8,) array would be a heap
   allocation per right-hand side. Its arithmetic is emitted as LLVM ``fadd``/``fmul`` of
   doubles, the instructions numba emits for ``a + b`` and ``a * b`` on floats.
-- ``COMPILED_MATH``: the model's math namespace ``xp`` (``model.MathNamespace``) as a numba type
-  whose methods are numba's scalar math (the libm calls ``model.SCALAR_MATH`` makes),
-  ``model``'s own ``_scalar_maximum`` and a stack into a ``State``; LLVM inlines them into the
-  caller, so it sees and shares the sin, cos and log several functions take of one angle.
+- ``math_namespace``: a math namespace ``xp`` (``model.MathNamespace``) as a numba type;
+  ``COMPILED_MATH``'s methods are numba's scalar math (the libm calls ``model.SCALAR_MATH``
+  makes), ``model``'s own ``_scalar_maximum`` and a stack into a ``State`` (the vector kernel's
+  namespace: soaring_sim.core.compiled.vector_math); LLVM inlines them into the caller, so it
+  sees and shares the sin, cos and log several functions take of one angle.
 
 Importing this module registers the types with numba (numba's extension API works by
 registration); soaring_sim.core.compiled imports it only when the engine first runs.
@@ -25,6 +26,7 @@ from typing import Any
 import numba
 from numba import types as nbtypes
 from numba.core import cgutils
+from numba.core.dispatcher import Dispatcher
 from numba.core.imputils import lower_constant
 from numba.extending import (
     intrinsic,
@@ -181,31 +183,17 @@ def all_finite(x: Any) -> bool:
     return True
 
 
-# --- the math namespace ---------------------------------------------------------------------
-
-class CompiledMath:
-    """The value of ``xp`` in the twins (typed as ``CompiledMathType``)."""
-
-
-class CompiledMathType(nbtypes.Type):
-    def __init__(self) -> None:
-        super().__init__(name='CompiledMath')
-
-
-MATH_TYPE = CompiledMathType()
-COMPILED_MATH = CompiledMath()
-register_model(CompiledMathType)(models.OpaqueModel)
+@inline
+def all_finite_branch_free(x: Any) -> bool:
+    """``all_finite`` without a branch, for a loop LLVM vectorizes: value * 0 is 0 for a
+    finite value and NaN for inf or NaN, so the sum is 0 exactly when all 8 are finite."""
+    r = state_rows(x)
+    total = ((r[0] * 0.0 + r[1] * 0.0) + (r[2] * 0.0 + r[3] * 0.0)) + \
+        ((r[4] * 0.0 + r[5] * 0.0) + (r[6] * 0.0 + r[7] * 0.0))
+    return total == 0.0
 
 
-@typeof_impl.register(CompiledMath)
-def _typeof_math(value, c):  # noqa: ANN001, ANN202
-    return MATH_TYPE
-
-
-@lower_constant(CompiledMathType)
-def _math_constant(context, builder, ty, value):  # noqa: ANN001, ANN202
-    return context.get_dummy_value()
-
+# --- the math namespaces -------------------------------------------------------------------
 
 def _sin(a: float) -> float:
     return math.sin(a)
@@ -238,23 +226,42 @@ MATH_METHODS: dict[str, Callable] = {
 assert set(MATH_METHODS) == {f.name for f in dataclasses.fields(model.MathNamespace)}
 
 
-def _one_argument(function: Any) -> Callable:
+def _one_argument(function: Any, math_type: nbtypes.Type) -> Callable:
     def typer(xp, a):  # noqa: ANN001, ANN202
-        if xp is MATH_TYPE:
+        if xp is math_type:
             return lambda xp, a: function(a)
         return None
     return typer
 
 
-def _two_arguments(function: Any) -> Callable:
+def _two_arguments(function: Any, math_type: nbtypes.Type) -> Callable:
     def typer(xp, a, b):  # noqa: ANN001, ANN202
-        if xp is MATH_TYPE:
+        if xp is math_type:
             return lambda xp, a, b: function(a, b)
         return None
     return typer
 
 
-for _name, _method in MATH_METHODS.items():
-    _arity = _method.__code__.co_argcount
-    _typer = (_one_argument if _arity == 1 else _two_arguments)(njit(_method))
-    overload_method(CompiledMathType, _name)(_typer)  # not inlined by numba: LLVM inlines it
+def math_namespace(name: str, methods: dict[str, Callable]) -> Any:
+    """A value for ``xp`` in compiled code: an instance of a new class ``name`` whose numba
+    type has ``methods`` (model.MathNamespace's fields; plain functions are compiled, numba
+    dispatchers used as they are). Not inlined by numba: LLVM inlines them into the caller."""
+    if set(methods) != {f.name for f in dataclasses.fields(model.MathNamespace)}:
+        raise ValueError(f'{name}: the methods must be model.MathNamespace\'s fields')
+    cls = type(name, (), {'__doc__': f'The value of ``xp`` in compiled code ({name}).'})
+    math_type = type(f'{name}Type', (nbtypes.Type,), {})(name=name)
+    register_model(type(math_type))(models.OpaqueModel)
+    typeof_impl.register(cls)(lambda value, c: math_type)
+    lower_constant(type(math_type))(lambda context, builder, ty, value:
+                                    context.get_dummy_value())
+    for method_name, method in methods.items():
+        compiled = method if isinstance(method, Dispatcher) else \
+            njit(method)
+        arity = (method.py_func if hasattr(method, 'py_func') else method).__code__.co_argcount
+        typer = (_one_argument if arity == 1 else _two_arguments)(compiled, math_type)
+        overload_method(type(math_type), method_name)(typer)
+    return cls()
+
+
+COMPILED_MATH = math_namespace('CompiledMath', MATH_METHODS)
+"""numba's scalar math: the libm calls model.SCALAR_MATH makes."""

@@ -8,8 +8,11 @@ engine runs the model, the ESC law and the end checks from the source the numpy 
 dynamics node and the in-process loop run. ``twin_type(cls)`` is a namedtuple of a dataclass's
 fields whose properties and methods are the class's own functions, twinned.
 
-The small twins are inlined by numba; ``rk4_step`` and ``end_checks`` stay calls for numba
-(compiling the kernel takes much longer when numba inlines everything) and LLVM inlines them.
+A ``Flavor`` says which numpy, which math namespace and which calls a kernel's twins get: the
+scalar kernel's (``LIBM``) inlines the small twins in numba and leaves ``rk4_step`` and
+``end_checks`` calls that LLVM inlines (compiling takes much longer when numba inlines
+everything); the vector kernel's (soaring_sim.core.compiled.vector_math.VECTOR) inlines all,
+for a lane loop LLVM vectorizes has no call in it.
 """
 
 from __future__ import annotations
@@ -30,24 +33,42 @@ from soaring_sim.core.compiled.numba_types import COMPILED_MATH, all_finite, inl
 from soaring_sim.core.integrator import rk4_step
 
 OWN_PACKAGES = ('soaring_sim', 'soaring_common', 'esc_controller', 'wind_sensor')
-LLVM_INLINED = (rk4_step, climb.end_checks)
-"""Twins numba keeps as calls (LLVM inlines them when the kernel compiles)."""
-
-_TWINS: dict[Callable, Any] = {climb.all_finite: all_finite}
-TWINNED_SOURCES: dict[str, str] = {}
-"""The source of every function twinned so far, by qualified name (the kernel's cache key)."""
 
 
-def _one_climb_numpy() -> pytypes.ModuleType:
-    shim = pytypes.ModuleType('soaring_sim_compiled_numpy')
+def one_climb_numpy(name: str, **functions: Any) -> pytypes.ModuleType:
+    """A numpy for one climb's floats: ``asarray`` the float itself, ``where`` a select,
+    ``ndim`` 0 (no 0-d arrays), and ``functions`` in place of numpy's own."""
+    shim = pytypes.ModuleType(name)
     shim.__dict__.update({k: v for k, v in vars(np).items() if not k.startswith('__')})
-    shim.asarray = inline(lambda a, dtype=None: a)  # one climb: its float as it is
+    shim.asarray = inline(lambda a, dtype=None: a)
     shim.where = inline(lambda c, a, b: a if c else b)
     shim.ndim = inline(lambda a: 0)
+    shim.__dict__.update(functions)
     return shim
 
 
-ONE_CLIMB_NUMPY = _one_climb_numpy()
+@dataclasses.dataclass(frozen=True, eq=False)
+class Flavor:
+    """How the twins of one kernel are compiled: ``numpy`` in place of ``np``, ``math`` in
+    place of the default ``xp=NUMPY_MATH``, ``replaced`` project functions by a compiled
+    function of the flavor's own, and ``calls``: twins numba keeps as calls (LLVM inlines them
+    when the kernel compiles; compiling is much slower when numba inlines everything)."""
+
+    name: str
+    numpy: pytypes.ModuleType
+    math: Any
+    replaced: dict[Callable, Any]
+    calls: tuple[Callable, ...] = ()
+
+
+LIBM = Flavor('libm', one_climb_numpy('soaring_sim_compiled_numpy'), COMPILED_MATH,
+              {climb.all_finite: all_finite}, calls=(rk4_step, climb.end_checks))
+"""The scalar kernel's: numba's math (libm), ``rk4_step`` and ``end_checks`` LLVM-inlined."""
+ONE_CLIMB_NUMPY = LIBM.numpy
+
+_TWINS: dict[tuple[Callable, str], Any] = {}
+TWINNED_SOURCES: dict[str, str] = {}
+"""The source of every function twinned so far, by qualified name (the kernels' cache key)."""
 
 
 def _code_names(code: pytypes.CodeType) -> set[str]:
@@ -63,39 +84,45 @@ def _own(value: Any) -> bool:
             and (value.__module__ or '').split('.')[0] in OWN_PACKAGES)
 
 
-def _compiled_defaults(values: tuple | None) -> tuple | None:
-    """Default arguments with the numpy math namespace replaced by COMPILED_MATH."""
+def _compiled_defaults(values: tuple | None, flavor: Flavor) -> tuple | None:
+    """Default arguments with the numpy math namespace replaced by the flavor's."""
     if values is None:
         return None
-    return tuple(COMPILED_MATH if value is model.NUMPY_MATH else value for value in values)
+    return tuple(flavor.math if value is model.NUMPY_MATH else value for value in values)
 
 
-def rebound(func: pytypes.FunctionType, defaults: bool = True) -> pytypes.FunctionType:
-    """``func``'s own code object with the project's functions it names replaced by twins and
-    ``np`` by ONE_CLIMB_NUMPY (``defaults``: keep its defaults, the math namespace compiled)."""
+def rebound(func: pytypes.FunctionType, defaults: bool = True,
+            flavor: Flavor = LIBM) -> pytypes.FunctionType:
+    """``func``'s own code object with the project's functions it names replaced by their
+    twins of ``flavor`` and ``np`` by the flavor's numpy (``defaults``: keep its defaults, the
+    math namespace the flavor's)."""
     scope = dict(func.__globals__)
     for name in sorted(_code_names(func.__code__)):
         if _own(scope.get(name)):
-            scope[name] = twin(scope[name])
+            scope[name] = twin(scope[name], flavor)
         elif scope.get(name) is np:
-            scope[name] = ONE_CLIMB_NUMPY
+            scope[name] = flavor.numpy
     copy = pytypes.FunctionType(func.__code__, scope, func.__name__,
-                                _compiled_defaults(func.__defaults__) if defaults else None,
-                                func.__closure__)
+                                _compiled_defaults(func.__defaults__, flavor) if defaults
+                                else None, func.__closure__)
     kwdefaults = func.__kwdefaults__ if defaults else None
     copy.__kwdefaults__ = None if kwdefaults is None else dict(zip(
-        kwdefaults, _compiled_defaults(tuple(kwdefaults.values())), strict=True))
+        kwdefaults, _compiled_defaults(tuple(kwdefaults.values()), flavor), strict=True))
     copy.__qualname__, copy.__module__ = func.__qualname__, func.__module__
     TWINNED_SOURCES[f'{func.__module__}.{func.__qualname__}'] = inspect.getsource(func)
     return copy
 
 
-def twin(func: pytypes.FunctionType) -> Any:
-    """The numba dispatcher of ``func``'s own code (built once), inlined where called."""
-    if func not in _TWINS:
-        how = njit if func in LLVM_INLINED else inline
-        _TWINS[func] = how(rebound(func))
-    return _TWINS[func]
+def twin(func: pytypes.FunctionType, flavor: Flavor = LIBM) -> Any:
+    """The numba dispatcher of ``func``'s own code in ``flavor`` (built once), inlined where
+    called unless the flavor keeps it a call."""
+    if func in flavor.replaced:
+        return flavor.replaced[func]
+    key = (func, flavor.name)
+    if key not in _TWINS:
+        how = njit if func in flavor.calls else inline
+        _TWINS[key] = how(rebound(func, flavor=flavor))
+    return _TWINS[key]
 
 
 def twin_type(cls: type, skip: Sequence[str] = ()) -> type:

@@ -1,0 +1,317 @@
+"""The vector kernel: a batch's climbs stepped together, a lane per climb, so that LLVM turns
+each step into AVX2 code that works four climbs to an instruction.
+
+``fly_in_lanes`` keeps LANES climbs in flight as columns of lane arrays (structure of arrays:
+``F[ROW + lane]``, ``I[row, lane]``). Each pass over the lanes has two loops:
+
+- the step, vectorized: for every lane, the derived quantities of its state, the ESC law, the
+  limited command, the RK4 step and the end checks: the same twins of the model's own source
+  as the scalar kernel (soaring_sim.core.compiled.kernel), compiled in the VECTOR flavor
+  (soaring_sim.core.compiled.vector_math: branch-free polynomial sin, cos and log, everything
+  inlined, so the loop has no call and no branch LLVM cannot turn into a select);
+- the bookkeeping, scalar: the draws of the due instants (the scalar kernel's own
+  ``offer_instant``, libm for the filter's ground speed), the end of a finished climb (its
+  results written as the scalar kernel writes them), and the lane refilled with the next climb;
+  lanes left empty at the end are compacted, so the last long climbs do not drag a wide pass.
+
+Restated here, not generated from the model (tests/soaring_sim/core/compiled/test_lanes.py
+holds the kernels equal within tolerance):
+
+- the roll angle's cosine and sine, taken once per climb with libm (``math.cos``/``math.sin``)
+  and handed to ``model.rolled_state_derivative``: the roll rate is 0 in these climbs, so every
+  RK4 stage has the climb's phi (state_derivative takes them of the stage's phi, the same value);
+- the step times ``step_time_s(k)`` and ``step_time_s(k + 1)`` kept per lane by the bookkeeping
+  loop (the rounding to the nanosecond converts to integers, which AVX2 cannot do four at a
+  time).
+
+Its results equal the numpy engine's within soaring_sim.core.compiled.equality's tolerances,
+not bit for bit: its sin, cos and log are within a couple of ulp of libm's, not equal.
+"""
+
+from __future__ import annotations
+
+import math
+import types as pytypes
+from typing import Any
+
+import numba
+import numpy as np
+from numba.extending import overload
+
+import soaring_sim.core.compiled.vector_math as vector_math
+from esc_controller.law import lift_rate_command
+from soaring_sim.core.batch import airspeed_floor_instants, upwind_instants
+from soaring_sim.core.climb import end_checks, limited_lift_rate
+from soaring_sim.core.compiled.kernel import (
+    ALL,
+    CHECK_CODES,
+    E_ROW,
+    N_ROW,
+    UPWIND,
+    AirframeTwin,
+    GainsTwin,
+    LogWindTwin,
+    PlantTwin,
+    derived,
+    offer_instant,
+    source_digest,
+    stamp,
+)
+from soaring_sim.core.compiled.numba_types import inline, make_state, njit, state_rows, with_cl
+from soaring_sim.core.compiled.twins import twin
+from soaring_sim.core.compiled.vector_math import VECTOR, choose, maximum, minimum
+from soaring_sim.core.derived import DERIVED_NAMES, derived_rows
+from soaring_sim.core.integrator import rk4_step
+from soaring_sim.core.model import CL, PHI, rolled_state_derivative
+
+LANES = 16
+"""Climbs in flight together (four AVX2 vectors of four doubles)."""
+NARROWEST = 4
+"""The width a pass is compacted down to when only a few climbs are left."""
+
+# The float lane block F is one flat array of rows of LANES: lane i of a row starts at
+# F[ROW + i], ROW a multiple of LANES known when compiling, so LLVM sees every access of the
+# step loop at a constant distance from the others and can prove that four lanes at a time do
+# not overlap (with the row length a run-time value it cannot, and does not vectorize).
+# Rows: the state (8 rows from X), the next state (from X_NEXT), the climb's settings, its
+# step times, its energy now and at the start, its running n and C_L range, its next end code,
+# whether its state passes the sample filter (1.0 or 0.0).
+(X, X_NEXT, M_KG, S_M2, AR, CD0, OSWALD_E, VW_REF, SHEAR_SCALE, OMEGA, A1, A2, PHASE, COS_PHI,
+ SIN_PHI, FLOOR, T_NOW, T_NEXT, E_NOW, E_START, N_TOP, CL_LO, CL_HI, CODE_NEXT, PASSES) = (
+    LANES * row for row in (0, 8, *range(16, 39)))
+FLOAT_ROWS = 39
+# rows of the integer lane block I (LANES columns): the climb (-1: empty), its step, steps to
+# its next draw, its end code at the state
+CLIMB, STEP, DUE, CODE = range(4)
+INT_ROWS = 4
+
+v_derived, v_law, v_limit, v_rk4, v_checks = (
+    twin(derived_rows, VECTOR), twin(lift_rate_command, VECTOR), twin(limited_lift_rate, VECTOR),
+    twin(rk4_step, VECTOR), twin(end_checks, VECTOR))
+v_upwind, v_floor_ok = twin(upwind_instants, VECTOR), twin(airspeed_floor_instants, VECTOR)
+_v_rolled_derivative = twin(rolled_state_derivative, VECTOR)
+
+
+def rolled_vehicle_rhs(xs: Any, held: Any) -> Any:
+    """The vehicle's xdot under a held lift-rate command (roll rate 0), ``held`` = (command,
+    airframe, wind, cos phi, sin phi); compiled only (see kernel.vehicle_rhs)."""
+    raise NotImplementedError('rolled_vehicle_rhs runs in the compiled kernel only')
+
+
+@overload(rolled_vehicle_rhs, inline='always')
+def _rolled_vehicle_rhs(xs, held):  # noqa: ANN001, ANN202
+    def impl(xs, held):  # noqa: ANN001, ANN202
+        return _v_rolled_derivative(xs, held[3], held[4], 0.0, held[0], held[1], held[2])
+    return impl
+
+
+@inline
+def _state(F, row, i):  # noqa: ANN001, ANN202
+    """The State in the 8 rows of F from ``row``, lane i."""
+    return make_state((F[row + i], F[row + LANES + i], F[row + 2 * LANES + i],
+                       F[row + 3 * LANES + i], F[row + 4 * LANES + i], F[row + 5 * LANES + i],
+                       F[row + 6 * LANES + i], F[row + 7 * LANES + i]))
+
+
+@inline
+def _store_state(F, row, i, x):  # noqa: ANN001, ANN202
+    r = state_rows(x)  # constant indices: a tuple indexed by a variable is a branch (below)
+    F[row + i], F[row + LANES + i], F[row + 2 * LANES + i], F[row + 3 * LANES + i] = \
+        r[0], r[1], r[2], r[3]
+    F[row + 4 * LANES + i], F[row + 5 * LANES + i], F[row + 6 * LANES + i], \
+        F[row + 7 * LANES + i] = r[4], r[5], r[6], r[7]
+
+
+@inline
+def _airframe(F, i):  # noqa: ANN001, ANN202
+    return AirframeTwin(F[M_KG + i], F[S_M2 + i], F[AR + i], F[CD0 + i], F[OSWALD_E + i])
+
+
+@inline
+def _wind(F, i, s):  # noqa: ANN001, ANN202
+    return LogWindTwin(F[VW_REF + i], s.z_ref_m, s.h0_m, F[SHEAR_SCALE + i])
+
+
+@inline
+def _plant(F, i, s):  # noqa: ANN001, ANN202
+    return PlantTwin(_airframe(F, i), _wind(F, i, s), s.dt_s, s.CL_min, s.CL_max, s.V_min_mps,
+                     s.t_max_s)
+
+
+@njit(nogil=True)
+def _step_lanes(width, F, s):  # noqa: ANN001, ANN202
+    """The vectorized loop: for lanes 0..width-1, the derived quantities at the state (E and
+    the running n, C_L range), the command, the next state and its end code."""
+    for i in range(width):
+        airframe, wind, plant = _airframe(F, i), _wind(F, i, s), _plant(F, i, s)
+        gains = GainsTwin(F[OMEGA + i], F[A1 + i], F[A2 + i], F[PHASE + i])
+        x = _state(F, X, i)
+        d = v_derived(x, airframe, wind)
+        F[PASSES + i] = _passes(x, plant, F[FLOOR + i], s.filter_code)
+        F[E_NOW + i] = d[E_ROW]
+        F[N_TOP + i] = maximum(F[N_TOP + i], d[N_ROW])
+        F[CL_LO + i] = minimum(F[CL_LO + i], x[CL])
+        F[CL_HI + i] = maximum(F[CL_HI + i], x[CL])
+        u = v_law(F[T_NOW + i], _pick(d, s.source), gains)
+        held = (v_limit(x, u, plant), airframe, wind, F[COS_PHI + i], F[SIN_PHI + i])
+        x_next = v_rk4(rolled_vehicle_rhs, x, s.dt_s, held)
+        x_next = with_cl(x_next, minimum(maximum(x_next[CL], s.CL_min), s.CL_max))
+        F[CODE_NEXT + i] = _end_code(v_checks(x, x_next, F[T_NEXT + i], plant))
+        _store_state(F, X_NEXT, i, x_next)
+
+
+# A tuple indexed by a variable compiles to a switch whose default raises IndexError: a branch
+# with a call, which keeps LLVM from vectorizing the loop. These index with constants.
+assert len(DERIVED_NAMES) == 6 and len(CHECK_CODES) == 5
+
+
+@inline
+def _pick(d, row):  # noqa: ANN001, ANN202
+    """``d[row]`` of the 6 derived quantities, by selects."""
+    value = d[0]
+    value = choose(row == 1, d[1], value)
+    value = choose(row == 2, d[2], value)
+    value = choose(row == 3, d[3], value)
+    value = choose(row == 4, d[4], value)
+    return choose(row == 5, d[5], value)
+
+
+@inline
+def _passes(x, plant, floor_mps, filter_code):  # noqa: ANN001, ANN202
+    """kernel.passes_filter by selects, as 1.0 or 0.0."""
+    upwind = choose(v_upwind(x, 0.0, plant, floor_mps), 1.0, 0.0)
+    floor = choose(v_floor_ok(x, 0.0, plant, floor_mps), 1.0, 0.0)
+    return choose(filter_code == ALL, 1.0, choose(filter_code == UPWIND, upwind, floor))
+
+
+@inline
+def _end_code(hit):  # noqa: ANN001, ANN202
+    """kernel.end_code_of by selects (a float: F's row): the last hit in END_CHECKS order."""
+    code = choose(hit[0], float(CHECK_CODES[0]), 0.0)
+    code = choose(hit[1], float(CHECK_CODES[1]), code)
+    code = choose(hit[2], float(CHECK_CODES[2]), code)
+    code = choose(hit[3], float(CHECK_CODES[3]), code)
+    return choose(hit[4], float(CHECK_CODES[4]), code)
+
+
+@njit(nogil=True)
+def _load(lane, c, climbs, s, F, I, best_any, best_passing):  # noqa: ANN001, ANN202, E741
+    """Put climb c into ``lane``, at its step 0."""
+    for j in range(8):
+        F[X + j * LANES + lane] = climbs.x0[j, c]
+    F[M_KG + lane], F[S_M2 + lane], F[AR + lane] = climbs.m_kg[c], climbs.S_m2[c], climbs.AR[c]
+    F[CD0 + lane], F[OSWALD_E + lane] = climbs.CD0[c], climbs.oswald_e[c]
+    F[VW_REF + lane], F[SHEAR_SCALE + lane] = climbs.VW_ref_mps[c], climbs.shear_scale_mps[c]
+    F[OMEGA + lane], F[A1 + lane], F[A2 + lane] = climbs.omega_radps[c], climbs.a1[c], climbs.a2[c]
+    F[PHASE + lane], F[FLOOR + lane] = climbs.dither_phase_deg[c], climbs.sample_floor_mps[c]
+    F[COS_PHI + lane] = math.cos(climbs.x0[PHI, c])
+    F[SIN_PHI + lane] = math.sin(climbs.x0[PHI, c])
+    F[T_NOW + lane], F[T_NEXT + lane] = stamp(0, s.dt_s), stamp(1, s.dt_s)
+    F[E_START + lane] = derived(_state(F, X, lane), _airframe(F, lane), _wind(F, lane, s))[E_ROW]
+    F[N_TOP + lane], F[CL_LO + lane], F[CL_HI + lane] = -np.inf, np.inf, -np.inf
+    I[CLIMB, lane], I[STEP, lane], I[DUE, lane], I[CODE, lane] = c, 0, 0, 0
+    best_any[lane, :] = 0
+    best_passing[lane, :] = 0
+
+
+@njit(nogil=True)
+def _move(src, dst, F, I, best_any, best_passing):  # noqa: ANN001, ANN202, E741
+    """Move the climb of lane ``src`` to lane ``dst``."""
+    for row in range(FLOAT_ROWS):
+        F[row * LANES + dst] = F[row * LANES + src]
+    I[:, dst] = I[:, src]
+    best_any[dst, :] = best_any[src, :]
+    best_passing[dst, :] = best_passing[src, :]
+
+
+@njit(nogil=True)
+def _finish(lane, out, F, I):  # noqa: ANN001, ANN202, E741
+    """Write the results of the climb ending in ``lane`` (as fly_one_climb writes them)."""
+    c = I[CLIMB, lane]
+    out.delta_E_J[c] = F[E_NOW + lane] - F[E_START + lane]
+    out.t_f_s[c] = F[T_NOW + lane]
+    out.end_code[c] = I[CODE, lane]
+    out.steps[c] = I[STEP, lane]
+    out.n_max[c], out.CL_min[c], out.CL_max[c] = F[N_TOP + lane], F[CL_LO + lane], F[CL_HI + lane]
+
+
+@njit(nogil=True)
+def fly_in_lanes(first, stop, climbs, s, out):  # noqa: ANN001, ANN201
+    """Fly climbs first..stop-1 of ``climbs`` under ``s``, writing ``out`` (kernel's records)."""
+    F = np.zeros(FLOAT_ROWS * LANES)
+    I = np.zeros((INT_ROWS, LANES), dtype=np.int64)  # noqa: E741
+    I[CLIMB, :] = -1
+    best_any = np.zeros((LANES, s.resamples), dtype=np.uint64)
+    best_passing = np.zeros((LANES, s.resamples), dtype=np.uint64)
+    upcoming = first
+    width = 0
+    while width < LANES and upcoming < stop:
+        _load(width, upcoming, climbs, s, F, I, best_any, best_passing)
+        upcoming += 1
+        width += 1
+    active = width
+    while active > 0:
+        _step_lanes(width, F, s)
+        for lane in range(width):
+            c = I[CLIMB, lane]
+            if c < 0:
+                continue
+            code = I[CODE, lane]
+            if s.resamples and (I[DUE, lane] == 0 or code != 0):
+                offer_instant(c, I[STEP, lane], _state(F, X, lane), F[PASSES + lane] != 0.0,
+                              s, climbs, out, best_any[lane], best_passing[lane])
+            if code != 0:
+                _finish(lane, out, F, I)
+                if upcoming < stop:
+                    _load(lane, upcoming, climbs, s, F, I, best_any, best_passing)
+                    upcoming += 1
+                else:
+                    I[CLIMB, lane] = -1
+                    active -= 1
+                continue
+            for j in range(8):
+                F[X + j * LANES + lane] = F[X_NEXT + j * LANES + lane]
+            k = I[STEP, lane] + 1
+            I[STEP, lane] = k
+            I[CODE, lane] = int(F[CODE_NEXT + lane])
+            I[DUE, lane] = I[DUE, lane] - 1 if I[DUE, lane] > 0 else s.every_steps - 1
+            F[T_NOW + lane] = F[T_NEXT + lane]
+            F[T_NEXT + lane] = stamp(k + 1, s.dt_s)
+        if upcoming >= stop and width > NARROWEST and active <= width // 2:
+            width = _compact(width, F, I, best_any, best_passing)
+
+
+@njit(nogil=True)
+def _compact(width, F, I, best_any, best_passing):  # noqa: ANN001, ANN202, E741
+    """Move the climbs in flight to the first lanes; the new width (at least NARROWEST)."""
+    filled = 0
+    for lane in range(width):
+        if I[CLIMB, lane] >= 0:
+            if lane != filled:
+                _move(lane, filled, F, I, best_any, best_passing)
+                I[CLIMB, lane] = -1
+            filled += 1
+    return max(NARROWEST, filled)
+
+
+BLOCK_CLIMBS = 512
+"""Climbs per task when the kernel runs on several threads."""
+
+
+def _fly_lane_blocks(climbs, s, out):  # noqa: ANN001, ANN202
+    """Fly every climb of ``climbs`` in blocks of BLOCK_CLIMBS on numba's threads."""
+    count = climbs.x0.shape[1]
+    blocks = (count + BLOCK_CLIMBS - 1) // BLOCK_CLIMBS
+    for b in numba.prange(blocks):
+        fly_in_lanes(b * BLOCK_CLIMBS, min(count, (b + 1) * BLOCK_CLIMBS), climbs, s, out)
+
+
+def build_lane_kernel() -> Any:
+    """The dispatcher of ``_fly_lane_blocks`` under a name carrying the digest of every source
+    it is built from (see kernel.build_kernel)."""
+    import sys
+
+    name = f'fly_lanes_{source_digest(vector_math, sys.modules[__name__])}'
+    kernel = pytypes.FunctionType(_fly_lane_blocks.__code__, globals(), name)
+    kernel.__qualname__, kernel.__module__ = name, __name__
+    return njit(kernel, parallel=True, cache=True, nogil=True)
