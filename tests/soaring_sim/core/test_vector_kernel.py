@@ -125,3 +125,25 @@ def test_the_tolerance_check_catches_a_difference() -> None:
     changed.steps[3] += 1
     found = {(d.index, d.allowed) for d in batch_differences(reference, changed)}
     assert found == {(0, False), (1, False), (2, False), (3, True)}
+
+
+@pytest.mark.parametrize('which', compiled.KERNELS)
+def test_a_grid_chunk_built_as_columns_is_the_chunk_of_configs(which: str) -> None:
+    """fly_grid_compiled (the kernel's columns from the grid's axes, no config per climb)
+    gives exactly what the same climbs as ClimbConfigs give (initial state from degrees,
+    airframe of the species)."""
+    config = load_sweep_config(CONFIGS / 'pennycuick.yaml')
+    combos = np.arange(3000, 3300)
+    spec = SampleSpec(resamples=3, seed=1, every_steps=2, keep=airspeed_floor_instants)
+    floor = np.full(len(combos), 9.0)
+    for group in (0, len(config.groups()) - 1):
+        by_configs = compiled.fly_batch_compiled(
+            config.climb_configs_at(group, combos), samples=spec, sample_floor_mps=floor,
+            which=which)
+        by_columns = compiled.fly_grid_compiled(
+            config.base_config(group), config.axis_values(combos), samples=spec,
+            sample_floor_mps=floor, which=which)
+        for name in ('delta_E_J', 't_f_s', 'n_max', 'steps', 'end_code', 'drawn_passing'):
+            np.testing.assert_array_equal(getattr(by_columns, name), getattr(by_configs, name))
+        for name, values in by_configs.samples.items():
+            np.testing.assert_array_equal(by_columns.samples[name], values, err_msg=name)

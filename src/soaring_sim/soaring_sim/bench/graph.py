@@ -19,32 +19,21 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
-import time
 
 from soaring_common.cli import OneLineParser, positive_float
 from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_RUN_FAILED
 from soaring_common.hop import HOP_SETTINGS
+from soaring_sim.bench.reference_loop import in_process_steps_per_s
 from soaring_sim.bench.setups import DEFAULT, HOP_ALTERNATIVES, SetUp, describe, graph_run, rounds
-from soaring_sim.core.config import ClimbConfig, config_from_mapping
+from soaring_sim.core.config import config_from_mapping
 from soaring_sim.graph.supervisor import GraphError
-from soaring_sim.vehicles import fly_climb
 
 ALTERNATIVES = {'os-placed': SetUp('the nodes placed by the OS, not pinned (the default pins the '
                                    "loop's three nodes to one CPU and the recorder to the "
                                    'others: soaring_sim.graph.cpus)', pin_cpus=False),
                 **HOP_ALTERNATIVES}
 __doc__ = __doc__.format(alternatives=describe(ALTERNATIVES))
-
-
-def in_process_steps_per_s(config: ClimbConfig, min_wall_s: float = 2.0) -> float:
-    """Steps per wall second of fly_climb, the same climb in this process."""
-    started = time.perf_counter()
-    loops = steps = 0
-    while time.perf_counter() - started < min_wall_s or loops < 3:
-        steps += len(fly_climb(config).t_s) - 1
-        loops += 1
-    return steps / (time.perf_counter() - started)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,16 +1,19 @@
-"""Benchmark of the sweeps: the compiled batch engine against the numpy one on the same climbs,
-then the full shipped sweeps on the compiled engine with wall time, climbs per second and peak
-memory, the estimate for the paper's dataset and the share of the arithmetic floor (10^7
-climb-steps per second per core), beside the paper's 0.02 s per climb and about 4 h.
+"""Benchmark of the sweeps: the three batch engines (numpy, the scalar compiled kernel, the
+vector kernel) on the same climbs, then the full shipped sweeps on the vector engine with wall
+time, the share of it spent flying, climbs per second and peak memory, the estimate for the
+paper's dataset and the share of the arithmetic floor (10^7 climb-steps per second per core),
+beside the paper's 0.02 s per climb and about 4 h; first, the in-process loop's steps per
+second (the demo climb, fly_climb), a yardstick of the machine's speed that day.
 
     bench_sweep                        # all parts
     bench_sweep --no-full              # only the engines on the same climbs
     bench_sweep --loop                 # also fly_climb one at a time on some of them
     bench_sweep --step-study           # only the step-size study behind dt_s (a few minutes)
 
-The engines fly one random chunk's worth of grid points of each config in this process, on one
-thread, the numpy engine first; the compiled kernel is loaded from numba's cache before (its
-cold compile is timed in a child process with an empty cache, its load here: both printed).
+The engines fly one random chunk's worth of grid points of each config with its draws and
+filter in this process, on one thread, the numpy engine first; the kernels are loaded from
+numba's cache before (their cold compiles are timed in a child process with an empty cache,
+their loads here: both printed).
 The full sweeps run as the ``sweep`` command in a child process (a local Dask cluster, one
 worker per core); peak memory is the largest summed RSS of that process and its workers,
 sampled every 0.2 s with psutil, and the largest single process (ru_maxrss).
@@ -33,8 +36,11 @@ import numpy as np
 import psutil
 
 from soaring_common.cli import OneLineParser
+from soaring_sim.bench.reference_loop import in_process_steps_per_s
 from soaring_sim.core import compiled
-from soaring_sim.core.batch import fly_batch
+from soaring_sim.core.batch import SampleSpec, fly_batch
+from soaring_sim.core.compiled.equality import batch_differences
+from soaring_sim.sweep.chunks import DEFAULT_ENGINE, FILTERS
 from soaring_sim.sweep.config import SweepConfig, load_sweep_config
 from soaring_sim.sweep.step_study import format_study, grid_points, point_config, step_study
 from soaring_sim.vehicles import fly_climb
@@ -46,44 +52,63 @@ PAPER_DATASET_H = 4.0
 PAPER_SIMULATIONS = 311_040 + 373_248
 FLOOR_STEPS_PER_S = 1e7
 """The arithmetic floor of one core: climb-steps per second of a compiled loop (issue 14)."""
-TARGET_RATIO = 5.0
+TARGET_TO_NUMPY = 15.0
+TARGET_TO_COMPILED = 3.0
+TARGET_FLYING_SHARE = 0.85
 TARGET_BOTH_S = 25.0
-TARGET_PAPER_S = 30.0
+TARGET_AT_REFERENCE = 15_000
+"""The both-sweeps target holds when the reference loop runs at least this many steps/s."""
+
+
+BENCH_ENGINES = ('numpy', 'compiled', 'vector')
 
 
 def engines_on_same_climbs(config: SweepConfig, climbs: int, seed: int) -> dict[str, Any]:
-    """Both engines on the same ``climbs`` random grid points (one batch per objective, one
-    thread): climbs and climb-steps per second of each, and how far their results are apart."""
+    """The three engines on the same ``climbs`` random grid points with the config's own draws
+    and filter (one batch per objective, one thread each): climbs and climb-steps per second,
+    and how the compiled engines' results stand to the numpy engine's (the scalar kernel's bit
+    for bit, the vector kernel's by equality.batch_differences)."""
     configs = [point_config(config, g, c) for g, c in grid_points(config, climbs, seed)]
     out: dict[str, Any] = {'climbs': len(configs)}
     results = {}
-    for engine in ('numpy', 'compiled'):
+    for engine in BENCH_ENGINES:
         began = time.perf_counter()
-        results[engine] = _by_objective(engine, configs)
+        results[engine] = _by_objective(engine, configs, config)
         seconds = time.perf_counter() - began
         steps = int(sum(r.steps.sum() for r in results[engine]))
         out[engine] = {'s': seconds, 'per_s': len(configs) / seconds,
                        'steps_per_s': steps / seconds}
-    a, b = results['numpy'], results['compiled']
+    pairs = list(zip(results['numpy'], results['compiled'], strict=True))
     out['identical'] = all(np.array_equal(x.delta_E_J, y.delta_E_J) and
                            np.array_equal(x.end_code, y.end_code) and
-                           np.array_equal(x.steps, y.steps) for x, y in zip(a, b, strict=True))
-    out['max_dE_diff'] = max(float(np.max(np.abs(x.delta_E_J - y.delta_E_J)))
-                            for x, y in zip(a, b, strict=True))
+                           np.array_equal(x.steps, y.steps) for x, y in pairs)
+    differences = [d for x, y in zip(results['numpy'], results['vector'], strict=True)
+                   for d in batch_differences(x, y)]
+    out['vector_differences'] = differences
     return out
 
 
-def _by_objective(engine: str, configs: list) -> list:
+def _by_objective(engine: str, configs: list, config: SweepConfig) -> list:
     groups: dict[str, list] = {}
     for c in configs:
         groups.setdefault(c.objective, []).append(c)
-    return [compiled.fly_batch_with(engine, group, threads=1) for group in groups.values()]
+    spec = SampleSpec(resamples=config.resamples, seed=config.sample_seed,
+                      every_steps=config.every_steps,
+                      keep=FILTERS[config.selection.sample_filter], order=config.sample_order)
+    return [compiled.fly_batch_with(engine, group, threads=1, samples=spec,
+                                    sample_floor_mps=np.array([config.floor_mps(c.species)
+                                                               for c in group]))
+            for group in groups.values()]
 
 
-def cold_compile_s() -> float:
-    """Seconds to compile the kernel with an empty numba cache, in a child process."""
+def _verdict(met: bool) -> str:
+    return 'met' if met else 'MISSED'
+
+
+def cold_compile_s(which: str) -> float:
+    """Seconds to compile kernel ``which`` with an empty numba cache, in a child process."""
     with tempfile.TemporaryDirectory(prefix='bench_sweep-numba-') as cache:
-        code = ('from soaring_sim.core import compiled; compiled.warm_up(); '
+        code = (f'from soaring_sim.core import compiled; compiled.warm_up({which!r}); '
                 'print(sum(compiled.COMPILE_S.values()))')
         done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                               env=os.environ | {'NUMBA_CACHE_DIR': cache}, check=True)
@@ -118,7 +143,7 @@ def _batch_s(configs: list) -> float:
 
 
 def full_sweep(path: Path, out: Path, workers: int | None,
-               engine: str = 'compiled') -> dict[str, float]:
+               engine: str = DEFAULT_ENGINE) -> dict[str, float]:
     """Run ``sweep`` on a shipped config in a child process; wall time, peak memory and the
     climb-steps flown (from the chunk files)."""
     argv = [sys.executable, '-m', 'soaring_sim.sweep.command', str(path), '--out', str(out),
@@ -146,6 +171,7 @@ def full_sweep(path: Path, out: Path, workers: int | None,
         with np.load(chunk) as data:
             steps += int(data['steps'].sum())
     return {'wall_s': wall_s, 'fly_s': summary['fly_s'], 'bag_s': summary['bag_s'],
+            'flying_s': summary.get('flying_s', 0.0),
             'steps': steps, 'engine': summary.get('engine', engine),
             'climbs': summary['climbs_flown'], 'peak_tree_mb': peak / 2**20,
             'stdout': stdout, 'bag_mb': _size_mb(out / 'bag'),
@@ -173,8 +199,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--no-full', action='store_true', help='skip the full sweeps')
     parser.add_argument('--no-cold-compile', action='store_true',
                         help='skip timing a compile with an empty numba cache')
-    parser.add_argument('--engine', choices=compiled.ENGINES, default='compiled',
-                        help='engine of the full sweeps (default compiled)')
+    parser.add_argument('--engine', choices=compiled.ENGINES, default=DEFAULT_ENGINE,
+                        help=f'engine of the full sweeps (default {DEFAULT_ENGINE})')
     parser.add_argument('--workers', type=int, default=None,
                         help='workers of the local cluster (default: cores)')
     parser.add_argument('--keep', type=Path, default=None, metavar='DIR',
@@ -193,33 +219,42 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     problem = compiled.engine_problem()
     if problem:
-        print(f'compiled engine: not available ({problem}); only the numpy engine runs')
+        print(f'compiled engines: not available ({problem}); only the numpy engine runs')
         return 0
+    reference = in_process_steps_per_s()
+    print(f'reference: the in-process loop of the demo climb ran {reference:,.0f} steps/s in '
+          f'this process (fly_climb, one step at a time; the machine\'s speed today)', flush=True)
     if not args.no_cold_compile:
-        print(f'compiled engine: cold compile (empty numba cache, child process) '
-              f'{cold_compile_s():.1f} s', flush=True)
-    compiled.warm_up()
-    print(f'compiled engine: kernel ready here in {sum(compiled.COMPILE_S.values()):.2f} s '
-          f'(tracing the source {compiled.COMPILE_S["twins"]:.2f} s, numba\'s cache or a compile '
-          f'{compiled.COMPILE_S["kernel_libm"]:.2f} s)', flush=True)
-    print('\nthe engines on the same random grid points, one thread each (climbs/s per core; '
-          'climb-steps/s against the floor of 10^7 per core)')
-    print(f'{"config":<12}{"dt_s":>7}{"climbs":>8}{"numpy /s":>10}{"compiled /s":>13}'
-          f'{"ratio":>7}{"Msteps/s":>10}{"floor":>7}  results')
-    ratios = []
+        for which in compiled.KERNELS:
+            print(f'{which} kernel: cold compile (empty numba cache, child process) '
+                  f'{cold_compile_s(which):.1f} s', flush=True)
+    for which in compiled.KERNELS:
+        compiled.warm_up(which)
+        print(f'{which} kernel: ready here in {compiled.COMPILE_S[f"kernel_{which}"]:.2f} s '
+              '(numba\'s cache, or a compile)', flush=True)
+    print('\nthe engines on the same random grid points with each config\'s draws, one thread '
+          'each (climbs/s per core; climb-steps/s against the floor of 10^7 per core)')
+    print(f'{"config":<12}{"climbs":>7}{"numpy /s":>10}{"compiled /s":>12}{"vector /s":>11}'
+          f'{"v/numpy":>9}{"v/comp":>8}{"Msteps/s":>9}{"floor":>7}  results')
+    to_numpy, to_compiled = [], []
     for config in configs:
         r = engines_on_same_climbs(config, args.climbs or config.chunk_size, seed=1)
-        ratio = r['compiled']['per_s'] / r['numpy']['per_s']
-        ratios.append(ratio)
-        same = ('identical' if r['identical'] else
-                f'max |delta_E difference| {r["max_dE_diff"]:.1e} J')
-        print(f'{config.name:<12}{config.fixed.get("dt_s", 0.0025):>7g}{r["climbs"]:>8}'
-              f'{r["numpy"]["per_s"]:>10.0f}{r["compiled"]["per_s"]:>13.0f}{ratio:>7.1f}'
-              f'{r["compiled"]["steps_per_s"] / 1e6:>10.2f}'
-              f'{r["compiled"]["steps_per_s"] / FLOOR_STEPS_PER_S:>7.0%}  {same}', flush=True)
-    print(f'target: compiled at least {TARGET_RATIO:g}x numpy per core: '
-          f'{"met" if min(ratios) >= TARGET_RATIO else "MISSED"} '
-          f'({", ".join(f"{x:.1f}x" for x in ratios)})')
+        to_numpy.append(r['vector']['per_s'] / r['numpy']['per_s'])
+        to_compiled.append(r['vector']['per_s'] / r['compiled']['per_s'])
+        far = [d for d in r['vector_differences'] if not d.allowed]
+        same = (f'compiled {"identical" if r["identical"] else "NOT identical"}; vector: '
+                f'{len(far)} climbs beyond tolerance, '
+                f'{len(r["vector_differences"]) - len(far)} ending one step apart')
+        print(f'{config.name:<12}{r["climbs"]:>7}{r["numpy"]["per_s"]:>10.0f}'
+              f'{r["compiled"]["per_s"]:>12.0f}{r["vector"]["per_s"]:>11.0f}'
+              f'{to_numpy[-1]:>9.1f}{to_compiled[-1]:>8.1f}'
+              f'{r["vector"]["steps_per_s"] / 1e6:>9.2f}'
+              f'{r["vector"]["steps_per_s"] / FLOOR_STEPS_PER_S:>7.0%}  {same}', flush=True)
+    print(f'target: vector at least {TARGET_TO_NUMPY:g}x numpy per core: '
+          f'{_verdict(min(to_numpy) >= TARGET_TO_NUMPY)} '
+          f'({", ".join(f"{x:.1f}x" for x in to_numpy)}); at least {TARGET_TO_COMPILED:g}x the '
+          f'scalar compiled kernel: {_verdict(min(to_compiled) >= TARGET_TO_COMPILED)} '
+          f'({", ".join(f"{x:.1f}x" for x in to_compiled)})')
     if args.loop:
         print('\nclimbs per second on one core: fly_climb one at a time and fly_batch (numpy) '
               'on the same random grid points, then on a chunk\'s worth holding them')
@@ -235,12 +270,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.no_full:
         return 0
     root = args.keep or Path(tempfile.mkdtemp(prefix='bench_sweep-'))
-    total_wall = total_climbs = total_fly = total_steps = 0.0
+    total_wall = total_climbs = total_flying = total_steps = 0.0
+    shares = []
     workers = args.workers or os.cpu_count() or 1
-    print(f'\nfull sweeps on the {args.engine} engine, a local cluster of {workers} workers')
-    print(f'{"full sweep":<12}{"climbs":>9}{"wall s":>8}{"fly s":>7}{"bag s":>7}'
-          f'{"climbs/s":>10}{"s/climb":>10}{"peak MB":>9}{"bag MB":>8}{"chunks MB":>10}'
-          f'{"floor":>7}')
+    print(f'\nfull sweeps on the {args.engine} engine, a local cluster of {workers} workers; '
+          '"flying": the seconds the workers spent in the engine, summed, over workers x wall')
+    print(f'{"full sweep":<12}{"climbs":>9}{"wall s":>8}{"flying":>8}{"bag s":>7}'
+          f'{"climbs/s":>10}{"peak MB":>9}{"bag MB":>8}{"chunks MB":>10}{"floor":>7}')
     try:
         for name, config in zip(SHIPPED, configs, strict=True):
             out = root / config.name
@@ -248,34 +284,39 @@ def main(argv: list[str] | None = None) -> int:
             r = full_sweep(CONFIGS_DIR / name, out, args.workers, args.engine)
             total_wall += r['wall_s']
             total_climbs += r['climbs']
-            total_fly += r['fly_s']
+            total_flying += r['flying_s']
             total_steps += r['steps']
-            floor = r['steps'] / r['fly_s'] / workers / FLOOR_STEPS_PER_S
-            print(f'{config.name:<12}{r["climbs"]:>9,}{r["wall_s"]:>8.1f}{r["fly_s"]:>7.1f}'
+            shares.append(r['flying_s'] / (workers * r['wall_s']))
+            floor = r['steps'] / max(r['flying_s'], 1e-9) / FLOOR_STEPS_PER_S
+            print(f'{config.name:<12}{r["climbs"]:>9,}{r["wall_s"]:>8.1f}{shares[-1]:>8.0%}'
                   f'{r["bag_s"]:>7.1f}{r["climbs"] / r["wall_s"]:>10.0f}'
-                  f'{r["wall_s"] / r["climbs"]:>10.2e}{r["peak_tree_mb"]:>9.0f}'
-                  f'{r["bag_mb"]:>8.0f}{r["chunks_mb"]:>10.0f}{floor:>7.0%}', flush=True)
+                  f'{r["peak_tree_mb"]:>9.0f}{r["bag_mb"]:>8.0f}{r["chunks_mb"]:>10.0f}'
+                  f'{floor:>7.0%}', flush=True)
     finally:
         if args.keep is None:
             shutil.rmtree(root, ignore_errors=True)
     largest = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     paper_s = PAPER_S_PER_CLIMB * PAPER_SIMULATIONS
-    print(f'both sweeps: {int(total_climbs):,} climbs in {total_wall:.0f} s '
-          f'({total_wall / 60:.1f} min, {total_wall / total_climbs:.2e} s per climb); '
-          f'largest single process {largest:.0f} MB (ru_maxrss)')
+    print(f'both sweeps: {int(total_climbs):,} climbs in {total_wall:.1f} s '
+          f'({total_wall / total_climbs:.2e} s per climb); largest single process '
+          f'{largest:.0f} MB (ru_maxrss)')
     print(f'paper: {PAPER_S_PER_CLIMB} s per climb (Simulink), about {PAPER_DATASET_H:g} h for '
           f'its dataset ({PAPER_SIMULATIONS:,} simulations x {PAPER_S_PER_CLIMB} s = '
           f'{paper_s / 3600:.1f} h); here {PAPER_S_PER_CLIMB / (total_wall / total_climbs):.0f} '
           'times faster per climb')
     estimate = total_wall / total_climbs * PAPER_SIMULATIONS
-    print(f'the paper\'s {PAPER_SIMULATIONS:,} climbs at this rate: about {estimate:.0f} s wall '
-          f'({total_fly / total_climbs * PAPER_SIMULATIONS:.0f} s of it flying); climb-steps '
-          f'{total_steps / total_fly / workers / 1e6:.2f} M/s per worker while flying '
-          f'({total_steps / total_fly / workers / FLOOR_STEPS_PER_S:.0%} of the floor)')
-    print(f'target: both full sweeps in at most {TARGET_BOTH_S:g} s: '
-          f'{"met" if total_wall <= TARGET_BOTH_S else "MISSED"} ({total_wall:.1f} s); '
-          f'the paper\'s dataset in at most {TARGET_PAPER_S:g} s: '
-          f'{"met" if estimate <= TARGET_PAPER_S else "MISSED"} ({estimate:.1f} s)')
+    print(f'the paper\'s {PAPER_SIMULATIONS:,} climbs at this rate: about {estimate:.0f} s wall; '
+          f'climb-steps {total_steps / max(total_flying, 1e-9) / 1e6:.2f} M/s per worker while '
+          f'flying ({total_steps / max(total_flying, 1e-9) / FLOOR_STEPS_PER_S:.0%} of the floor)')
+    print(f'target: flying at least {TARGET_FLYING_SHARE:.0%} of each full sweep\'s wall time: '
+          f'{_verdict(min(shares) >= TARGET_FLYING_SHARE)} '
+          f'({", ".join(f"{x:.0%}" for x in shares)})')
+    day = (f'the reference loop ran {reference:,.0f} steps/s, '
+           f'{"at or above" if reference >= TARGET_AT_REFERENCE else "below"} the '
+           f'{TARGET_AT_REFERENCE:,} the target is set at')
+    print(f'target: both full sweeps in at most {TARGET_BOTH_S:g} s when the reference loop runs '
+          f'{TARGET_AT_REFERENCE:,} steps/s or more: {_verdict(total_wall <= TARGET_BOTH_S)} '
+          f'({total_wall:.1f} s; {day})')
     return 0
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,7 +27,7 @@ from soaring_sim.core.batch import (
     all_instants,
     upwind_instants,
 )
-from soaring_sim.core.compiled import fly_batch_with
+from soaring_sim.core.compiled import KERNELS, fly_batch_with, fly_grid_compiled, resolve_engine
 from soaring_sim.core.version import code_version
 from soaring_sim.sweep.config import SweepConfig
 from soaring_sim.sweep.grid_sample import GridSample
@@ -38,6 +39,9 @@ CLIMB_ARRAYS = ('climb_id', 'delta_E_J', 'n_max', 't_f_s', 'end_code', 'steps', 
 arrays of shape (n, resamples) (see batch.BatchResult: ``any_passing`` and ``drawn_passing``
 give both draw orders' data points, whichever order filled the samples)."""
 MANIFEST = 'sweep.json'
+FLYING_S = 'flying_s'
+"""A chunk file's seconds of flying: the batch engine's call, its inputs built and its results
+out, on the worker that flew it (a 0-d array)."""
 
 
 class SweepError(Exception):
@@ -110,11 +114,19 @@ def fly_chunk(config: SweepConfig, chunk: Chunk,
     spec = SampleSpec(resamples=config.resamples, seed=config.sample_seed,
                       every_steps=config.every_steps, keep=FILTERS[config.selection.sample_filter],
                       order=config.sample_order)
-    configs = config.climb_configs_at(chunk.group, chunk.indices())
     floor = np.full(len(ids), config.floor_mps(species))
-    result = fly_batch_with(engine, configs, climb_ids=ids, samples=spec, sample_floor_mps=floor,
-                            threads=1)
+    engine = resolve_engine(engine)
+    began = time.perf_counter()
+    if engine in KERNELS:  # the kernel's columns straight from the grid: no config per climb
+        result = fly_grid_compiled(config.base_config(chunk.group),
+                                   config.axis_values(chunk.indices()), climb_ids=ids,
+                                   samples=spec, sample_floor_mps=floor, threads=1, which=engine)
+    else:
+        result = fly_batch_with(engine, config.climb_configs_at(chunk.group, chunk.indices()),
+                                climb_ids=ids, samples=spec, sample_floor_mps=floor)
+    flying_s = time.perf_counter() - began
     out = {'climb_id': ids} | {name: getattr(result, name) for name in CLIMB_ARRAYS[1:]}
+    out[FLYING_S] = np.array(flying_s)
     out['drawn_passing'] = result.drawn_passing
     return out | {f'sample_{name}': result.samples[name] for name in SAMPLE_FIELDS}
 

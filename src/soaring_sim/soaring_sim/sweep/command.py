@@ -279,7 +279,8 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
                'sample': None if args.grid_sample is None else args.grid_sample.as_dict(),
                'flown': describe(config.combinations(), args.limit, args.grid_sample),
                'counts': outcome.counts, 'messages': messages, 'fly_s': outcome.fly_s,
-               'climbs_flown': flown, 'bag_s': outcome.bag_s, 'wall_s': wall_s,
+               'climbs_flown': flown, 'flying_s': outcome.flying_s, 'bag_s': outcome.bag_s,
+               'wall_s': wall_s,
                'engine': resolve_engine(args.engine), 'feedback_sample': feedback,
                'code_version': code_version()}
     (out / 'summary.json').write_text(jsonio.dumps(summary))

@@ -24,6 +24,7 @@ from soaring_sim.sweep.assembly import write_bag
 from soaring_sim.sweep.bag import read_sweep
 from soaring_sim.sweep.chunks import (
     DEFAULT_ENGINE,
+    FLYING_S,
     Chunk,
     SweepError,
     chunk_path,
@@ -143,6 +144,8 @@ class SweepOutcome:
     chunks: int
     flown: list[Chunk]
     fly_s: float
+    flying_s: float = 0.0
+    """Seconds the workers spent flying the chunks of this run, summed over workers."""
     bag_s: float = 0.0
     messages: dict[str, int] | None = None
 
@@ -175,9 +178,20 @@ def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
         if bar is not None:
             bar.close()
     fly_s = time.perf_counter() - started
+    flying_s = sum(flying_seconds(out_dir, config, chunk) for chunk in flown)
     if missing_chunks(out_dir, config, chunks):
-        return SweepOutcome(bag=None, counts=None, chunks=len(chunks), flown=flown, fly_s=fly_s)
+        return SweepOutcome(bag=None, counts=None, chunks=len(chunks), flown=flown, fly_s=fly_s,
+                            flying_s=flying_s)
     started = time.perf_counter()
     counts, messages = write_bag(config, out_dir, chunks, limit, sample)
     return SweepOutcome(bag=out_dir / 'bag', counts=counts, chunks=len(chunks), flown=flown,
-                        fly_s=fly_s, bag_s=time.perf_counter() - started, messages=messages)
+                        fly_s=fly_s, flying_s=flying_s, bag_s=time.perf_counter() - started,
+                        messages=messages)
+
+
+def flying_seconds(out_dir: Path, config: SweepConfig, chunk: Chunk) -> float:
+    """A finished chunk's seconds of flying (0 for a file written before they were kept)."""
+    import numpy as np
+
+    with np.load(chunk_path(out_dir, config, chunk)) as data:
+        return float(data[FLYING_S]) if FLYING_S in data.files else 0.0

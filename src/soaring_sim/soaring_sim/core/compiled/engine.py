@@ -6,6 +6,7 @@ numba loads here only when a batch is first flown (``kernel``), so importing thi
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import os
 import subprocess
@@ -20,6 +21,7 @@ import numpy as np
 
 from soaring_sim.core.batch import (
     DRAWN_STATE,
+    SHARED_FIELDS,
     BatchResult,
     SampleSpec,
     _Draws,
@@ -31,7 +33,7 @@ from soaring_sim.core.batch import (
 from soaring_sim.core.climb import initial_state
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import DERIVED_NAMES
-from soaring_sim.core.model import Airframe, LogWind
+from soaring_sim.core.model import CL, GAMMA, N_STATES, PHI, PSI, VA, Z, Airframe, LogWind
 from wind_sensor.measurement import SOURCE_QUANTITY
 
 ENGINES = ('vector', 'compiled', 'numpy')
@@ -192,16 +194,7 @@ def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray 
     result; ``threads`` (default: numba's current count) run the climbs in parallel."""
     if not configs:
         raise ValueError('no climbs to fly')
-    run = kernel(which)
-    from soaring_sim.core.compiled.kernel import FILTER_CODES, Climbs, Results, Settings
-
-    if samples is not None and samples.keep not in FILTER_CODES:
-        raise ValueError(f'the compiled engine knows the sample filters '
-                         f'{", ".join(f.__name__ for f in FILTER_CODES)}')
     shared = shared_settings(configs)
-    count = len(configs)
-    ids = np.arange(count, dtype=np.uint64) if climb_ids is None else np.asarray(
-        climb_ids, dtype=np.uint64)
     airframes: dict[tuple, Airframe] = {}  # ClimbConfig.airframe of species and overrides
 
     def airframe_of(c: ClimbConfig) -> Airframe:
@@ -211,17 +204,70 @@ def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray 
         return airframes[key]
 
     frames = [airframe_of(c) for c in configs]
-    VW = _column([c.VW_ref_mps for c in configs])
+    columns = {name: _column([getattr(a, name) for a in frames]) for name in AIRFRAME_COLUMNS}
+    columns |= {name: _column([getattr(c, name) for c in configs]) for name in CLIMB_COLUMNS}
+    columns['x0'] = np.ascontiguousarray(np.stack([initial_state(c) for c in configs], axis=1))
+    return _fly_columns(which, shared, columns, climb_ids, samples, sample_floor_mps, threads)
+
+
+AIRFRAME_COLUMNS = ('m_kg', 'S_m2', 'AR', 'CD0', 'oswald_e')
+CLIMB_COLUMNS = ('VW_ref_mps', 'omega_radps', 'a1', 'a2', 'dither_phase_deg')
+AIRFRAME_SETTINGS = ('species', 'm_kg', 'S_m2', 'AR', 'vehicle')
+"""ClimbConfig fields that change the airframe (or the vehicle): a grid over them flies
+through ``fly_batch_compiled``'s configs."""
+
+
+def fly_grid_compiled(base: ClimbConfig, axes: dict[str, np.ndarray], *,
+                      climb_ids: np.ndarray | None = None, samples: SampleSpec | None = None,
+                      sample_floor_mps: np.ndarray | None = None, threads: int | None = None,
+                      which: str = 'vector') -> BatchResult:
+    """``fly_batch_compiled`` of the climbs ``base`` with each of ``axes``' fields set to the
+    arrays' values (climb i: ``axes[name][i]``), built as columns, without a ClimbConfig per
+    climb (a sweep chunk's thousands); the values are assumed checked (a sweep config checks
+    its axes when loaded). Axes over the shared settings or the airframe fly the configs."""
+    count = len(next(iter(axes.values())))
+    if set(axes) & {*SHARED_FIELDS, *AIRFRAME_SETTINGS}:
+        configs = [dataclasses.replace(base, **{n: v[i] for n, v in axes.items()})
+                   for i in range(count)]
+        return fly_batch_compiled(configs, climb_ids=climb_ids, samples=samples,
+                                  sample_floor_mps=sample_floor_mps, threads=threads,
+                                  which=which)
+    shared = shared_settings([base])
+
+    def column(name: str) -> np.ndarray:
+        return _column(axes[name] if name in axes else np.full(count, getattr(base, name)))
+
+    airframe = base.airframe()
+    columns = {name: np.full(count, float(getattr(airframe, name))) for name in AIRFRAME_COLUMNS}
+    columns |= {name: column(name) for name in CLIMB_COLUMNS}
+    x0 = np.zeros((N_STATES, count))  # climb.initial_state, a column per climb
+    x0[Z], x0[VA], x0[CL] = column('z0_m'), column('V0_mps'), column('CL0')
+    for row, name in ((GAMMA, 'gamma0_deg'), (PSI, 'psi0_deg'), (PHI, 'phi_deg')):
+        x0[row] = np.radians(column(name))  # math.radians' x * (pi / 180), the same bits
+    columns['x0'] = x0
+    return _fly_columns(which, shared, columns, climb_ids, samples, sample_floor_mps, threads)
+
+
+def _fly_columns(which: str, shared: ClimbConfig, columns: dict[str, np.ndarray],
+                 climb_ids: np.ndarray | None, samples: SampleSpec | None,
+                 sample_floor_mps: np.ndarray | None, threads: int | None) -> BatchResult:
+    """Fly the climbs of ``columns`` (x0 (8, N) and the per-climb settings) sharing
+    ``shared``'s settings on kernel ``which``."""
+    run = kernel(which)
+    from soaring_sim.core.compiled.kernel import FILTER_CODES, Climbs, Results, Settings
+
+    if samples is not None and samples.keep not in FILTER_CODES:
+        raise ValueError(f'the compiled engine knows the sample filters '
+                         f'{", ".join(f.__name__ for f in FILTER_CODES)}')
+    count = columns['x0'].shape[1]
+    ids = np.arange(count, dtype=np.uint64) if climb_ids is None else np.asarray(
+        climb_ids, dtype=np.uint64)
+    VW = columns['VW_ref_mps']
     climbs = Climbs(
-        x0=np.ascontiguousarray(np.stack([initial_state(c) for c in configs], axis=1)),
-        ids=np.ascontiguousarray(ids),
-        **{name: _column([getattr(a, name) for a in frames])
-           for name in ('m_kg', 'S_m2', 'AR', 'CD0', 'oswald_e')},
-        VW_ref_mps=VW,
+        x0=np.ascontiguousarray(columns['x0']), ids=np.ascontiguousarray(ids),
+        **{name: columns[name] for name in (*AIRFRAME_COLUMNS, *CLIMB_COLUMNS)},
         shear_scale_mps=_column(LogWind(VW_ref_mps=VW, z_ref_m=shared.z_ref_m,
                                         h0_m=shared.h0_m).shear_scale_mps),
-        **{name: _column([getattr(c, name) for c in configs])
-           for name in ('omega_radps', 'a1', 'a2', 'dither_phase_deg')},
         sample_floor_mps=(np.zeros(count) if sample_floor_mps is None
                           else _column(np.broadcast_to(sample_floor_mps, (count,)))))
     settings = Settings(

@@ -150,21 +150,22 @@ def passes_filter(x, plant, floor_mps, filter_code):  # noqa: ANN001, ANN201
     return floor_ok(x, 0.0, plant, floor_mps)
 
 
-@njit(nogil=True)
-def offer_instant(c, k, x, passes, s, climbs, out, best_any, best_passing):  # noqa: ANN001, ANN201
+@inline
+def offer_instant(c, k, x, passes, s, climbs, out, best_any, best_passing, row):  # noqa: ANN001, ANN201
     """``batch._draw`` for climb c's instant at step k (state ``x``, passing the filter or
     not): offered to every resample as the draw among all candidates and among the passing
-    ones; ``best_any``/``best_passing`` (R,) hold the climb's largest keys so far."""
+    ones; row ``row`` of ``best_any``/``best_passing`` (., R) holds the climb's largest keys so
+    far (a row index, not a row: a view would be an allocation per draw)."""
     out.any_passing[c] |= passes
     for r in range(s.resamples):
         kr = key(np.uint64(s.seed), climbs.ids[c], np.uint64(k), np.uint64(r + 1))
         take = False
-        if kr > best_any[r]:
-            best_any[r] = kr
+        if kr > best_any[row, r]:
+            best_any[row, r] = kr
             out.drawn_passing[c, r] = passes
             take = not s.filter_first
-        if passes and kr > best_passing[r]:
-            best_passing[r] = kr
+        if passes and kr > best_passing[row, r]:
+            best_passing[row, r] = kr
             take = take or s.filter_first
         if take:
             out.drawn[0, c, r] = stamp(k, s.dt_s)
@@ -185,8 +186,8 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
     x = make_state((x0[0, i], x0[1, i], x0[2, i], x0[3, i], x0[4, i], x0[5, i], x0[6, i],
                     x0[7, i]))
     E0 = derived(x, airframe, wind)[E_ROW]
-    best_any = np.zeros(s.resamples, dtype=np.uint64)
-    best_passing = np.zeros(s.resamples, dtype=np.uint64)
+    best_any = np.zeros((1, s.resamples), dtype=np.uint64)
+    best_passing = np.zeros((1, s.resamples), dtype=np.uint64)
     lo, hi, top = np.inf, -np.inf, -np.inf
     code = 0
     k = 0
@@ -197,7 +198,7 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
         hi = np.maximum(hi, x[CL])
         if s.resamples and (k % s.every_steps == 0 or code != 0):  # batch._draw, one climb
             passes = passes_filter(x, plant, climbs.sample_floor_mps[i], s.filter_code)
-            offer_instant(i, k, x, passes, s, climbs, out, best_any, best_passing)
+            offer_instant(i, k, x, passes, s, climbs, out, best_any, best_passing, 0)
         if code != 0:
             out.delta_E_J[i] = d[E_ROW] - E0
             out.t_f_s[i] = stamp(k, s.dt_s)

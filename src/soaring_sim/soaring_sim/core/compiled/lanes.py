@@ -5,24 +5,25 @@ each step into AVX2 code that works four climbs to an instruction.
 ``F[ROW + lane]``, ``I[row, lane]``). Each pass over the lanes has two loops:
 
 - the step, vectorized: for every lane, the derived quantities of its state, the ESC law, the
-  limited command, the RK4 step and the end checks: the same twins of the model's own source
-  as the scalar kernel (soaring_sim.core.compiled.kernel), compiled in the VECTOR flavor
+  limited command, the RK4 step, the end checks and the sample filter: the same twins of the
+  model's own source as the scalar kernel (soaring_sim.core.compiled.kernel), compiled in the
+  VECTOR flavor
   (soaring_sim.core.compiled.vector_math: branch-free polynomial sin, cos and log, everything
   inlined, so the loop has no call and no branch LLVM cannot turn into a select);
 - the bookkeeping, scalar: the draws of the due instants (the scalar kernel's own
-  ``offer_instant``, libm for the filter's ground speed), the end of a finished climb (its
+  ``offer_instant``), the end of a finished climb (its
   results written as the scalar kernel writes them), and the lane refilled with the next climb;
   lanes left empty at the end are compacted, so the last long climbs do not drag a wide pass.
 
-Restated here, not generated from the model (tests/soaring_sim/core/compiled/test_lanes.py
-holds the kernels equal within tolerance):
+Restated here, not generated from the model (tests/soaring_sim/core/test_vector_kernel.py
+holds the kernel equal to the numpy engine within tolerance):
 
 - the roll angle's cosine and sine, taken once per climb with libm (``math.cos``/``math.sin``)
   and handed to ``model.rolled_state_derivative``: the roll rate is 0 in these climbs, so every
   RK4 stage has the climb's phi (state_derivative takes them of the stage's phi, the same value);
-- the step times ``step_time_s(k)`` and ``step_time_s(k + 1)`` kept per lane by the bookkeeping
-  loop (the rounding to the nanosecond converts to integers, which AVX2 cannot do four at a
-  time).
+- the step times ``simtime.step_time_s(k)``, worked out on floats (``_step_time``: the same
+  rounding to the nanosecond, bit for bit, without the integer AVX2 cannot convert four at a
+  time), so the step loop takes them itself.
 
 Its results equal the numpy engine's within soaring_sim.core.compiled.equality's tolerances,
 not bit for bit: its sin, cos and log are within a couple of ulp of libm's, not equal.
@@ -40,11 +41,13 @@ from numba.extending import overload
 
 import soaring_sim.core.compiled.vector_math as vector_math
 from esc_controller.law import lift_rate_command
+from soaring_common.simtime import NS_PER_S
 from soaring_sim.core.batch import airspeed_floor_instants, upwind_instants
 from soaring_sim.core.climb import end_checks, limited_lift_rate
 from soaring_sim.core.compiled.kernel import (
     ALL,
     CHECK_CODES,
+    DRAWN_INDEX,
     E_ROW,
     N_ROW,
     UPWIND,
@@ -55,14 +58,13 @@ from soaring_sim.core.compiled.kernel import (
     derived,
     offer_instant,
     source_digest,
-    stamp,
 )
 from soaring_sim.core.compiled.numba_types import inline, make_state, njit, state_rows, with_cl
 from soaring_sim.core.compiled.twins import twin
 from soaring_sim.core.compiled.vector_math import VECTOR, choose, maximum, minimum
 from soaring_sim.core.derived import DERIVED_NAMES, derived_rows
 from soaring_sim.core.integrator import rk4_step
-from soaring_sim.core.model import CL, PHI, rolled_state_derivative
+from soaring_sim.core.model import CL, GAMMA, PHI, PSI, VA, Z, rolled_state_derivative
 
 LANES = 16
 """Climbs in flight together (four AVX2 vectors of four doubles)."""
@@ -73,17 +75,20 @@ NARROWEST = 4
 # F[ROW + i], ROW a multiple of LANES known when compiling, so LLVM sees every access of the
 # step loop at a constant distance from the others and can prove that four lanes at a time do
 # not overlap (with the row length a run-time value it cannot, and does not vectorize).
-# Rows: the state (8 rows from X), the next state (from X_NEXT), the climb's settings, its
-# step times, its energy now and at the start, its running n and C_L range, its next end code,
-# whether its state passes the sample filter (1.0 or 0.0).
-(X, X_NEXT, M_KG, S_M2, AR, CD0, OSWALD_E, VW_REF, SHEAR_SCALE, OMEGA, A1, A2, PHASE, COS_PHI,
- SIN_PHI, FLOOR, T_NOW, T_NEXT, E_NOW, E_START, N_TOP, CL_LO, CL_HI, CODE_NEXT, PASSES) = (
-    LANES * row for row in (0, 8, *range(16, 39)))
-FLOAT_ROWS = 39
-# rows of the integer lane block I (LANES columns): the climb (-1: empty), its step, steps to
-# its next draw, its end code at the state
-CLIMB, STEP, DUE, CODE = range(4)
-INT_ROWS = 4
+# Rows: the state (8 rows from X; the step loop replaces it by the next state), the drawn
+# components of the state it stepped from (4 rows from DRAWN, in DRAWN_INDEX order), the
+# climb's settings, its step k (a float: exact below 2^53), the time of step k, its energy at
+# step k and at the start, its running n and C_L range, its end code at step k + 1, whether the
+# state at step k passes the sample filter (1.0 or 0.0).
+(X, DRAWN, M_KG, S_M2, AR, CD0, OSWALD_E, VW_REF, SHEAR_SCALE, OMEGA, A1, A2, PHASE, COS_PHI,
+ SIN_PHI, FLOOR, STEP, T_NOW, E_NOW, E_START, N_TOP, CL_LO, CL_HI, CODE_NEXT, PASSES) = (
+    LANES * row for row in (0, 8, *range(12, 35)))
+FLOAT_ROWS = 35
+# rows of the integer lane block I (LANES columns): the climb (-1: empty), steps to its next
+# draw, its end code at step k
+CLIMB, DUE, CODE = range(3)
+INT_ROWS = 3
+assert DRAWN_INDEX == (VA, GAMMA, PSI, Z)
 
 v_derived, v_law, v_limit, v_rk4, v_checks = (
     twin(derived_rows, VECTOR), twin(lift_rate_command, VECTOR), twin(limited_lift_rate, VECTOR),
@@ -138,26 +143,46 @@ def _plant(F, i, s):  # noqa: ANN001, ANN202
                      s.t_max_s)
 
 
+@inline
+def _step_time(k, dt_s):  # noqa: ANN001, ANN202
+    """simtime.step_time_s of a step held as a float: round(k dt 1e9) / 1e9, the rounding
+    half to even as Python's round, on floats (exact: integers below 2^53), so it vectorizes."""
+    return np.rint(k * dt_s * NS_PER_S) / NS_PER_S
+
+
 @njit(nogil=True)
 def _step_lanes(width, F, s):  # noqa: ANN001, ANN202
     """The vectorized loop: for lanes 0..width-1, the derived quantities at the state (E and
-    the running n, C_L range), the command, the next state and its end code."""
+    the running n, C_L range), the command, the next state (in place) and its end code."""
     for i in range(width):
         airframe, wind, plant = _airframe(F, i), _wind(F, i, s), _plant(F, i, s)
         gains = GainsTwin(F[OMEGA + i], F[A1 + i], F[A2 + i], F[PHASE + i])
+        t_now = _step_time(F[STEP + i], s.dt_s)
+        F[T_NOW + i] = t_now
         x = _state(F, X, i)
+        F[DRAWN + i], F[DRAWN + LANES + i] = x[VA], x[GAMMA]
+        F[DRAWN + 2 * LANES + i], F[DRAWN + 3 * LANES + i] = x[PSI], x[Z]
         d = v_derived(x, airframe, wind)
         F[PASSES + i] = _passes(x, plant, F[FLOOR + i], s.filter_code)
         F[E_NOW + i] = d[E_ROW]
         F[N_TOP + i] = maximum(F[N_TOP + i], d[N_ROW])
         F[CL_LO + i] = minimum(F[CL_LO + i], x[CL])
         F[CL_HI + i] = maximum(F[CL_HI + i], x[CL])
-        u = v_law(F[T_NOW + i], _pick(d, s.source), gains)
+        u = v_law(t_now, _pick(d, s.source), gains)
         held = (v_limit(x, u, plant), airframe, wind, F[COS_PHI + i], F[SIN_PHI + i])
         x_next = v_rk4(rolled_vehicle_rhs, x, s.dt_s, held)
         x_next = with_cl(x_next, minimum(maximum(x_next[CL], s.CL_min), s.CL_max))
-        F[CODE_NEXT + i] = _end_code(v_checks(x, x_next, F[T_NEXT + i], plant))
-        _store_state(F, X_NEXT, i, x_next)
+        t_next = _step_time(F[STEP + i] + 1.0, s.dt_s)
+        F[CODE_NEXT + i] = _end_code(v_checks(x, x_next, t_next, plant))
+        _store_state(F, X, i, x_next)
+
+
+@inline
+def _drawn_state(F, lane):  # noqa: ANN001, ANN202
+    """A State holding the drawn components of the state the last pass stepped from (the
+    others 0: offer_instant reads DRAWN_INDEX only)."""
+    return make_state((0.0, 0.0, F[DRAWN + 3 * LANES + lane], F[DRAWN + lane],
+                       F[DRAWN + LANES + lane], F[DRAWN + 2 * LANES + lane], 0.0, 0.0))
 
 
 # A tuple indexed by a variable compiles to a switch whose default raises IndexError: a branch
@@ -206,10 +231,10 @@ def _load(lane, c, climbs, s, F, I, best_any, best_passing):  # noqa: ANN001, AN
     F[PHASE + lane], F[FLOOR + lane] = climbs.dither_phase_deg[c], climbs.sample_floor_mps[c]
     F[COS_PHI + lane] = math.cos(climbs.x0[PHI, c])
     F[SIN_PHI + lane] = math.sin(climbs.x0[PHI, c])
-    F[T_NOW + lane], F[T_NEXT + lane] = stamp(0, s.dt_s), stamp(1, s.dt_s)
+    F[STEP + lane] = 0.0
     F[E_START + lane] = derived(_state(F, X, lane), _airframe(F, lane), _wind(F, lane, s))[E_ROW]
     F[N_TOP + lane], F[CL_LO + lane], F[CL_HI + lane] = -np.inf, np.inf, -np.inf
-    I[CLIMB, lane], I[STEP, lane], I[DUE, lane], I[CODE, lane] = c, 0, 0, 0
+    I[CLIMB, lane], I[DUE, lane], I[CODE, lane] = c, 0, 0
     best_any[lane, :] = 0
     best_passing[lane, :] = 0
 
@@ -231,7 +256,7 @@ def _finish(lane, out, F, I):  # noqa: ANN001, ANN202, E741
     out.delta_E_J[c] = F[E_NOW + lane] - F[E_START + lane]
     out.t_f_s[c] = F[T_NOW + lane]
     out.end_code[c] = I[CODE, lane]
-    out.steps[c] = I[STEP, lane]
+    out.steps[c] = int(F[STEP + lane])
     out.n_max[c], out.CL_min[c], out.CL_max[c] = F[N_TOP + lane], F[CL_LO + lane], F[CL_HI + lane]
 
 
@@ -258,8 +283,9 @@ def fly_in_lanes(first, stop, climbs, s, out):  # noqa: ANN001, ANN201
                 continue
             code = I[CODE, lane]
             if s.resamples and (I[DUE, lane] == 0 or code != 0):
-                offer_instant(c, I[STEP, lane], _state(F, X, lane), F[PASSES + lane] != 0.0,
-                              s, climbs, out, best_any[lane], best_passing[lane])
+                offer_instant(c, int(F[STEP + lane]), _drawn_state(F, lane),
+                              F[PASSES + lane] != 0.0, s, climbs, out, best_any, best_passing,
+                              lane)
             if code != 0:
                 _finish(lane, out, F, I)
                 if upcoming < stop:
@@ -269,14 +295,9 @@ def fly_in_lanes(first, stop, climbs, s, out):  # noqa: ANN001, ANN201
                     I[CLIMB, lane] = -1
                     active -= 1
                 continue
-            for j in range(8):
-                F[X + j * LANES + lane] = F[X_NEXT + j * LANES + lane]
-            k = I[STEP, lane] + 1
-            I[STEP, lane] = k
+            F[STEP + lane] += 1.0
             I[CODE, lane] = int(F[CODE_NEXT + lane])
             I[DUE, lane] = I[DUE, lane] - 1 if I[DUE, lane] > 0 else s.every_steps - 1
-            F[T_NOW + lane] = F[T_NEXT + lane]
-            F[T_NEXT + lane] = stamp(k + 1, s.dt_s)
         if upcoming >= stop and width > NARROWEST and active <= width // 2:
             width = _compact(width, F, I, best_any, best_passing)
 
