@@ -100,3 +100,42 @@ def test_custom_data_is_read_back_and_empty_when_absent(tmp_path: Path) -> None:
         assert custom_data(reader) == {'soaring.run': '{"species": "GHA"}', 'other': 'x'}
     with AnyReader([FIXTURES / 'rosbag2' / 'talker']) as reader:  # ros2 bag record: none
         assert custom_data(reader) == {}
+
+
+def _bag_written(path: Path, bulk: bool) -> bytes:
+    """A two-topic MCAP bag of fixed-length messages (stamps interleaved, ties included, more
+    than two 1 MiB chunks), written message by message or with write_messages."""
+    import numpy as np
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.rosbag2.enums import CompressionFormat
+
+    rng = np.random.default_rng(4)
+    writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+    writer.open()
+    qos = reliable_qos(depth=10, transient_local=False)
+    topics = []
+    for name, count, length in (('/a', 9000, 120), ('/b', 4000, 200)):
+        connection = writer.add_connection(name, 'std_msgs/msg/String', typestore=TYPESTORE,
+                                           offered_qos_profiles=[qos])
+        stamps = np.sort(rng.integers(0, 5000, count)) * 1000
+        topics.append((connection, stamps, rng.integers(0, 256, (count, length), np.uint8)))
+    if bulk:
+        rosbags_private.write_messages(writer, topics)
+    else:
+        merged = np.concatenate([t[1] for t in topics])
+        rows = [(t[0], t[2][i]) for t in topics for i in range(len(t[1]))]
+        for i in np.argsort(merged, kind='stable'):
+            writer.write(rows[i][0], int(merged[i]), rows[i][1].tobytes())
+    writer.close()
+    return (path / f'{path.name}.mcap').read_bytes() + (path / 'metadata.yaml').read_bytes()
+
+
+def test_messages_written_at_once_make_the_file_written_one_by_one(tmp_path: Path) -> None:
+    """write_messages against rosbags' own Writer.write message by message: the MCAP files
+    (records, chunks, indexes, summary) and metadata.yaml are byte-identical."""
+    (tmp_path / 'one').mkdir()
+    (tmp_path / 'two').mkdir()
+    one_by_one = _bag_written(tmp_path / 'one' / 'bag', bulk=False)
+    assert one_by_one.count(b'\x06') > 2  # chunks were closed along the way
+    assert _bag_written(tmp_path / 'two' / 'bag', bulk=True) == one_by_one

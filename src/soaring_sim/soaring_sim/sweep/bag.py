@@ -30,7 +30,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
 from soaring_common.wire import CdrTemplate
-from soaring_sim.bags.rosbags_private import custom_data
+from soaring_sim.bags.rosbags_private import custom_data, write_messages
 from soaring_sim.bags.run_bag import TYPESTORE, BagError, one_line, reliable_qos
 
 SWEEP_KEY = 'soaring.sweep'
@@ -88,21 +88,26 @@ class SweepBagWriter:
         self.counts = dict.fromkeys(self._topics, 0)
 
     def write(self, rows: dict[str, tuple[np.ndarray, np.ndarray]]) -> None:
-        """Write {topic: (stamps_ns (n,), values (n, fields))}, all topics merged by stamp."""
-        stamps, topics, payloads = [], [], []
+        """Write {topic: (stamps_ns (n,), values (n, fields))}, all topics merged by stamp
+        (rosbags_private.write_messages: the file Writer.write would write, message by
+        message, without a Python call per message)."""
+        topics = []
         for topic, (topic_stamps, values) in rows.items():
             connection, layout = self._topics[topic]
-            stamps.append(np.asarray(topic_stamps, dtype=np.int64))
-            topics.extend([connection] * len(topic_stamps))
-            payloads.extend(layout.serialize_rows(topic_stamps, values))
+            topics.append((connection, np.asarray(topic_stamps, dtype=np.int64),
+                           layout.serialize_rows(topic_stamps, values)))
             self.counts[topic] += len(topic_stamps)
-        merged = np.concatenate(stamps) if stamps else np.zeros(0, np.int64)
-        for i in np.argsort(merged, kind='stable'):
-            self._writer.write(topics[i], int(merged[i]), payloads[i].tobytes())
+        write_messages(self._writer, topics)
 
     def close(self, custom: dict[str, Any]) -> None:
         self._writer.set_custom_data(SWEEP_KEY, json.dumps(custom))
         self._writer.close()
+
+    def abort(self) -> None:
+        """Close the file without its summary (the bag is to be thrown away)."""
+        storage = getattr(self._writer, 'storage', None)
+        if storage is not None:
+            storage.abort()
 
 
 @dataclass(kw_only=True)

@@ -186,6 +186,14 @@ def _sweep(args: argparse.Namespace) -> int:
     return _report(config, out, args, outcome, time.perf_counter() - started, others)
 
 
+def _timed_feedback(config: SweepConfig, args: argparse.Namespace) -> tuple[Any, float]:
+    """The feedback sample of the sweep (feedback_sample) and its seconds of flying."""
+    began = time.perf_counter()
+    feedback = feedback_sample(config, limit=args.limit, sample=args.grid_sample,
+                               size=args.feedback_sample, engine=resolve_engine(args.engine))
+    return feedback, time.perf_counter() - began
+
+
 def _other_sweep(path: Path) -> tuple[str, dict[str, int], int]:
     """(name, 'total' counts, resamples) of the finished sweep in ``path`` (ValueError); the
     name says if that sweep flew a grid sample or a limit."""
@@ -219,8 +227,9 @@ def _client(args: argparse.Namespace, needed: bool) -> Iterator[Any]:
     with ExitStack() as stack:
         try:
             with _children_ignore_sigint():
-                client = stack.enter_context(dask_client(scheduler=args.scheduler,
-                                                         workers=args.workers))
+                client = stack.enter_context(dask_client(
+                    scheduler=args.scheduler, workers=args.workers,
+                    in_process=resolve_engine(args.engine) == 'vector'))
         except OSError as exc:  # includes dask's connection timeouts
             raise SweepError(f'cannot start or reach the Dask cluster: {one_line(exc)}') \
                 from None
@@ -260,16 +269,14 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
         for line in combined_table([(name, outcome.counts['total'], config.resamples),
                                     *others], config_variant(config)):
             print(line)
-    feedback = None
+    feedback, feedback_s = None, 0.0
     if args.feedback_sample:
-        began = time.perf_counter()
-        feedback = feedback_sample(config, limit=args.limit, sample=args.grid_sample,
-                                   size=args.feedback_sample, engine=resolve_engine(args.engine))
+        feedback, feedback_s = _timed_feedback(config, args)
         size = min(args.feedback_sample, subset_size(combinations, args.limit, args.grid_sample))
         of = '' if args.limit is None and args.grid_sample is None else ' of those flown'
         print(f'what the feedback adds: {size:,} random climbs{of} per '
               f'species-objective (seed {SAMPLE_SEED}), each also flown with its dither alone '
-              f'and with constant C_L ({time.perf_counter() - began:.1f} s):')
+              f'and with constant C_L ({feedback_s:.1f} s):')
         for line in feedback_lines(feedback):
             print(line)
     messages = outcome.messages or {}
@@ -279,7 +286,8 @@ def _report(config: SweepConfig, out: Path, args: argparse.Namespace, outcome: S
                'sample': None if args.grid_sample is None else args.grid_sample.as_dict(),
                'flown': describe(config.combinations(), args.limit, args.grid_sample),
                'counts': outcome.counts, 'messages': messages, 'fly_s': outcome.fly_s,
-               'climbs_flown': flown, 'flying_s': outcome.flying_s, 'bag_s': outcome.bag_s,
+               'climbs_flown': flown, 'flying_s': outcome.flying_s, 'feedback_s': feedback_s,
+               'bag_s': outcome.bag_s,
                'wall_s': wall_s,
                'engine': resolve_engine(args.engine), 'feedback_sample': feedback,
                'code_version': code_version()}

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from soaring_sim.core.compiled import KERNELS, resolve_engine, warm_up
-from soaring_sim.sweep.assembly import write_bag
+from soaring_sim.sweep.assembly import BagAssembly
 from soaring_sim.sweep.bag import read_sweep
 from soaring_sim.sweep.chunks import (
     DEFAULT_ENGINE,
@@ -46,18 +46,23 @@ __all__ = ['Chunk', 'GridSample', 'SweepError', 'SweepOutcome', 'chunk_path', 'd
 
 Progress = Callable[[Chunk], None]
 """Called in this process after each chunk is written."""
+Arrival = Callable[[Chunk, dict], None]
+"""Called in this process with each chunk's arrays once its file is written."""
 
 
 def run_chunks(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk], *,
                client: Any = None, done: Progress | None = None,
-               engine: str = DEFAULT_ENGINE) -> None:
+               engine: str = DEFAULT_ENGINE, arrived: Arrival | None = None) -> None:
     """Fly and write ``chunks`` on the batch ``engine``: here one after another, or on
-    ``client`` (a dask.distributed Client). Ctrl-C stops them; the files written so far
-    stay."""
+    ``client`` (a dask.distributed Client); each written chunk goes to ``arrived`` with its
+    arrays, then to ``done``. Ctrl-C stops them; the files written so far stay."""
     report = done or (lambda _: None)
+    take = arrived or (lambda chunk, arrays: None)
     if client is None:
         for chunk in chunks:
-            write_chunk(chunk_path(out_dir, config, chunk), fly_chunk(config, chunk, engine))
+            arrays = fly_chunk(config, chunk, engine)
+            write_chunk(chunk_path(out_dir, config, chunk), arrays)
+            take(chunk, arrays)
             report(chunk)
         return
     from dask.distributed import as_completed
@@ -69,8 +74,10 @@ def run_chunks(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk], *,
     try:
         for future in as_completed(futures):
             chunk = futures[future]
-            write_chunk(chunk_path(out_dir, config, chunk), future.result())
+            arrays = future.result()
+            write_chunk(chunk_path(out_dir, config, chunk), arrays)
             future.release()
+            take(chunk, arrays)
             report(chunk)
     finally:
         client.cancel(list(futures), force=True)
@@ -81,10 +88,14 @@ def _task_key(config: SweepConfig, chunk: Chunk) -> str:
 
 
 @contextmanager
-def dask_client(*, scheduler: str | None = None, workers: int | None = None) -> Iterator[Any]:
+def dask_client(*, scheduler: str | None = None, workers: int | None = None,
+                in_process: bool = False) -> Iterator[Any]:
     """A dask.distributed Client: on ``scheduler`` when given, else on a LocalCluster of
-    ``workers`` single-threaded worker processes (default: one per core), without dashboard
-    and with the worker logs silenced."""
+    ``workers`` single-threaded workers (default: one per core), without dashboard and with the
+    worker logs silenced: worker processes, or with ``in_process`` worker threads of this
+    process (for an engine that runs without the GIL and may be called from several threads at
+    once, the vector kernel: no worker process to start, the kernel loaded once, the chunks'
+    arrays not pickled)."""
     import dask
     from dask.distributed import Client, LocalCluster
 
@@ -106,7 +117,7 @@ def dask_client(*, scheduler: str | None = None, workers: int | None = None) -> 
         # No dashboard; the scheduler's own HTTP server (always started) on a free loopback
         # port rather than 8787, so that runs side by side neither collide nor warn.
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=None,
+                               processes=not in_process, dashboard_address=None,
                                scheduler_kwargs={'dashboard_address': '127.0.0.1:0'},
                                silence_logs=logging.CRITICAL, worker_dashboard_address=None)
     client = Client(cluster)
@@ -172,18 +183,28 @@ def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
         if tick is not None:
             tick(chunk)
 
+    # the bag is written while the chunks fly when this run flies every chunk still missing
+    streamed = (BagAssembly(config, out_dir, chunks, limit, sample, coming=todo)
+                if len(todo) == len(missing_chunks(out_dir, config, chunks)) else None)
     try:
-        run_chunks(config, out_dir, todo, client=client, done=done, engine=engine)
+        run_chunks(config, out_dir, todo, client=client, done=done, engine=engine,
+                   arrived=streamed.offer if streamed else None)
+    except BaseException:
+        if streamed is not None:
+            streamed.abort()
+        raise
     finally:
         if bar is not None:
             bar.close()
     fly_s = time.perf_counter() - started
     flying_s = sum(flying_seconds(out_dir, config, chunk) for chunk in flown)
     if missing_chunks(out_dir, config, chunks):
+        if streamed is not None:
+            streamed.abort()
         return SweepOutcome(bag=None, counts=None, chunks=len(chunks), flown=flown, fly_s=fly_s,
                             flying_s=flying_s)
     started = time.perf_counter()
-    counts, messages = write_bag(config, out_dir, chunks, limit, sample)
+    counts, messages = (streamed or BagAssembly(config, out_dir, chunks, limit, sample)).finish()
     return SweepOutcome(bag=out_dir / 'bag', counts=counts, chunks=len(chunks), flown=flown,
                         fly_s=fly_s, flying_s=flying_s, bag_s=time.perf_counter() - started,
                         messages=messages)

@@ -182,6 +182,25 @@ def _compile_in_child(which: str) -> None:
         raise RuntimeError(f'compiling the {which} kernel failed: {lines[-1]}')
 
 
+RANGE_CLIMBS = 512
+"""Climbs per task when the vector kernel runs on several threads."""
+
+
+def _run_ranges(run: Any, count: int, threads: int | None, *records: Any) -> None:
+    """The vector kernel over climbs 0..count-1: in one call, or in ranges of RANGE_CLIMBS on
+    ``threads`` threads (default: the cores) at once (it runs without the GIL)."""
+    threads = threads or os.cpu_count() or 1
+    if threads == 1 or count <= RANGE_CLIMBS:
+        _run(run, 'vector', 0, count, *records)
+        return
+    _run(run, 'vector', 0, 1, *records)  # compiled or loaded before the threads start
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        list(pool.map(lambda first: run(first, min(count, first + RANGE_CLIMBS), *records),
+                      range(1, count, RANGE_CLIMBS)))
+
+
 def _column(values: Any) -> np.ndarray:
     return np.ascontiguousarray(np.array(values, dtype=np.float64))
 
@@ -291,15 +310,18 @@ def _fly_columns(which: str, shared: ClimbConfig, columns: dict[str, np.ndarray]
                   CL_max=result.CL_max, t_f_s=result.t_f_s, end_code=end_code,
                   steps=result.steps, any_passing=result.any_passing,
                   drawn_passing=result.drawn_passing, drawn=drawn)
-    import numba
+    if which == 'vector':
+        _run_ranges(run, count, threads, climbs, settings, out)
+    else:
+        import numba
 
-    previous = numba.get_num_threads()
-    if threads is not None:
-        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
-    try:
-        _run(run, which, climbs, settings, out)
-    finally:
-        numba.set_num_threads(previous)
+        previous = numba.get_num_threads()
+        if threads is not None:
+            numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+        try:
+            _run(run, which, climbs, settings, out)
+        finally:
+            numba.set_num_threads(previous)
     result.end_code = end_code.astype(np.int8)
     return _with_samples(result, draws if samples else None, samples, VW, shared)
 

@@ -35,7 +35,6 @@ import math
 import types as pytypes
 from typing import Any
 
-import numba
 import numpy as np
 from numba.extending import overload
 
@@ -315,24 +314,18 @@ def _compact(width, F, I, best_any, best_passing):  # noqa: ANN001, ANN202, E741
     return max(NARROWEST, filled)
 
 
-BLOCK_CLIMBS = 512
-"""Climbs per task when the kernel runs on several threads."""
-
-
-def _fly_lane_blocks(climbs, s, out):  # noqa: ANN001, ANN202
-    """Fly every climb of ``climbs`` in blocks of BLOCK_CLIMBS on numba's threads."""
-    count = climbs.x0.shape[1]
-    blocks = (count + BLOCK_CLIMBS - 1) // BLOCK_CLIMBS
-    for b in numba.prange(blocks):
-        fly_in_lanes(b * BLOCK_CLIMBS, min(count, (b + 1) * BLOCK_CLIMBS), climbs, s, out)
+def _fly_climb_range(first, stop, climbs, s, out):  # noqa: ANN001, ANN202
+    """Fly climbs first..stop-1 (see fly_in_lanes); the kernel's entry point: serial, and
+    without the GIL, so that threads each fly a range at once (engine._fly_columns)."""
+    fly_in_lanes(first, stop, climbs, s, out)
 
 
 def build_lane_kernel() -> Any:
-    """The dispatcher of ``_fly_lane_blocks`` under a name carrying the digest of every source
+    """The dispatcher of ``_fly_climb_range`` under a name carrying the digest of every source
     it is built from (see kernel.build_kernel)."""
     import sys
 
     name = f'fly_lanes_{source_digest(vector_math, sys.modules[__name__])}'
-    kernel = pytypes.FunctionType(_fly_lane_blocks.__code__, globals(), name)
+    kernel = pytypes.FunctionType(_fly_climb_range.__code__, globals(), name)
     kernel.__qualname__, kernel.__module__ = name, __name__
-    return njit(kernel, parallel=True, cache=True, nogil=True)
+    return njit(kernel, cache=True, nogil=True)
