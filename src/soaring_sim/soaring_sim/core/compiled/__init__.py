@@ -29,5 +29,5 @@ from soaring_sim.core.compiled.engine import (
 from soaring_sim.core.compiled.equality import numpy_math_is_libm
 
 __all__ = ['COMPILE_S', 'ENGINES', 'INLINE_THRESHOLD', 'KERNELS', 'engine_problem',
-           'fly_batch_compiled', 'fly_batch_with', 'fly_grid_compiled', 'kernel', 'numpy_math_is_libm',
-           'resolve_engine', 'warm_up']
+           'fly_batch_compiled', 'fly_batch_with', 'fly_grid_compiled', 'kernel',
+           'numpy_math_is_libm', 'resolve_engine', 'warm_up']

@@ -33,7 +33,7 @@ from soaring_sim.core.batch import (
 from soaring_sim.core.climb import initial_state
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import DERIVED_NAMES
-from soaring_sim.core.model import CL, GAMMA, N_STATES, PHI, PSI, VA, Z, Airframe, LogWind
+from soaring_sim.core.model import CL, GAMMA, N_STATES, PHI, PSI, VA, Airframe, LogWind, Z
 from wind_sensor.measurement import SOURCE_QUANTITY
 
 ENGINES = ('vector', 'compiled', 'numpy')
