@@ -8,6 +8,7 @@ second (the demo climb, fly_climb), a yardstick of the machine's speed that day.
     bench_sweep                        # all parts
     bench_sweep --no-full              # only the engines on the same climbs
     bench_sweep --loop                 # also fly_climb one at a time on some of them
+    bench_sweep --engines-full         # only both full sweeps on two engines, compared
     bench_sweep --step-study           # only the step-size study behind dt_s (a few minutes)
 
 The engines fly one random chunk's worth of grid points of each config with its draws and
@@ -37,9 +38,10 @@ import psutil
 
 from soaring_common.cli import OneLineParser
 from soaring_sim.bench.reference_loop import in_process_steps_per_s
+from soaring_sim.bench.sweep_engines import compare_engines
 from soaring_sim.core import compiled
 from soaring_sim.core.batch import SampleSpec, fly_batch
-from soaring_sim.core.compiled.equality import batch_differences
+from soaring_sim.core.compiled.equality import batch_differences, own_sensitivity_J
 from soaring_sim.sweep.chunks import DEFAULT_ENGINE, FILTERS
 from soaring_sim.sweep.config import SweepConfig, load_sweep_config
 from soaring_sim.sweep.step_study import format_study, grid_points, point_config, step_study
@@ -82,16 +84,27 @@ def engines_on_same_climbs(config: SweepConfig, climbs: int, seed: int) -> dict[
     out['identical'] = all(np.array_equal(x.delta_E_J, y.delta_E_J) and
                            np.array_equal(x.end_code, y.end_code) and
                            np.array_equal(x.steps, y.steps) for x, y in pairs)
-    differences = [d for x, y in zip(results['numpy'], results['vector'], strict=True)
-                   for d in batch_differences(x, y)]
-    out['vector_differences'] = differences
+    out['vector_differences'], out['sensitive'] = [], []
+    for group, x, y in zip(_groups(configs).values(), results['numpy'], results['vector'],
+                           strict=True):
+        for d in batch_differences(x, y):
+            out['vector_differences'].append(d)
+            if not d.allowed:  # how far the numpy engine itself moves for a 1-ulp change
+                own = own_sensitivity_J(fly_batch, group[d.index])
+                out['sensitive'].append((d, abs(x.delta_E_J[d.index] - y.delta_E_J[d.index]),
+                                         own))
     return out
 
 
-def _by_objective(engine: str, configs: list, config: SweepConfig) -> list:
+def _groups(configs: list) -> dict[str, list]:
     groups: dict[str, list] = {}
     for c in configs:
         groups.setdefault(c.objective, []).append(c)
+    return groups
+
+
+def _by_objective(engine: str, configs: list, config: SweepConfig) -> list:
+    groups = _groups(configs)
     spec = SampleSpec(resamples=config.resamples, seed=config.sample_seed,
                       every_steps=config.every_steps,
                       keep=FILTERS[config.selection.sample_filter], order=config.sample_order)
@@ -206,6 +219,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--keep', type=Path, default=None, metavar='DIR',
                         help='keep the full sweeps\' output here (default: a temporary '
                              'directory, removed)')
+    parser.add_argument('--engines-full', action='store_true',
+                        help='run only both full sweeps on the scalar compiled engine and on the '
+                             'vector kernel, and list the climbs that differ, with why (about '
+                             '2 min)')
     parser.add_argument('--step-study', action='store_true',
                         help='run only the step-size study of dt_s on both configs')
     parser.add_argument('--points', type=int, default=36,
@@ -220,6 +237,11 @@ def main(argv: list[str] | None = None) -> int:
     problem = compiled.engine_problem()
     if problem:
         print(f'compiled engines: not available ({problem}); only the numpy engine runs')
+        return 0
+    if args.engines_full:
+        with tempfile.TemporaryDirectory(prefix='bench_sweep-engines-') as root:
+            for name in SHIPPED:
+                print('\n'.join(compare_engines(CONFIGS_DIR / name, Path(root))), flush=True)
         return 0
     reference = in_process_steps_per_s()
     print(f'reference: the in-process loop of the demo climb ran {reference:,.0f} steps/s in '
@@ -250,6 +272,9 @@ def main(argv: list[str] | None = None) -> int:
               f'{to_numpy[-1]:>9.1f}{to_compiled[-1]:>8.1f}'
               f'{r["vector"]["steps_per_s"] / 1e6:>9.2f}'
               f'{r["vector"]["steps_per_s"] / FLOOR_STEPS_PER_S:>7.0%}  {same}', flush=True)
+        for d, apart, own in r['sensitive']:
+            print(f'  beyond tolerance: climb {d.index}, {d.why}: {apart:.3g} J apart; the numpy '
+                  f'engine itself moves {own:.3g} J when V0 moves 1 ulp', flush=True)
     print(f'target: vector at least {TARGET_TO_NUMPY:g}x numpy per core: '
           f'{_verdict(min(to_numpy) >= TARGET_TO_NUMPY)} '
           f'({", ".join(f"{x:.1f}x" for x in to_numpy)}); at least {TARGET_TO_COMPILED:g}x the '

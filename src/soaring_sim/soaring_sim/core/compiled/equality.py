@@ -51,7 +51,10 @@ and the sampled instants' values agree to this relative (absolute: J, s, m, m/s,
 Its sin, cos and log are within a couple of ulp of libm's, not equal: about 1e-16 per call,
 grown over a climb's thousands of steps to 3e-11 at most in 1,499 of 1,500 random grid climbs,
 and to 1.1e-7 in one that grazes the ground (where the wind law's clip of z at h0 and the
-J-weighted ESC amplify a last-bit difference; measured on pennycuick's grid, seed 5)."""
+J-weighted ESC amplify a last-bit difference; measured on pennycuick's grid, seed 5). A few
+climbs are so sensitive that their delta_E moves beyond it (1 in 4,000 on pennycuick's grid,
+bench seed 1: 0.036 J of 1,730 J), as far as the numpy engine's own moves when the start
+moves by one ulp (``own_sensitivity_J``: 0.090 J for that climb)."""
 CLIMB_FIELDS = ('delta_E_J', 't_f_s', 'n_max', 'CL_min', 'CL_max')
 
 
@@ -104,3 +107,14 @@ def _close(a: np.ndarray, b: np.ndarray, rtol: float, atol: float) -> np.ndarray
     """Elementwise: within the tolerance, or the same non-finite value (NaN, +-inf)."""
     with np.errstate(invalid='ignore'):
         return np.isclose(a, b, rtol=rtol, atol=atol, equal_nan=True) | (a == b)
+
+
+def own_sensitivity_J(fly: Callable[[list], Any], climb: Any) -> float:
+    """How far the reference engine's own delta_E moves (J) when the climb starts 1 ulp
+    faster: ``fly`` a list of ClimbConfigs on the reference; a vector-kernel difference of
+    the same order is the climb's sensitivity to a last bit, not the kernel's error."""
+    import dataclasses
+
+    nudged = dataclasses.replace(climb, V0_mps=float(np.nextafter(climb.V0_mps, np.inf)))
+    nominal, moved = fly([climb, nudged]).delta_E_J
+    return float(abs(moved - nominal))
