@@ -103,7 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help='batch engine: vector (numba, climbs in lanes, the default), '
                              'compiled (numba, a climb at a time) or numpy (the reference; '
                              'also where numba is missing); vector equals numpy within '
-                             'tolerances (docs/sweeps.md), compiled bit for bit')
+                             'tolerances (docs/dataset.md), compiled bit for bit')
     part = parser.add_mutually_exclusive_group()
     part.add_argument('--sample', type=whole_number(1), default=None, metavar='N',
                       help='a quick look: N combinations of each species-objective drawn '
