@@ -38,15 +38,6 @@ from soaring_sim.sweep.selection import Counts, add_counts, chunk_counts, empty_
 STAMPS = 'climb id in us; resample r of a climb at +(r + 1) ns'
 
 
-def write_bag(config: SweepConfig, out_dir: Path, chunks: Sequence[Chunk],
-              limit: int | None, sample: GridSample | None = None
-              ) -> tuple[Counts, dict[str, int]]:
-    """Assemble the finished ``chunks`` (of the grid, its first ``limit`` combinations or a
-    grid ``sample``, as in custom_data) into ``out_dir/bag``; the counts and messages per
-    topic."""
-    return BagAssembly(config, out_dir, chunks, limit, sample).finish()
-
-
 class BagAssembly:
     """``out_dir/bag`` written chunk by chunk in plan order while the chunks are flown:
     ``offer`` a chunk's arrays as they come (in any order: the ones ahead of their turn wait;

@@ -171,9 +171,8 @@ def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
     ``client``: a dask.distributed Client, or None for here."""
     chunks = plan_chunks(config, limit, sample)
     prepare_dir(out_dir, config, sample)
-    todo = missing_chunks(out_dir, config, chunks)
-    if max_chunks is not None:
-        todo = todo[:max_chunks]
+    missing = missing_chunks(out_dir, config, chunks)
+    todo = missing if max_chunks is None else missing[:max_chunks]
     started = time.perf_counter()
     flown: list[Chunk] = []
     bar, tick = (progress_bar(todo, config.name) if progress and todo else (None, None))
@@ -185,10 +184,17 @@ def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
 
     # the bag is written while the chunks fly when this run flies every chunk still missing
     streamed = (BagAssembly(config, out_dir, chunks, limit, sample, coming=todo)
-                if len(todo) == len(missing_chunks(out_dir, config, chunks)) else None)
+                if len(todo) == len(missing) else None)
+    flying = [0.0]
+
+    def arrived(chunk: Chunk, arrays: dict) -> None:
+        flying[0] += float(arrays[FLYING_S])
+        if streamed is not None:
+            streamed.offer(chunk, arrays)
+
     try:
         run_chunks(config, out_dir, todo, client=client, done=done, engine=engine,
-                   arrived=streamed.offer if streamed else None)
+                   arrived=arrived)
     except BaseException:
         if streamed is not None:
             streamed.abort()
@@ -197,7 +203,7 @@ def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
         if bar is not None:
             bar.close()
     fly_s = time.perf_counter() - started
-    flying_s = sum(flying_seconds(out_dir, config, chunk) for chunk in flown)
+    flying_s = flying[0]
     if missing_chunks(out_dir, config, chunks):
         if streamed is not None:
             streamed.abort()
@@ -208,11 +214,3 @@ def run_sweep(config: SweepConfig, out_dir: Path, *, limit: int | None = None,
     return SweepOutcome(bag=out_dir / 'bag', counts=counts, chunks=len(chunks), flown=flown,
                         fly_s=fly_s, flying_s=flying_s, bag_s=time.perf_counter() - started,
                         messages=messages)
-
-
-def flying_seconds(out_dir: Path, config: SweepConfig, chunk: Chunk) -> float:
-    """A finished chunk's seconds of flying (0 for a file written before they were kept)."""
-    import numpy as np
-
-    with np.load(chunk_path(out_dir, config, chunk)) as data:
-        return float(data[FLYING_S]) if FLYING_S in data.files else 0.0

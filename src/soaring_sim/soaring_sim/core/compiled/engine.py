@@ -152,15 +152,15 @@ def _run(dispatcher: Any, which: str, *args: Any) -> None:
 
 def _compiled_for(dispatcher: Any, which: str, signature: tuple) -> None:
     """Compile or load kernel ``which`` for ``signature`` unless it is there (see _run)."""
-    if signature not in dispatcher.overloads:
-        if which == 'vector' and not os.environ.get(COMPILE_HERE) \
-                and not _in_cache(dispatcher, signature):
-            _compile_in_child(which)
-        if which == 'vector':  # its twins are inlined by numba: no threshold to raise
+    if signature in dispatcher.overloads:
+        return
+    if which != 'vector':
+        with _llvm_inline_threshold(INLINE_THRESHOLD):
             dispatcher.compile(signature)
-        else:
-            with _llvm_inline_threshold(INLINE_THRESHOLD):
-                dispatcher.compile(signature)
+        return
+    if not os.environ.get(COMPILE_HERE) and not _in_cache(dispatcher, signature):
+        _compile_in_child(which)
+    dispatcher.compile(signature)  # its twins are inlined by numba: no threshold to raise
 
 
 def _in_cache(dispatcher: Any, signature: tuple) -> bool:

@@ -12,6 +12,7 @@ agrees with the numpy engine by tolerance, climb by climb (``batch_differences``
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -113,8 +114,6 @@ def own_sensitivity_J(fly: Callable[[list], Any], climb: Any) -> float:
     """How far the reference engine's own delta_E moves (J) when the climb starts 1 ulp
     faster: ``fly`` a list of ClimbConfigs on the reference; a vector-kernel difference of
     the same order is the climb's sensitivity to a last bit, not the kernel's error."""
-    import dataclasses
-
     nudged = dataclasses.replace(climb, V0_mps=float(np.nextafter(climb.V0_mps, np.inf)))
     nominal, moved = fly([climb, nudged]).delta_E_J
     return float(abs(moved - nominal))

@@ -46,7 +46,7 @@ from soaring_sim.core.batch import (
     upwind_instants,
 )
 from soaring_sim.core.climb import END_CHECKS, END_REASONS, Plant, end_checks, limited_lift_rate
-from soaring_sim.core.compiled.numba_types import inline, make_state, njit, with_cl
+from soaring_sim.core.compiled.numba_types import choose, inline, make_state, njit, with_cl
 from soaring_sim.core.compiled.twins import TWINNED_SOURCES, twin, twin_type
 from soaring_sim.core.derived import DERIVED_NAMES, derived_rows
 from soaring_sim.core.integrator import rk4_step
@@ -209,20 +209,25 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
         u = law(stamp(k, s.dt_s), d[s.source], gains)
         x_next = rk4(vehicle_rhs, x, s.dt_s, (limit(x, u, plant), airframe, wind))
         x_next = with_cl(x_next, np.minimum(np.maximum(x_next[CL], s.CL_min), s.CL_max))
-        code = end_code_of(checks(x, x_next, stamp(k + 1, s.dt_s), plant))
+        code = int(end_code_of(checks(x, x_next, stamp(k + 1, s.dt_s), plant)))
         x = x_next
         k += 1
 
 
+assert len(CHECK_CODES) == 5  # end_code_of indexes the hits with constants
+
+
 @inline
 def end_code_of(hit):  # noqa: ANN001, ANN201
-    """``climb.end_codes`` for one climb: of the ``end_checks`` hits the last in END_CHECKS
-    order wins; 0 for none."""
-    code = 0
-    for j in range(len(CHECK_CODES)):
-        if hit[j]:
-            code = CHECK_CODES[j]
-    return code
+    """``climb.end_codes`` for one climb, as a float (the vector kernel keeps it in a float
+    row): of the ``end_checks`` hits the last in END_CHECKS order wins; 0 for none. Selects
+    on constant indices: a tuple indexed by a variable compiles to a switch whose default
+    raises IndexError, a branch with a call that keeps LLVM from vectorizing a lane loop."""
+    code = choose(hit[0], float(CHECK_CODES[0]), 0.0)
+    code = choose(hit[1], float(CHECK_CODES[1]), code)
+    code = choose(hit[2], float(CHECK_CODES[2]), code)
+    code = choose(hit[3], float(CHECK_CODES[3]), code)
+    return choose(hit[4], float(CHECK_CODES[4]), code)
 
 
 def _fly_climbs(climbs, s, out):  # noqa: ANN001, ANN202

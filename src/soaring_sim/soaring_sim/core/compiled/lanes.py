@@ -45,7 +45,6 @@ from soaring_sim.core.batch import airspeed_floor_instants, upwind_instants
 from soaring_sim.core.climb import end_checks, limited_lift_rate
 from soaring_sim.core.compiled.kernel import (
     ALL,
-    CHECK_CODES,
     DRAWN_INDEX,
     E_ROW,
     N_ROW,
@@ -55,12 +54,20 @@ from soaring_sim.core.compiled.kernel import (
     LogWindTwin,
     PlantTwin,
     derived,
+    end_code_of,
     offer_instant,
     source_digest,
 )
-from soaring_sim.core.compiled.numba_types import inline, make_state, njit, state_rows, with_cl
+from soaring_sim.core.compiled.numba_types import (
+    choose,
+    inline,
+    make_state,
+    njit,
+    state_rows,
+    with_cl,
+)
 from soaring_sim.core.compiled.twins import twin
-from soaring_sim.core.compiled.vector_math import VECTOR, choose, maximum, minimum
+from soaring_sim.core.compiled.vector_math import VECTOR, maximum, minimum
 from soaring_sim.core.derived import DERIVED_NAMES, derived_rows
 from soaring_sim.core.integrator import rk4_step
 from soaring_sim.core.model import CL, GAMMA, PHI, PSI, VA, Z, rolled_state_derivative
@@ -172,7 +179,7 @@ def _step_lanes(width, F, s):  # noqa: ANN001, ANN202
         x_next = v_rk4(rolled_vehicle_rhs, x, s.dt_s, held)
         x_next = with_cl(x_next, minimum(maximum(x_next[CL], s.CL_min), s.CL_max))
         t_next = _step_time(F[STEP + i] + 1.0, s.dt_s)
-        F[CODE_NEXT + i] = _end_code(v_checks(x, x_next, t_next, plant))
+        F[CODE_NEXT + i] = end_code_of(v_checks(x, x_next, t_next, plant))
         _store_state(F, X, i, x_next)
 
 
@@ -185,8 +192,8 @@ def _drawn_state(F, lane):  # noqa: ANN001, ANN202
 
 
 # A tuple indexed by a variable compiles to a switch whose default raises IndexError: a branch
-# with a call, which keeps LLVM from vectorizing the loop. These index with constants.
-assert len(DERIVED_NAMES) == 6 and len(CHECK_CODES) == 5
+# with a call, which keeps LLVM from vectorizing the loop. This indexes with constants.
+assert len(DERIVED_NAMES) == 6
 
 
 @inline
@@ -206,16 +213,6 @@ def _passes(x, plant, floor_mps, filter_code):  # noqa: ANN001, ANN202
     upwind = choose(v_upwind(x, 0.0, plant, floor_mps), 1.0, 0.0)
     floor = choose(v_floor_ok(x, 0.0, plant, floor_mps), 1.0, 0.0)
     return choose(filter_code == ALL, 1.0, choose(filter_code == UPWIND, upwind, floor))
-
-
-@inline
-def _end_code(hit):  # noqa: ANN001, ANN202
-    """kernel.end_code_of by selects (a float: F's row): the last hit in END_CHECKS order."""
-    code = choose(hit[0], float(CHECK_CODES[0]), 0.0)
-    code = choose(hit[1], float(CHECK_CODES[1]), code)
-    code = choose(hit[2], float(CHECK_CODES[2]), code)
-    code = choose(hit[3], float(CHECK_CODES[3]), code)
-    return choose(hit[4], float(CHECK_CODES[4]), code)
 
 
 @njit(nogil=True)

@@ -2,7 +2,8 @@
 
 - ``State``: one climb's 8 states as a value held in registers (a struct of 8 doubles), with
   the elementwise ``+`` and scalar ``*`` that ``integrator.rk4_step`` uses, indexing,
-  ``with_cl`` (the state with another C_L) and ``all_finite``; an (8,) array would be a heap
+  ``with_cl`` (the state with another C_L) and ``all_finite``; ``choose``, a select that is
+  never a branch; an (8,) array would be a heap
   allocation per right-hand side. Its arithmetic is emitted as LLVM ``fadd``/``fmul`` of
   doubles, the instructions numba emits for ``a + b`` and ``a * b`` on floats.
 - ``math_namespace``: a math namespace ``xp`` (``model.MathNamespace``) as a numba type;
@@ -181,6 +182,26 @@ def all_finite(x: Any) -> bool:
         if not math.isfinite(value):
             return False
     return True
+
+
+@intrinsic
+def choose(typingctx, condition, a, b):  # noqa: ANN001, ANN201
+    """``a if condition else b`` as an LLVM select: no branch, whatever numba's control flow
+    would be (a conditional expression becomes branches that LLVM does not always fold)."""
+    if not isinstance(condition, nbtypes.Boolean):
+        return None
+    if isinstance(a, nbtypes.Float) or isinstance(b, nbtypes.Float):
+        result = nbtypes.float64
+    elif isinstance(a, nbtypes.Integer) and isinstance(b, nbtypes.Integer):
+        result = nbtypes.int64
+    else:
+        return None
+
+    def codegen(context, builder, sig, args):  # noqa: ANN001, ANN202
+        left = context.cast(builder, args[1], a, result)
+        right = context.cast(builder, args[2], b, result)
+        return builder.select(args[0], left, right)
+    return result(condition, a, b), codegen
 
 
 @inline

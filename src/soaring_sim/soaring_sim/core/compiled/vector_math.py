@@ -31,6 +31,7 @@ from soaring_sim.core import climb
 from soaring_sim.core.compiled.numba_types import (
     MATH_METHODS,
     all_finite_branch_free,
+    choose,
     inline,
     math_namespace,
 )
@@ -82,26 +83,6 @@ def bits_float(typingctx, b):  # noqa: ANN001, ANN201
     def codegen(context, builder, sig, args):  # noqa: ANN001, ANN202
         return builder.bitcast(args[0], ir.DoubleType())
     return nbtypes.float64(nbtypes.uint64), codegen
-
-
-@intrinsic
-def choose(typingctx, condition, a, b):  # noqa: ANN001, ANN201
-    """``a if condition else b`` as an LLVM select: no branch, whatever numba's control flow
-    would be (a conditional expression becomes branches that LLVM does not always fold)."""
-    if not isinstance(condition, nbtypes.Boolean):
-        return None
-    if isinstance(a, nbtypes.Float) or isinstance(b, nbtypes.Float):
-        result = nbtypes.float64
-    elif isinstance(a, nbtypes.Integer) and isinstance(b, nbtypes.Integer):
-        result = nbtypes.int64
-    else:
-        return None
-
-    def codegen(context, builder, sig, args):  # noqa: ANN001, ANN202
-        left = context.cast(builder, args[1], a, result)
-        right = context.cast(builder, args[2], b, result)
-        return builder.select(args[0], left, right)
-    return result(condition, a, b), codegen
 
 
 @inline
