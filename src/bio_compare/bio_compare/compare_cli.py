@@ -19,6 +19,7 @@ from typing import Any
 from soaring_common.cli import OneLineParser, parse_assignments
 from soaring_common.command_errors import refusing, run_command
 from soaring_common.jsonio import dumps
+from soaring_common.outputs import output_dir
 from soaring_common.tables import markdown_table, write_csv, write_csv_and_markdown
 from soaring_sim.bags.inspect import bag_problem
 from soaring_sim.bags.run_bag import BagError
@@ -142,7 +143,7 @@ def _compare(args: argparse.Namespace) -> int:
             datasets = [d for d in datasets if d is not reference]
         if not datasets:
             raise ValueError('nothing left to compare with the reference')
-        args.out.mkdir(parents=True, exist_ok=True)
+        output_dir(args.out)
         if field is not None and field.summary.get('source'):
             _write_field_summary(field, args.out)
         if args.style == 'richardson':

@@ -15,11 +15,12 @@ from pathlib import Path
 from soaring_common.cli import OneLineParser
 from soaring_common.command_errors import failing, refusing, run_command
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_RUN_FAILED
+from soaring_common.outputs import new_output, output_dir
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags import play as play_module
 from soaring_sim.bags.esc_loop import compare_commands, replay_into_esc
 from soaring_sim.bags.inspect import damage_warning, format_info, summarize
-from soaring_sim.bags.recover import recover
+from soaring_sim.bags.recover import recover, recovered_path
 from soaring_sim.bags.run_bag import BagError
 from soaring_sim.graph.supervisor import GraphError
 
@@ -67,7 +68,7 @@ def _run(args: argparse.Namespace) -> int:
         if args.verb == 'play':
             return play_module.run(args)
         if args.verb == 'recover':
-            result = recover(args.bag, args.out)
+            result = recover(args.bag, new_output(recovered_path(args.bag, args.out)))
             for topic, n in sorted(result.counts.items()):
                 print(f'  {topic}: {n}')
             tail = f' (stopped at a damaged record: {result.stopped_by})' if result.stopped_by \
@@ -76,7 +77,7 @@ def _run(args: argparse.Namespace) -> int:
                   f'{tail}')
             return 0
         if args.verb == 'esc-loop':
-            new_bag = replay_into_esc(args.bag, args.out, rate=args.rate)
+            new_bag = replay_into_esc(args.bag, output_dir(args.out), rate=args.rate)
             comparison = compare_commands(args.bag, new_bag)
             print(comparison.line())
             return 0 if comparison.identical else 1

@@ -35,11 +35,16 @@ class Recovery:
         return sum(self.counts.values())
 
 
+def recovered_path(bag: Path, out: Path | None = None) -> Path:
+    """Where ``recover`` writes: ``out``, or BAG.recovered beside the bag."""
+    return Path(out) if out is not None else Path(f'{Path(bag).as_posix().rstrip("/")}.recovered')
+
+
 def recover(bag: Path, out: Path | None = None) -> Recovery:
     """Read ``bag``'s MCAP records in file order up to the first damaged one; write ``out``.
     BagError (and no ``out``) when no file holds a message that can be read."""
     files = mcap_files(bag)
-    out = Path(out) if out is not None else Path(f'{Path(bag).as_posix().rstrip("/")}.recovered')
+    out = recovered_path(bag, out)
     if out.exists():
         raise BagError(f'{out} already exists; choose another --out')
     reasons = [f'{path} {reason}' for path in files if (reason := not_mcap(path))]

@@ -27,6 +27,7 @@ from typing import Any
 from soaring_common.cli import OneLineParser
 from soaring_common.command_errors import failing, refusing, run_command
 from soaring_common.exit_codes import EXIT_RUN_FAILED
+from soaring_common.outputs import output_dir
 from soaring_sim.bench.setups import (
     DEFAULT,
     HOP_ALTERNATIVES,
@@ -104,6 +105,8 @@ def _bench(args: argparse.Namespace) -> int:
         config = config_from_mapping({'mode': 'realtime', 'rate_hz': args.rate_hz})
         if not (math.isfinite(args.duration_s) and args.duration_s > 0.0):
             raise ValueError(f'--duration-s must be > 0, got {args.duration_s!r}')
+    if args.out is not None:
+        output_dir(args.out)
     if args.compare:
         return compare(config, args)
     print(f'soaring bench_realtime: flying {config.species} J_{config.objective} at '

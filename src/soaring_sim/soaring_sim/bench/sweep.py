@@ -22,6 +22,7 @@ sampled every 0.2 s with psutil, and the largest single process (ru_maxrss).
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import resource
@@ -37,6 +38,8 @@ import numpy as np
 import psutil
 
 from soaring_common.cli import OneLineParser
+from soaring_common.command_errors import run_command
+from soaring_common.outputs import output_dir
 from soaring_sim.bench.reference_loop import in_process_steps_per_s
 from soaring_sim.bench.sweep_engines import compare_engines
 from soaring_sim.core import compiled
@@ -228,6 +231,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--points', type=int, default=36,
                         help='grid points of the step study per config (default 36)')
     args = parser.parse_args(argv)
+    return run_command('soaring bench_sweep', lambda: _bench(args))
+
+
+def _bench(args: argparse.Namespace) -> int:
+    """The benchmarks ``args`` asks for; a bad --keep is refused before any of them."""
+    if args.keep is not None and not (args.no_full or args.step_study or args.engines_full):
+        output_dir(args.keep, '--keep')
     configs = [load_sweep_config(CONFIGS_DIR / name) for name in SHIPPED]
     if args.step_study:
         for config in configs:

@@ -18,6 +18,7 @@ import yaml
 from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments, positive_float
 from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
 from soaring_common.contract import CLOCK_TOPIC, ODOM_TOPIC, STATE_TOPIC
+from soaring_common.outputs import output_dir
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
@@ -138,6 +139,7 @@ def _demo(args: argparse.Namespace) -> int:
 
     name = config.species if config.vehicle == 'point_mass' else config.vehicle.replace(':', '-')
     out = args.out or Path('runs') / f'{name}-{config.objective}-{datetime.now():%Y%m%d-%H%M%S}'
+    output_dir(out)
     if (out / 'bag').exists():
         raise CommandEnd(EXIT_BAD_INPUT, f'{out / "bag"} already exists; choose another --out')
     try:

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from soaring_common.cli import OneLineParser, parse_assignments
 from soaring_common.command_errors import refusing, run_command
+from soaring_common.outputs import output_dir
 from soaring_common.tables import markdown_table, write_csv
 from soaring_sim.core.config import config_from_mapping
 from soaring_sim.jsbsim.birds.spec import BIRDS
@@ -62,8 +63,9 @@ def _compare(args: argparse.Namespace) -> int:
     with refusing(ValueError):
         config = config_from_mapping(climb_setup(vehicle) | parse_assignments(args.settings)
                                      | {'vehicle': vehicle})
+    output_dir(args.out)
+    with refusing(ValueError):
         flights = compare(config)
-    args.out.mkdir(parents=True, exist_ok=True)
     rows = comparison_rows(flights)
     write_csv(rows, args.out / 'comparison.csv', TABLE_COLUMNS)
     table = markdown_table(rows, TABLE_COLUMNS)

@@ -20,6 +20,7 @@ from soaring_common import progress as bars
 from soaring_common.cli import OneLineParser, finite_float, parse_assignments, whole_number
 from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_RUN_FAILED
+from soaring_common.outputs import output_dir
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.core.paper_reading import fig2_config
@@ -103,7 +104,7 @@ def _fig2g(args: argparse.Namespace) -> int:
         raise CommandEnd(EXIT_BAD_INPUT, f'CasADi is needed ({exc}); pip install casadi') \
             from exc
     n = getattr(args, 'intervals', None) or climb_ocp.N_INTERVALS
-    args.out.mkdir(parents=True, exist_ok=True)
+    output_dir(args.out)
 
     def progress(line: str) -> None:
         bars.say(line)

@@ -35,6 +35,7 @@ from typing import Any
 from soaring_common import jsonio
 from soaring_common.cli import OneLineParser, whole_number
 from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
+from soaring_common.outputs import output_dir
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError, error_line, one_line
@@ -155,7 +156,7 @@ def _sweep(args: argparse.Namespace) -> int:
                   text=lambda exc: str(getattr(exc, 'strerror', exc))), \
             refusing(ValueError, SweepError):
         config = load_sweep_config(args.config)
-        out = args.out or Path('runs') / f'sweep-{config.name}'
+        out = output_dir(args.out or Path('runs') / f'sweep-{config.name}')
         others = [_other_sweep(path) for path in args.with_sweep]
         prepare_dir(out, config, args.grid_sample)
     for line in count_lines(config):

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from soaring_common.cli import OneLineParser, add_setting_options, finite_float, whole_number
 from soaring_common.command_errors import refusing, run_command
+from soaring_common.outputs import output_dir
 from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors
 
 PROG = 'soaring calibrate'
@@ -72,6 +73,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _calibrate(args: argparse.Namespace) -> int:
     """Run the reading ``args`` asks for (module docstring)."""
+    output_dir(args.out)
     if args.reading == 'seeking':
         from soaring_sim.studies.calibration.seeking_reading import calibrate_seeking
 

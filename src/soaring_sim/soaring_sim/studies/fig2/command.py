@@ -19,6 +19,7 @@ from typing import Any
 from soaring_common import jsonio, progress
 from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments
 from soaring_common.command_errors import failing, refusing, run_command
+from soaring_common.outputs import output_dir
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError
 from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors
@@ -97,7 +98,7 @@ def _fig2(args: argparse.Namespace) -> int:
         states = species_states(args.species, set(assignments), regime.name)
         configs = plan(base, species=args.species, objectives=args.objectives,
                        phi_deg=args.phi_deg, states=states)
-    args.out.mkdir(parents=True, exist_ok=True)
+    output_dir(args.out)
     fly = graph_flyer(args.out / 'graph_runs') if args.graph else fly_in_process
     mode = 'ROS 2 graph' if args.graph else 'in-process loop'
     with failing(GraphError, BagError, prefix='run failed: ', code=EXIT_RUN_FAILED):

@@ -34,6 +34,7 @@ from soaring_common.cli import (
     whole_number,
 )
 from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
+from soaring_common.outputs import output_dir
 from soaring_common.params import EXIT_BAD_INPUT
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError
@@ -146,13 +147,13 @@ def _robustness(args: argparse.Namespace) -> int:
     with refusing(ValueError):
         base, cases = _cases(args)
     out = args.out or Path('runs') / f'robustness-{args.fault}-{datetime.now():%Y%m%d-%H%M%S}'
+    output_dir(out)
     mode = 'in-process' if args.in_process else 'graph'
     if not args.in_process:
         taken = [c for c in cases if (out / 'graph_runs' / c.label() / 'bag').exists()]
         if taken:
             raise CommandEnd(EXIT_BAD_INPUT, f'{out / "graph_runs" / taken[0].label() / "bag"} '
                                              'already exists; choose another --out')
-    out.mkdir(parents=True, exist_ok=True)
     fly = fly_in_process if args.in_process else graph_flyer(out / 'graph_runs', args.timeout_s)
     with failing(GraphError, BagError, prefix='run failed: ', code=EXIT_RUN_FAILED):
         rows = fly_all(cases, fly, mode, progress=_progress(f'{args.fault} ({mode})'))
