@@ -250,8 +250,9 @@ def test_pennycuick_style_with_published_lines(sweep_bag: Path, tmp_path: Path) 
         mean_va = np.mean([np.mean(mine.resample(r)['V_a']) for r in mine.resamples])
         assert float(row['mean_V_a_error_mps']) == pytest.approx(abs(mean_va - 15.5),
                                                                  rel=1e-9)
-    # the paper's Table 4, typed from the paper, printed beside every Table 4 comparison
-    for paper in ('| WAN | J_edot | paper, Table 4 | 10.31 | -1.09 | 1.06 |',
+    # the paper's Table 4, typed from the paper, printed beside every Table 4 comparison (its
+    # WAN under the species' one name)
+    for paper in ('| WAN_a | J_edot | paper, Table 4 | 10.31 | -1.09 | 1.06 |',
                   '| BBA | J_edot | paper, Table 4 | 6.76 | 2.14 | 1.58 |',
                   '| GHA | J_edot | paper, Table 4 | -6.61 | -0.2 | 1.22 |'):
         assert paper in result.stdout
@@ -365,3 +366,89 @@ def test_a_folder_that_is_not_a_closed_bag_is_named_in_one_line(
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert lines == [f'soaring compare: {problem.format(bag=bag)}'], result.stderr
+
+
+EXAMPLE_LINES = Path(__file__).resolve().parents[2] / 'configs' / 'pennycuick_lines.example.yaml'
+EXAMPLE_WAN = (-0.30, 15.5)
+"""The example file's line for WAN (typed from configs/pennycuick_lines.example.yaml)."""
+
+
+@pytest.fixture(scope='module')
+def three_species_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A small J_edot sweep of the Pennycuick species, under the names its config gives them
+    (WAN_a, as configs/pennycuick.yaml does)."""
+    mapping = dict(SMALL, name='three', species=['WAN_a', 'BBA', 'GHA'], objectives=['edot'])
+    mapping['axes'] = dict(SMALL['axes'], psi0_deg={'min': 90, 'max': 90, 'step': 22.5})
+    outcome = run_sweep(sweep_config_from_mapping(mapping), tmp_path_factory.mktemp('three'),
+                        progress=False)
+    assert outcome.bag is not None
+    return outcome.bag
+
+
+def test_the_documented_pennycuick_comparison_keeps_WAN(three_species_bag: Path,
+                                                        tmp_path: Path, kept_figures, capsys,
+                                                        recwarn) -> None:
+    """docs/comparison.md's command: the example lines say WAN, the sweep WAN_a; each of the
+    three species has its row against its own line, the paper's WAN row sits beside ours, and
+    each panel of fig4 draws its reference line; no warning."""
+    from bio_compare.compare_cli import main
+
+    assert main([str(three_species_bag), '--style', 'pennycuick', '--lines', str(EXAMPLE_LINES),
+                 '--out', str(tmp_path / 'p')]) == 0
+    out, err = capsys.readouterr()
+    assert err == '' and not [w for w in recwarn if issubclass(w.category, UserWarning)]
+    with (tmp_path / 'p' / 'table4.csv').open() as handle:
+        rows = {r['species']: r for r in csv.DictReader(handle)}
+    assert set(rows) == {'WAN_a', 'BBA', 'GHA'}
+    assert (float(rows['WAN_a']['ref_slope']), float(rows['WAN_a']['ref_intercept'])) \
+        == EXAMPLE_WAN
+    paper_wan = out.index('| WAN_a | J_edot | paper, Table 4 | 10.31 | -1.09 | 1.06 |')
+    assert out.index('| WAN_a | J_edot | ours |') > paper_wan
+    (figure,) = kept_figures
+    titles = [ax.get_title() for ax in figure.axes]
+    assert titles == ['BBA', 'GHA', 'WAN_a']
+    for ax in figure.axes:
+        labels = [line.get_label() for line in ax.get_lines()]
+        assert sum(label.startswith('reference: ') for label in labels) == 1, labels
+    wan_ref = next(line for line in figure.axes[2].get_lines()
+                   if line.get_label().startswith('reference: '))
+    x, y = wan_ref.get_data()
+    assert np.allclose(y, EXAMPLE_WAN[0] * np.asarray(x) + EXAMPLE_WAN[1])
+
+
+@pytest.mark.parametrize('species', ['WAN', 'WAN(a)', 'WAN_a'])
+def test_every_name_of_WAN_meets_the_sweeps_WAN_a(three_species_bag: Path, tmp_path: Path,
+                                                  species: str, capsys) -> None:
+    from bio_compare.compare_cli import main
+
+    lines = tmp_path / 'lines.yaml'
+    lines.write_text(f'- {{species: "{species}", slope: -0.3, intercept: 15.5}}\n'
+                     '- {species: BBA, slope: -0.25, intercept: 13.0}\n'
+                     '- {species: GHA, slope: -0.25, intercept: 13.5}\n')
+    assert main([str(three_species_bag), '--style', 'pennycuick', '--lines', str(lines),
+                 '--out', str(tmp_path / 'p')]) == 0
+    assert '| WAN_a | J_edot | ours |' in capsys.readouterr().out
+
+
+def test_a_line_of_a_species_no_dataset_has_is_refused(three_species_bag: Path,
+                                                       tmp_path: Path, capsys) -> None:
+    from bio_compare.compare_cli import main
+
+    lines = tmp_path / 'lines.yaml'
+    lines.write_text('- {species: WAN_b, slope: -0.3, intercept: 15.5}\n'
+                     '- {species: BBA, slope: -0.25, intercept: 13.0}\n')
+    assert main([str(three_species_bag), '--style', 'pennycuick', '--lines', str(lines),
+                 '--out', str(tmp_path / 'p')]) == 2
+    assert capsys.readouterr().err == (
+        'soaring compare: no dataset has species WAN_b of the reference lines (the datasets '
+        'have BBA, GHA, WAN_a)\n')
+
+
+def test_field_samples_name_their_species_as_a_sweep_does() -> None:
+    from bio_compare.datasets import field_dataset
+    from bio_compare.field_data import FieldSamples
+
+    samples = FieldSamples(columns={'V_a': np.ones(3), 'V_g': np.ones(3),
+                                    'species': np.array(['WAN', 'BBA', ''], dtype=object)},
+                           source='typed here')
+    assert field_dataset(samples).columns['species'].tolist() == ['WAN_a', 'BBA', '']

@@ -165,6 +165,7 @@ def _compare(args: argparse.Namespace) -> int:
         else:
             if reference is not None:
                 lines, means = pennycuick.lines_by_species(reference)
+            pennycuick.check_species(lines, datasets)
             rows = [r for d in datasets for r in pennycuick.species_rows(d, lines, means)]
             if not rows:
                 raise ValueError('no species in common between the datasets and the reference')

@@ -16,6 +16,7 @@ from soaring_sim.core.sample_quantities import (
     ground_speed,
     wind_along_flight,
 )
+from soaring_sim.core.species import species_name
 from soaring_sim.sweep.bag import read_sweep
 from soaring_sim.sweep.grid_sample import GridSample, short
 
@@ -64,7 +65,8 @@ def sweep_datasets(bag: Path, *, ground_speed_as: str = DEFAULT_GROUND_SPEED,
     s['V_g'] = ground_speed(s, ground_speed_as)
     s['V_wf'] = wind_along_flight(s, wind_along_as)
     objectives = record.objectives('samples')
-    species = record.species('samples')
+    species = np.array([species_name(s) for s in record.species('samples').tolist()],
+                       dtype=object)
     out = []
     flown = sorted(set(record.meta.get('objectives', [])) | set(objectives.tolist()))
     for objective in flown:
@@ -73,7 +75,7 @@ def sweep_datasets(bag: Path, *, ground_speed_as: str = DEFAULT_GROUND_SPEED,
             raise ValueError(_nothing_kept(bag, record.meta, objective))
         out.append(Dataset(name=OBJECTIVE_LABEL.get(objective, objective), columns={
             'V_a': s['V_a'][keep], 'V_g': s['V_g'][keep], 'V_wf': s['V_wf'][keep],
-            'VW_ref': s['VW_ref_mps'][keep], 'species': species[keep].astype(object),
+            'VW_ref': s['VW_ref_mps'][keep], 'species': species[keep],
             'resample': s['resample'][keep]}))
     return out
 
@@ -123,6 +125,7 @@ def field_dataset(samples: FieldSamples, name: str = 'field') -> Dataset:
     """Field samples as a dataset of one resampling."""
     n = len(samples)
     columns = dict(samples.columns)
-    columns.setdefault('species', np.full(n, '', dtype=object))
+    columns['species'] = np.array([species_name(s) if s else '' for s in
+                                   columns.get('species', [''] * n)], dtype=object)
     columns['resample'] = np.zeros(n, dtype=np.int64)
     return Dataset(name=name, columns=columns)

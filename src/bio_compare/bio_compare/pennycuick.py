@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from .datasets import Dataset, resampled_lines
@@ -37,6 +39,16 @@ def species_rows(dataset: Dataset, reference_lines: dict[str, Line],
             'mean_V_a_error_mps': abs(mean_va - ref_mean) if ref_mean is not None else float('nan'),
             'reference': ref.source})
     return rows
+
+
+def check_species(reference_lines: dict[str, Line], datasets: Sequence[Dataset]) -> None:
+    """ValueError, one line naming the species the datasets have, when a reference line is of
+    a species no dataset has (the names compared as species_name gives them)."""
+    have = sorted({s for d in datasets for s in d.columns['species'].tolist() if s})
+    missing = sorted(set(reference_lines) - set(have))
+    if missing:
+        raise ValueError(f'no dataset has species {", ".join(missing)} of the reference lines '
+                         f'(the datasets have {", ".join(have) or "no species"})')
 
 
 def lines_by_species(dataset: Dataset) -> tuple[dict[str, Line], dict[str, float]]:

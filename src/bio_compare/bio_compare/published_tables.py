@@ -13,6 +13,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from soaring_sim.core.species import species_name
+
 VARIABLES = ('VW_ref', 'V_g', 'V_a')
 TABLE3: dict[str, dict[str, Any]] = {
     'J_edot': {'e_a_pct': 4.83, 'e_b_pct': 2.36,
@@ -59,13 +61,15 @@ def table4_rows(ours: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Per species of the paper's Table 4, its row and then each of ``ours`` (rows of
     pennycuick.species_rows) of that species; our species the paper has not follow."""
     keys = ('e_a_pct', 'e_b_pct', 'mean_V_a_error_mps')
+    paper = {species_name(name): row for name, row in TABLE4.items()}
     rows = []
-    for species in [*TABLE4, *sorted({r['species'] for r in ours} - set(TABLE4))]:
-        if species in TABLE4:
+    for species in [*paper, *sorted({species_name(r['species']) for r in ours} - set(paper))]:
+        if species in paper:
             rows.append({'species': species, 'dataset': 'J_edot', 'source': 'paper, Table 4'}
-                        | TABLE4[species])
+                        | paper[species])
         rows.extend({'species': species, 'dataset': r['dataset'], 'source': 'ours'}
-                    | {k: r[k] for k in keys} for r in ours if r['species'] == species)
+                    | {k: r[k] for k in keys} for r in ours
+                    if species_name(r['species']) == species)
     return rows
 
 

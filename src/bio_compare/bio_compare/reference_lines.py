@@ -20,6 +20,7 @@ from typing import Any
 import yaml
 
 from soaring_common.settings import with_suggestions
+from soaring_sim.core.species import species_name
 
 from .field_data import FieldDataError
 from .metrics import Line
@@ -37,8 +38,9 @@ SCHEMA_TEXT = ('lines YAML: a list of {' + ', '.join(SCHEMA) + '}; species, slop
 
 
 def read_lines(path: Path) -> tuple[dict[str, Line], dict[str, float]]:
-    """The lines by species and the mean airspeeds (m/s) where given; FieldDataError in one
-    line naming the item and key of a bad file."""
+    """The lines by species (each species by its one name, soaring_sim.core.species.
+    species_name: a line for WAN is WAN_a's) and the mean airspeeds (m/s) where given;
+    FieldDataError in one line naming the item and key of a bad file."""
     path = Path(path)
     if not path.is_file():
         raise FieldDataError(f'no such lines file: {path}')
@@ -62,9 +64,11 @@ def read_lines(path: Path) -> tuple[dict[str, Line], dict[str, float]]:
         for key in ('species', 'slope', 'intercept'):
             if item.get(key) is None:
                 raise FieldDataError(f'{where}: missing key {key!r}')
-        species = str(item['species'])
+        given = str(item['species'])
+        species = species_name(given)
         if species in lines:
-            raise FieldDataError(f'{where}: a second line for species {species!r}')
+            also = '' if given == species else f' (= {species})'
+            raise FieldDataError(f'{where}: a second line for species {given!r}{also}')
         figure = ', '.join(str(item[k]) for k in ('figure', 'source') if item.get(k))
         lines[species] = Line(slope=_number(item, 'slope', where),
                               intercept=_number(item, 'intercept', where),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from soaring_sim.core.model import CD0, G_MPS2, OSWALD_E, RHO_KGPM3
-from soaring_sim.core.species import ALIASES, SPECIES, get_airframe
+from soaring_sim.core.species import ALIASES, SPECIES, get_airframe, species_name
 
 PAPER_TABLE_1 = """
               WAN(a)   BBA     GHA     WAN(b)
@@ -65,3 +65,13 @@ def test_unknown_species_raises_naming_it() -> None:
     with pytest.raises(ValueError, match=r"unknown species 'Dodo'") as info:
         get_airframe('Dodo')
     assert all(name in str(info.value) for name in SPECIES)
+
+
+@pytest.mark.parametrize(('name', 'one_name'), [
+    ('WAN', 'WAN_a'), ('WAN(a)', 'WAN_a'), ('WAN (a)', 'WAN_a'), ('WAN_a', 'WAN_a'),
+    ('WAN(b)', 'WAN_b'), ('WAN (b)', 'WAN_b'), ('BBA', 'BBA'), (' GHA ', 'GHA'),
+    ('minisgs', 'minisgs'), ('a field code', 'a field code')])
+def test_every_name_of_a_species_is_its_one_name(name: str, one_name: str) -> None:
+    """The paper writes WAN, WAN (a) and WAN(a), a sweep WAN_a: one name for the comparisons;
+    a name that is no species' is left as it is (a field data set's own code)."""
+    assert species_name(name) == one_name

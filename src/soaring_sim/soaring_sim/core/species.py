@@ -20,11 +20,20 @@ AIRCRAFT: dict[str, Airframe] = {
 """Point-mass entries of the JSBSim aircraft, so a climb can be flown by both vehicles."""
 
 ALIASES = {'WAN': 'WAN_a', 'WAN(a)': 'WAN_a', 'WAN(b)': 'WAN_b'}
+"""The other names of a species (the paper's WAN, WAN (a), WAN (b)), to its one name."""
+
+
+def species_name(name: str) -> str:
+    """The one name of the species ``name`` names (WAN, WAN(a), WAN (a) -> WAN_a); any other
+    name (BBA, an aircraft, a field data set's own code) as it is. Every comparison of species
+    names goes through it, so that a line for WAN meets the sweep's WAN_a."""
+    text = str(name).strip()
+    return ALIASES.get(text.replace(' ', ''), text)
 
 
 def get_airframe(name: str) -> Airframe:
     """Look a species (or aircraft) up by name or alias; raise ValueError naming the known ones."""
-    key = ALIASES.get(name, name)
+    key = species_name(name)
     table = SPECIES | AIRCRAFT
     if key not in table:
         known = ', '.join([*table, *ALIASES])
