@@ -122,6 +122,45 @@ def test_ctrl_c_on_the_graph_command_leaves_a_readable_bag(tmp_path: Path,
     assert row['species'] == 'WAN' and row['vehicle'] == 'point_mass', row
 
 
+def _wait_for_stderr_line(proc: subprocess.Popen[str], text: str, timeout_s: float) -> str:
+    """The first line of the command's stderr that holds ``text`` (lines before it dropped)."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        line = proc.stderr.readline()
+        if text in line:
+            return line
+        if not line and proc.poll() is not None:
+            break
+    raise AssertionError(f'no stderr line with {text!r} within {timeout_s} s')
+
+
+def test_ctrl_c_while_the_bag_closes_keeps_the_flights_own_end(tmp_path: Path,
+                                                               ros_domain: int) -> None:
+    """Ctrl-C after the climb has ended, while the recorder closes the bag (it waits 0.5 s of
+    quiet after its publishers leave): summary.json, the bag's row and the vehicle's own log
+    tell one story, the flight's end and that only the closing was cut short."""
+    out = tmp_path / 'run'
+    proc = start_graph(out)
+    try:
+        _wait_for_stderr_line(proc, 'closing the bag', timeout_s=60)
+        os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
+        code, _, stderr, _ = finish(proc, timeout_s=20)
+    finally:
+        kill_session(proc)
+    logged = re.search(r'climb ended \((\w+)\) after (\d+) steps',
+                       (out / 'logs' / 'dynamics.log').read_text())
+    assert logged, 'the vehicle did not log its end'
+    reason, steps = logged.group(1), int(logged.group(2))
+    assert code == EXIT_INTERRUPTED, stderr
+    assert f'while the bag closed; the climb had ended ({reason} after {steps} steps)' in stderr
+    summary = json.loads((out / 'summary.json').read_text())
+    assert (summary['end_reason'], summary['interrupted'], summary['closing_cut_short']) == (
+        reason, False, True), summary
+    assert summary['steps'] == steps
+    row = run_row(out / 'bag')
+    assert (row['end_reason'], row['interrupted']) == (reason, False), row
+
+
 def _is_zombie(pid: int) -> bool:
     try:
         return Path(f'/proc/{pid}/stat').read_text().split()[2] == 'Z'

@@ -25,7 +25,7 @@ from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.core.paper_reading import DEFAULT_REGIME, ESC_REGIMES, esc_regime, fig2_state
 from soaring_sim.core.summary import climb_summary_of, format_summary
 from soaring_sim.core.version import code_version
-from soaring_sim.graph.launcher import GraphInterrupted, run_graph_and_read
+from soaring_sim.graph.launcher import GraphInterrupted, GraphRun, run_graph_and_read
 from soaring_sim.graph.supervisor import GraphError
 from soaring_sim.jsbsim.climb_setup import climb_setup
 from soaring_sim.nodes.realtime_clock import REALTIME_TARGET_SETTINGS, realtime_misses
@@ -152,9 +152,12 @@ def _demo(args: argparse.Namespace) -> int:
                     config, out, args.timeout_s, pin_cpus=not args.no_pin,
                     targets={name: getattr(args, name) for name in REALTIME_TARGET_SETTINGS})
     except _Interrupted as exc:
-        kept = _write_interrupted(config, out, Path(str(exc)))
+        kept = _write_interrupted(config, out, exc.run)
+        done = exc.run.done
+        when = (f' while the bag closed; the climb had ended ({done["reason"]} after '
+                f'{done.get("steps")} steps)' if exc.run.flight_ended else '')
         raise CommandEnd(EXIT_INTERRUPTED,
-                         f'interrupted; partial bag kept at {exc} ({kept})') from exc
+                         f'interrupted{when}; bag kept at {exc} ({kept})') from exc
     summary = _write_outputs(config, out, columns, wall_s, extra)
     print(f'{config.species} ({config.vehicle}) {config.objective} phi={config.phi_deg:g} deg '
           f'-> {out}')
@@ -174,7 +177,8 @@ def _fly_graph(config: ClimbConfig, out: Path, timeout_s: float, *, pin_cpus: bo
     columns = record.streams[STATE_TOPIC].columns()
     wall_s = float(run.done.get('wall_s', float('nan')))
     extra = {'mode': f"{run.done.get('mode', config.mode)} graph",
-             'end_reason': run.done.get('reason'), 'bag': str(run.bag),
+             'end_reason': run.done.get('reason'), 'interrupted': False,
+             'closing_cut_short': False, 'bag': str(run.bag),
              'message_counts': record.counts,
              'cpus': run.placement.describe() if run.placement else 'not pinned'}
     lost = lost_messages(record.counts, run.done.get('steps'))
@@ -202,13 +206,20 @@ def lost_messages(counts: dict[str, int], steps: int | None) -> dict[str, int]:
             if counts.get(topic, 0) < expected}
 
 
-def _write_interrupted(config: ClimbConfig, out: Path, bag: Path) -> str:
-    """summary.json (and climb.png when there are 2 or more states) of an interrupted run,
-    end_reason 'interrupted'; what was kept, in words."""
+def _write_interrupted(config: ClimbConfig, out: Path, run: GraphRun) -> str:
+    """summary.json (and climb.png when there are 2 or more states) of an interrupted run;
+    what was kept, in words. One truth with the bag's /run/end (run_table): a climb the vehicle
+    flew to its end before the interruption keeps its end_reason, is not ``interrupted``, and
+    is ``closing_cut_short`` (Ctrl-C while the recorder closed the bag); else end_reason
+    'interrupted'."""
     from soaring_sim.bags.run_bag import BagError, read_run
 
-    extra = {'mode': f'{config.mode} graph', 'end_reason': 'interrupted', 'interrupted': True,
-             'bag': str(bag)}
+    bag = run.bag
+    extra: dict[str, Any] = {'mode': f'{config.mode} graph', 'end_reason': 'interrupted',
+                             'interrupted': True, 'closing_cut_short': False, 'bag': str(bag)}
+    if run.flight_ended:
+        extra |= {'end_reason': run.done['reason'], 'interrupted': False,
+                  'closing_cut_short': True}
     try:
         record = read_run(bag)
         stream = record.streams.get(STATE_TOPIC)
@@ -221,7 +232,10 @@ def _write_interrupted(config: ClimbConfig, out: Path, bag: Path) -> str:
             'message_counts': record.counts if record else {}} | extra
         (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
         return 'no states: summary.json only'
-    _write_outputs(config, out, stream.columns(), float('nan'),
+    if run.flight_ended:
+        lost = lost_messages(record.counts, run.done.get('steps'))
+        extra |= {'messages_lost': lost} if lost else {}
+    _write_outputs(config, out, stream.columns(), float(run.done.get('wall_s', float('nan'))),
                    extra | {'message_counts': record.counts})
     return f'{len(stream)} states: summary.json and climb.png'
 

@@ -54,6 +54,12 @@ class GraphRun:
     placement: CpuPlacement | None = None
     """CPUs the nodes were pinned to, or None."""
 
+    @property
+    def flight_ended(self) -> bool:
+        """Whether the vehicle flew its climb to its own end (it said so: ``done``), even in a
+        run interrupted afterwards, while the recorder closed the bag."""
+        return bool(self.done.get('reason'))
+
 
 def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
     """The environment for the nodes: DDS discovery kept on loopback unless the user chose."""
@@ -151,7 +157,8 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         sup.stop([n for n in sup.procs if n != 'recorder'], wait_first_s=1.0)
         if 'recorder' in sup.procs:
             sup.stop(['recorder'], wait_first_s=RECORDER_DRAIN_S)
-        return GraphRun(bag=bag, exit_codes=sup.codes(), interrupted=True, placement=placement)
+        return GraphRun(bag=bag, exit_codes=sup.codes(), interrupted=True, placement=placement,
+                        done=_done(sup.log_text('dynamics')) if 'dynamics' in sup.procs else {})
     except GraphError:
         sup.stop([n for n in ('dynamics', 'wind_sensor', 'esc_controller', 'recorder')
                   if n in sup.procs])
@@ -184,7 +191,12 @@ def _flown(dynamics_log: str) -> str:
 
 
 class GraphInterrupted(KeyboardInterrupt):
-    """A graph run was interrupted; ``args[0]`` is its (partial) bag."""
+    """A graph run was interrupted; ``args[0]`` is its (partial) bag, ``run`` the run (whose
+    ``flight_ended`` says whether only the closing of the bag was cut short)."""
+
+    def __init__(self, run: GraphRun) -> None:
+        super().__init__(run.bag)
+        self.run = run
 
 
 def run_graph_and_read(config: ClimbConfig, out_dir: Path, *, measurements: bool = False,
@@ -203,7 +215,7 @@ def run_graph_and_read(config: ClimbConfig, out_dir: Path, *, measurements: bool
 
     run = run_graph(config, out_dir, **run_options)
     if run.interrupted:
-        raise GraphInterrupted(run.bag)
+        raise GraphInterrupted(run)
     _sayer(run_options.get('progress', True))(f'reading the bag ({run.bag}) ...')
     record = read_run(run.bag)
     states = record.streams.get(STATE_TOPIC)
