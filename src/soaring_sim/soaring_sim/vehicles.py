@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.loop import Controller, Trajectory, fly_vehicle
+from soaring_sim.core.species import species_name
 from soaring_sim.core.vehicle import PointMassVehicle, Vehicle
 from soaring_sim.jsbsim.names import JSBSIM_PREFIX, JSBSIM_VEHICLES
 
@@ -40,6 +41,9 @@ class VehicleKind:
     check: Callable[[str], None] = lambda model: None
     """Refuse, with one line, what cannot be built here, without building it."""
     prefix: str = ''
+    own_airframe: bool = False
+    """Whether the vehicle is its own airframe (a JSBSim aircraft: minisgs, or a bird of the
+    paper), so that a climb's ``species`` must name that airframe, not another."""
 
     def model_of(self, name: str) -> str | None:
         """What ``build`` takes for ``name``, or None when ``name`` is not of this kind."""
@@ -51,7 +55,7 @@ class VehicleKind:
 KINDS = (
     VehicleKind(names=(PointMassVehicle.name,), build=lambda config, _: PointMassVehicle(config)),
     VehicleKind(names=JSBSIM_VEHICLES, build=_jsbsim, check=_check_jsbsim,
-                prefix=JSBSIM_PREFIX),
+                prefix=JSBSIM_PREFIX, own_airframe=True),
 )
 VEHICLES = tuple(name for kind in KINDS for name in kind.names)
 """The vehicles a climb can name (``--vehicle``); the first is the default."""
@@ -67,18 +71,30 @@ def _kind_of(name: str) -> tuple[VehicleKind, str]:
     raise ValueError(f'unknown vehicle {name!r} (known: {", ".join(VEHICLES)})')
 
 
+def _vehicle_of(config: ClimbConfig) -> tuple[VehicleKind, str]:
+    """``_kind_of`` the config's vehicle once its kind's check has passed, refusing (ValueError,
+    one line) a species that contradicts a vehicle that is its own airframe: what flies is what
+    is named."""
+    kind, model = _kind_of(config.vehicle)
+    kind.check(model)
+    if kind.own_airframe and species_name(config.species) != species_name(model):
+        raise ValueError(f'species {config.species} contradicts vehicle {config.vehicle}, which '
+                         f'flies its own airframe ({model}): leave species out or give '
+                         f'species={model}')
+    return kind, model
+
+
 def make_vehicle(config: ClimbConfig) -> Vehicle:
     """The vehicle ``config.vehicle`` names, at the climb's initial state (ValueError with one
-    line when it cannot be built, e.g. JSBSim missing)."""
-    kind, model = _kind_of(config.vehicle)
+    line when it cannot be built, e.g. JSBSim missing, or contradicts the species)."""
+    kind, model = _vehicle_of(config)
     return kind.build(config, model)
 
 
 def check_vehicle(config: ClimbConfig) -> None:
     """Refuse, with one line, a vehicle that cannot be built here (unknown name, JSBSim
-    missing, no such aircraft) without building it."""
-    kind, model = _kind_of(config.vehicle)
-    kind.check(model)
+    missing, no such aircraft) or that contradicts the species, without building it."""
+    _vehicle_of(config)
 
 
 def fly_climb(config: ClimbConfig) -> Trajectory:

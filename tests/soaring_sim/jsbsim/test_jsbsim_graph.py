@@ -94,6 +94,47 @@ def test_a_bad_aircraft_is_refused_in_one_line(tmp_path: Path, argv: list[str],
     assert not (tmp_path / 'never').exists()
 
 
+@pytest.mark.parametrize(('argv', 'species', 'vehicle', 'flies'), [
+    (['--vehicle', 'jsbsim:minisgs', '--species', 'BBA'], 'BBA', 'jsbsim:minisgs', 'minisgs'),
+    (['--vehicle', 'jsbsim:WAN', '--species', 'BBA'], 'BBA', 'jsbsim:WAN', 'WAN'),
+    (['--vehicle', 'jsbsim:WAN', '--set', 'species=GHA'], 'GHA', 'jsbsim:WAN', 'WAN'),
+    (['--species', 'GHA', '--set', 'vehicle=jsbsim:minisgs'], 'GHA', 'jsbsim:minisgs',
+     'minisgs'),
+])
+def test_a_species_that_contradicts_the_aircraft_is_refused(
+        tmp_path: Path, argv: list[str], species: str, vehicle: str, flies: str) -> None:
+    """A JSBSim vehicle is its own airframe: another species beside it would be printed and
+    recorded while the aircraft flies, so the pair is refused in one line, before any node."""
+    result = subprocess.run([*GRAPH, '--out', str(tmp_path / 'never'), *argv],
+                            capture_output=True, text=True, timeout=60)
+    assert (result.returncode, result.stderr) == (
+        DOCUMENTED_BAD_INPUT,
+        f'soaring demo: species {species} contradicts vehicle {vehicle}, which flies its own '
+        f'airframe ({flies}): leave species out or give species={flies}\n')
+    assert not (tmp_path / 'never').exists()
+
+
+@pytest.mark.parametrize('species', ['WAN', 'WAN_a', 'WAN(a)'])
+def test_a_species_naming_the_aircraft_is_taken(species: str) -> None:
+    from soaring_sim.core.config import config_from_mapping
+    from soaring_sim.graph.command import build_parser, settings_from_args
+    from soaring_sim.vehicles import check_vehicle
+
+    args = build_parser().parse_args(['--vehicle', 'jsbsim:WAN', '--species', species])
+    check_vehicle(config_from_mapping(settings_from_args(args)))
+
+
+def test_the_node_refuses_a_species_beside_another_aircraft() -> None:
+    with claimed_domain():
+        node = subprocess.run([sys.executable, '-m', 'soaring_sim.nodes.dynamics_node',
+                               '--ros-args', '-p', 'vehicle:=jsbsim:minisgs', '-p',
+                               'species:=BBA'], capture_output=True, text=True, timeout=60)
+    assert node.returncode == DOCUMENTED_BAD_INPUT
+    assert node.stderr.strip().splitlines()[-1] == (
+        'dynamics: bad parameter: species BBA contradicts vehicle jsbsim:minisgs, which flies '
+        'its own airframe (minisgs): leave species out or give species=minisgs')
+
+
 def _without_jsbsim(tmp_path: Path) -> dict[str, str]:
     """An environment whose ``import jsbsim`` fails, as on a machine without the wheel."""
     shadow = tmp_path / 'shadow' / 'jsbsim'
