@@ -88,3 +88,13 @@ def test_a_reader_that_has_left_ends_the_command_quietly(argv: list[str],
     finally:
         os.close(write_end)
     assert result.returncode == EXIT_BROKEN_PIPE and result.stderr == '', result.stderr
+
+
+def test_a_set_of_what_an_option_sets_is_refused_naming_both() -> None:
+    from soaring_common.cli import refuse_set_of_options
+
+    refuse_set_of_options({'VW_ref_mps': 8}, {'phi_deg': '--phi-deg'})  # no overlap: taken
+    with pytest.raises(ValueError) as refused:
+        refuse_set_of_options({'VW_ref_mps': 8, 'phi_deg': 20}, {'phi_deg': '--phi-deg'})
+    assert str(refused.value) == ('phi_deg is set by --phi-deg here: give it there, not with '
+                                  '--set phi_deg=20')

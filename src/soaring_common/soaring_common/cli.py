@@ -9,7 +9,7 @@ import atexit
 import math
 import os
 import sys
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from types import TracebackType
 from typing import Any, NoReturn
 
@@ -140,6 +140,16 @@ def parse_assignments(items: list[str]) -> dict[str, Any]:
             raise ValueError(f'--set expects KEY=VALUE, got {item!r}')
         values[key.strip()] = yaml.safe_load(text)
     return values
+
+
+def refuse_set_of_options(assignments: Mapping[str, Any], options: Mapping[str, str]) -> None:
+    """Refuse (ValueError, one line) a ``--set`` of a setting that an option of the command
+    sets, which would win without a word: ``options`` maps each setting the command's options
+    set on this command line to its option (``{'phi_deg': '--phi-deg'}``)."""
+    for name, option in options.items():
+        if name in assignments:
+            raise ValueError(f'{name} is set by {option} here: give it there, not with '
+                             f'--set {name}={assignments[name]}')
 
 
 def add_setting_options(parser: argparse.ArgumentParser, settings: Iterable[Setting],

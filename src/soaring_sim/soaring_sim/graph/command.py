@@ -15,7 +15,13 @@ from typing import Any
 
 import yaml
 
-from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments, positive_float
+from soaring_common.cli import (
+    OneLineParser,
+    add_setting_options,
+    parse_assignments,
+    positive_float,
+    refuse_set_of_options,
+)
 from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
 from soaring_common.contract import CLOCK_TOPIC, ODOM_TOPIC, STATE_TOPIC
 from soaring_common.outputs import output_dir
@@ -59,7 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--phi-deg', type=float, help='fixed roll angle in deg (default 10)')
     parser.add_argument('--regime', choices=tuple(ESC_REGIMES), default=DEFAULT_REGIME,
                         help='the ESC tuning (soaring_sim.core.paper_reading.ESC_REGIMES); '
-                             '--set overrides')
+                             '--set overrides its gains')
     parser.add_argument('--fig2-start', action='store_true',
                         help='start from the species\' Fig. 2 grid state in the regime '
                              '(VW_ref, z0, V0, C_L0) instead of the settings\' defaults '
@@ -82,19 +88,22 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def settings_from_args(args: argparse.Namespace) -> dict[str, Any]:
-    """Merge --params-file, then --set, then the named options (later wins), over the starting
-    point: the regime's gains, then a JSBSim vehicle's climb set-up
-    (soaring_sim.jsbsim.climb_setup), and with ``--fig2-start`` the species' Fig. 2 grid state
-    in the regime (soaring_sim.core.paper_reading.fig2_state). Without it a species starts from
-    the settings' defaults, as it does by every other door (dynamics_node, fly_climb)."""
+    """Merge --params-file, then --set and the named options (which win over the file; a
+    setting given both with --set and with its option is refused,
+    soaring_common.cli.refuse_set_of_options), over the starting point: the regime's gains,
+    then a JSBSim vehicle's climb set-up (soaring_sim.jsbsim.climb_setup), and with
+    ``--fig2-start`` the species' Fig. 2 grid state in the regime
+    (soaring_sim.core.paper_reading.fig2_state). Without it a species starts from the
+    settings' defaults, as it does by every other door (dynamics_node, fly_climb)."""
     values: dict[str, Any] = {}
     if args.params_file is not None:
         values |= _read_settings_file(args.params_file)
-    values |= parse_assignments(args.settings)
-    for key, value in (('species', args.species), ('vehicle', args.vehicle),
-                       ('objective', args.objective), ('phi_deg', args.phi_deg)):
-        if value is not None:
-            values[key] = value
+    assignments = parse_assignments(args.settings)
+    named = {key: value for key, value in (('species', args.species), ('vehicle', args.vehicle),
+                                           ('objective', args.objective),
+                                           ('phi_deg', args.phi_deg)) if value is not None}
+    refuse_set_of_options(assignments, {key: f'--{key.replace("_", "-")}' for key in named})
+    values |= assignments | named
     regime = getattr(args, 'regime', DEFAULT_REGIME)
     gains = esc_regime(regime).gains
     vehicle = str(values.get('vehicle', 'point_mass'))

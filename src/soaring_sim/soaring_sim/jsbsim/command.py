@@ -15,7 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from soaring_common.cli import OneLineParser, parse_assignments
+from soaring_common.cli import OneLineParser, parse_assignments, refuse_set_of_options
 from soaring_common.command_errors import refusing, run_command
 from soaring_common.outputs import output_dir
 from soaring_common.tables import markdown_table, write_csv
@@ -61,8 +61,10 @@ def _compare(args: argparse.Namespace) -> int:
     """Fly and write the comparison of ``args``; a bad setting is refused."""
     vehicle = f'{JSBSIM_PREFIX}{args.species}' if args.species else args.vehicle
     with refusing(ValueError):
-        config = config_from_mapping(climb_setup(vehicle) | parse_assignments(args.settings)
-                                     | {'vehicle': vehicle})
+        assignments = parse_assignments(args.settings)
+        refuse_set_of_options(assignments, {'vehicle': '--species' if args.species
+                                            else '--vehicle'})
+        config = config_from_mapping(climb_setup(vehicle) | assignments | {'vehicle': vehicle})
     output_dir(args.out)
     with refusing(ValueError):
         flights = compare(config)

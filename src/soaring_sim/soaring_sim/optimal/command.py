@@ -17,7 +17,13 @@ from pathlib import Path
 from typing import Any
 
 from soaring_common import progress as bars
-from soaring_common.cli import OneLineParser, finite_float, parse_assignments, whole_number
+from soaring_common.cli import (
+    OneLineParser,
+    finite_float,
+    parse_assignments,
+    refuse_set_of_options,
+    whole_number,
+)
 from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_RUN_FAILED
 from soaring_common.outputs import output_dir
@@ -85,6 +91,7 @@ def _fig2g(args: argparse.Namespace) -> int:
     readings.sort(key=lambda name: name != DEFAULT_READING)  # the default reading first
     with refusing(ValueError, KeyError):
         overrides = parse_assignments(args.set)
+        refuse_set_of_options(overrides, {'species': '--species', 'phi_deg': '--phi-deg'})
         config = config_for(args.species, args.phi_deg, overrides)
     try:
         from soaring_sim.optimal import climb_ocp

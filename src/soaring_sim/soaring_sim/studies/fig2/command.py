@@ -17,7 +17,12 @@ from pathlib import Path
 from typing import Any
 
 from soaring_common import jsonio, progress
-from soaring_common.cli import OneLineParser, add_setting_options, parse_assignments
+from soaring_common.cli import (
+    OneLineParser,
+    add_setting_options,
+    parse_assignments,
+    refuse_set_of_options,
+)
 from soaring_common.command_errors import failing, refusing, run_command
 from soaring_common.outputs import output_dir
 from soaring_common.signals import interrupt_on_signals
@@ -74,7 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help=f'skip flying every run again at a {STEP_STUDY_FACTOR}x smaller step')
     parser.add_argument('--regime', choices=tuple(ESC_REGIMES), default=DEFAULT_REGIME,
                         help='the ESC tuning and the grid states it was calibrated with '
-                             '(soaring_sim.core.paper_reading.ESC_REGIMES); --set overrides')
+                             '(soaring_sim.core.paper_reading.ESC_REGIMES); --set overrides '
+                             'its gains and states')
     parser.add_argument('--no-adaptation', action='store_true',
                         help='skip flying every climb from C_L0 = 0.5 ... 1.5')
     add_setting_options(parser, FLOOR_SETTINGS.values())
@@ -93,6 +99,8 @@ def _fig2(args: argparse.Namespace) -> int:
     with refusing(ValueError):
         floors = Floors(**{name: getattr(args, name) for name in FLOOR_SETTINGS})
         assignments = parse_assignments(args.set)
+        refuse_set_of_options(assignments, {'species': '--species', 'objective': '--objectives',
+                                            'phi_deg': '--phi-deg'})
         regime = esc_regime(args.regime)
         base = config_from_mapping(ClimbConfig().as_dict() | regime.gains | assignments)
         states = species_states(args.species, set(assignments), regime.name)
