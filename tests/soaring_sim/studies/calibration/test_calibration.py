@@ -73,6 +73,31 @@ def test_the_search_scores_as_flying_each_candidate_alone_does() -> None:
     assert math.isclose(pick.worst, by_hand, rel_tol=1e-9)
 
 
+def test_each_stage_announces_the_climbs_it_flies() -> None:
+    """calibrate's stage lines come from the counts a stage reports: its first report already
+    carries the whole stage's total (every species' part), which is what its climbs, counted as
+    the engine returns them, add up to, and what the search says it flew."""
+    fields = ('VW_ref_mps', 'z0_m', 'V0_mps', 'CL0')
+    defaults = ClimbConfig()
+    grids = Grids(gains=np.array([[defaults.omega_radps, a1, defaults.a2]
+                                  for a1 in (defaults.a1, defaults.a1 * 2)]),
+                  states=np.array([[FIG2_STATES[s][k] for k in fields] for s in ('WAN', 'BBA')]))
+    reports: dict[str, list[tuple[int, int]]] = {}
+    result = search(fig2_config('WAN'), grids, workers=1,
+                    progress=lambda stage, done, total: reports.setdefault(stage, []).append(
+                        (done, total)))
+    assert list(reports) == list(result.flown_per_stage)
+    for stage, seen in reports.items():
+        totals = {total for _, total in seen}
+        assert len(totals) == 1, (stage, seen)  # announced once, never grown
+        (total,) = totals
+        steps = [b - a for (a, _), (b, _) in zip([(0, 0), *seen], seen, strict=False)]
+        assert all(step > 0 for step in steps) and sum(steps) == total, (stage, seen)
+        assert result.flown_per_stage[stage] == total
+    assert reports['1 featured climb'][-1][1] == len(grids.gains) * len(grids.states)
+    assert len(reports['2 pure windward climb']) >= 3  # one part per species, one stage
+
+
 def test_widest_met_takes_the_largest_bank_that_meets_every_target() -> None:
     from soaring_sim.studies.calibration.search import Pick, SearchResult
 

@@ -179,63 +179,82 @@ class SearchResult:
         return self.best_shared_per_set if shared_state else self.best_per_set
 
 
+@dataclass(frozen=True)
+class _Part:
+    """Climbs of one stage sharing a config: the gain and state indices, and the roll angle
+    (one for all, or one per climb)."""
+
+    config: ClimbConfig
+    gains: np.ndarray
+    states: np.ndarray
+    phi_deg: np.ndarray | float
+
+
 def search(base: ClimbConfig, grids: Grids, *, species: Sequence[str] = SPECIES,
            workers: int = 1, keep_per_set: int = 5,
            progress: Callable[[str, int, int], None] = lambda stage, n, total: None,
            ) -> SearchResult:
-    """The staged search (module docstring). ``base`` gives every setting the grids do not."""
+    """The staged search (module docstring). ``base`` gives every setting the grids do not.
+    ``progress(stage, done, total)`` counts each stage's climbs, ``total`` the whole stage's
+    from its first call (a stage's parts, one per species or species-objective, are planned
+    before any flies)."""
     screen = dataclasses.replace(base, dt_s=SCREEN_DT_S, t_max_s=min(base.t_max_s, 10.0))
     n_gains, n_states = len(grids.gains), len(grids.states)
     flown: dict[str, int] = {}
     pool = ProcessPoolExecutor(workers) if workers > 1 else None
     try:
-        def run(stage: str, config: ClimbConfig, g: np.ndarray, s: np.ndarray,
-                phi: np.ndarray | float) -> Flown:
+        def run(stage: str, parts: Sequence[_Part]) -> list[Flown]:
+            """Fly every part of ``stage``, counted against the stage's total."""
+            total = sum(len(part.gains) for part in parts)
             done = [0]
 
             def tick(n: int) -> None:
                 done[0] += n
-                progress(stage, done[0], len(g))
-            flown[stage] = flown.get(stage, 0) + len(g)
-            return fly_pairs(config, grids, g, s, phi, pool=pool, progress=tick)
+                progress(stage, done[0], total)
+            flown[stage] = total
+            return [fly_pairs(part.config, grids, part.gains, part.states, part.phi_deg,
+                              pool=pool, progress=tick) for part in parts]
 
         g_all, s_all = (a.ravel() for a in np.meshgrid(np.arange(n_gains), np.arange(n_states),
                                                        indexing='ij'))
-        featured = run('1 featured climb', dataclasses.replace(
-            screen, species='WAN', objective='edot'), g_all, s_all, 10.0)
+        (featured,) = run('1 featured climb', [_Part(dataclasses.replace(
+            screen, species='WAN', objective='edot'), g_all, s_all, 10.0)])
         ok = featured.valid() & (np.abs(featured.t_f_s / PAPER_WAN_TF_S - 1.0)
                                  <= SCREEN_SLACK * TF_TOLERANCE)
-        candidates: dict[str, np.ndarray] = {}
+        windward = []
         for name in species:
             g, s = (g_all[ok], s_all[ok]) if name == 'WAN' else (g_all, s_all)
             if name != 'WAN':
                 g_keep = np.unique(g_all[ok])
                 inside = np.isin(g, g_keep)
                 g, s = g[inside], s[inside]
-            top = run('2 pure windward climb', dataclasses.replace(
-                screen, species=name, objective='edot'), g, s, 0.0)
+            windward.append(_Part(dataclasses.replace(screen, species=name, objective='edot'),
+                                  g, s, 0.0))
+        candidates: dict[str, np.ndarray] = {}
+        for name, part, top in zip(species, windward, run('2 pure windward climb', windward),
+                                   strict=True):
             hi = PAPER_DELTA_E_J[name][1]
             near = top.valid() & (np.abs(top.delta_E_J / hi - 1.0)
                                   <= SCREEN_SLACK * RANGE_TOLERANCE)
-            candidates[name] = np.stack([g[near], s[near]], axis=1)
+            candidates[name] = np.stack([part.gains[near], part.states[near]], axis=1)
+        reps = len(PHI_CANDIDATES_DEG)
+        keys = [(name, objective) for name in species if len(candidates[name])
+                for objective in ('edot', 'wdot')]
+        every_roll = [_Part(dataclasses.replace(base, species=name, objective=objective,
+                                                t_max_s=screen.t_max_s),
+                            np.repeat(candidates[name][:, 0], reps),
+                            np.repeat(candidates[name][:, 1], reps),
+                            np.tile(PHI_CANDIDATES_DEG, len(candidates[name])))
+                      for name, objective in keys]
         table: dict[tuple[str, str], dict[tuple[int, int], Flown]] = {}
-        for name in species:
+        for (name, objective), out in zip(keys, run('3 every roll angle', every_roll),
+                                          strict=True):
             pairs = candidates[name]
-            if not len(pairs):
-                continue
-            for objective in ('edot', 'wdot'):
-                reps = len(PHI_CANDIDATES_DEG)
-                g = np.repeat(pairs[:, 0], reps)
-                s = np.repeat(pairs[:, 1], reps)
-                phi = np.tile(PHI_CANDIDATES_DEG, len(pairs))
-                out = run('3 every roll angle', dataclasses.replace(
-                    base, species=name, objective=objective, t_max_s=screen.t_max_s),
-                    g, s, phi)
-                shaped = {f: getattr(out, f).reshape(len(pairs), reps)
-                          for f in ('delta_E_J', 't_f_s', 'n_max', 'end_code', 'CL_inside')}
-                table[(name, objective)] = {
-                    (int(gi), int(si)): Flown(**{f: v[j] for f, v in shaped.items()})
-                    for j, (gi, si) in enumerate(pairs)}
+            shaped = {f: getattr(out, f).reshape(len(pairs), reps)
+                      for f in ('delta_E_J', 't_f_s', 'n_max', 'end_code', 'CL_inside')}
+            table[(name, objective)] = {
+                (int(gi), int(si)): Flown(**{f: v[j] for f, v in shaped.items()})
+                for j, (gi, si) in enumerate(pairs)}
     finally:
         if pool is not None:
             pool.shutdown()
