@@ -152,6 +152,44 @@ def test_bad_play_options_get_one_line(args: list[str], reason: str, ros_domain:
     assert len(lines) == 1 and reason in lines[0], result.stderr
 
 
+def test_an_offset_past_the_end_of_the_bag_is_refused(ros_domain: int) -> None:
+    """The talker bag's messages span 4.531 s (its metadata.yaml, typed here): an offset of
+    100 s would publish nothing, so it is refused before playing."""
+    result = subprocess.run([*PLAY, str(TALKER), '--start-offset', '100'], capture_output=True,
+                            text=True, timeout=30)
+    assert (result.returncode, result.stderr) == (
+        EXIT_BAD_INPUT, 'soaring bag play: --start-offset 100 s is past the end of the bag: '
+                        'its messages span 4.531 s\n')
+
+
+def test_a_play_that_publishes_nothing_says_so(tmp_path: Path, ros_domain: int) -> None:
+    """Inside the bag's span but after the last message of the one topic played (the talker's
+    /parameter_events has none): nothing is published, and the command says so."""
+    result = subprocess.run([*PLAY, str(TALKER), '--topics', '/parameter_events'],
+                            capture_output=True, text=True, timeout=30)
+    assert result.returncode == EXIT_BAD_INPUT, result.stderr
+    assert result.stderr.strip().splitlines()[-1] == (
+        'soaring bag play: published nothing: the topics played have no message at or after '
+        '--start-offset 0 s')
+
+
+def test_a_file_of_random_bytes_gets_the_line_bag_info_gives(tmp_path: Path,
+                                                             ros_domain: int) -> None:
+    """A bag whose metadata.yaml is sound but whose file is random bytes: play refuses it
+    before playing, in bag info's words (one line for every reader, docs/bags.md)."""
+    bag = tmp_path / 'random'
+    shutil.copytree(TALKER, bag)
+    (bag / 'talker.mcap').write_bytes(np.random.default_rng(5).bytes(5000))
+    info = subprocess.run([*PLAY[:-1], 'info', str(bag)], capture_output=True, text=True,
+                          timeout=30)
+    played = subprocess.run([*PLAY, str(bag)], capture_output=True, text=True, timeout=30)
+    line = f'cannot read {bag}/talker.mcap: it is not an MCAP file (no MCAP magic at its start)'
+    assert (played.returncode, played.stderr) == (EXIT_BAD_INPUT,
+                                                  f'soaring bag play: {line}\n')
+    assert info.returncode == EXIT_BAD_INPUT and info.stderr.startswith(
+        f'soaring bag info: {line}')
+
+
 def test_a_bag_of_only_unknown_types_says_so(ros_domain: int) -> None:
     result = subprocess.run([*PLAY, str(FIXTURES / 'rosbag2' / 'cdr_test')],
                             capture_output=True, text=True, timeout=30)

@@ -239,6 +239,27 @@ def test_the_command_flies_a_sample_and_says_so(tmp_path: Path) -> None:
         assert len(refused.stderr.strip().splitlines()) == 1
 
 
+def test_a_sample_of_the_whole_grid_says_it_flies_the_whole_grid(tmp_path: Path) -> None:
+    """--sample above the grid's 81 combinations (TINY's 3 x 3 x 3 x 3, counted here) flies and
+    counts the whole grid, and says so; the kernel's load (a first run compiles it for tens of
+    seconds) is named before the first chunk flies."""
+    config = tmp_path / 'tiny.yaml'
+    config.write_text(yaml.safe_dump(TINY))
+    done = _cli(str(config), '--out', str(tmp_path / 'out'), '--no-dask', '--sample',
+                '999999999', '--feedback-sample', '0')
+    assert done.returncode == 0, done.stderr
+    assert ("--sample 999,999,999 is at least the grid's 81 combinations per "
+            'species-objective: flying the whole grid') in done.stdout
+    assert 'a sample of' not in done.stdout and 'this sweep alone' in done.stdout
+    assert '324 climbs in ' in done.stdout  # 81 x 2 species x 2 objectives
+    lines = done.stderr.splitlines()
+    loading = next(i for i, line in enumerate(lines) if 'loading the vector kernel' in line)
+    assert 'numba compiles it on the first run after a clone' in lines[loading]
+    assert re.fullmatch(r'soaring sweep: the vector kernel is ready \(\d+\.\d s\)',
+                        lines[loading + 1]), lines
+    assert loading == 0, lines  # before any chunk's progress
+
+
 def _cli(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, '-m', 'soaring_sim.sweep.command', *args],
                           capture_output=True, text=True, timeout=120)
@@ -310,7 +331,8 @@ def test_ctrl_c_stops_the_cluster_and_keeps_the_finished_chunks(tmp_path: Path) 
             proc.wait()
     assert proc.returncode == 130, stderr
     assert 'interrupted' in stderr and 'Traceback' not in stderr
-    assert len(stderr.strip().splitlines()) == 1, stderr
+    *before, last = stderr.strip().splitlines()  # the kernel's load, then the one reason
+    assert last.startswith('soaring sweep: interrupted; ') and len(before) == 2, stderr
     kept = list((out / 'chunks').glob('*.npz'))
     assert 1 <= len(kept) < 8 and not (out / 'bag').exists()
     deadline = time.monotonic() + 15  # no worker outlives the command (once reaped)

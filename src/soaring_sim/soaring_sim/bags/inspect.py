@@ -175,6 +175,13 @@ def not_mcap(path: Path) -> str:
     return '' if head == MCAP_MAGIC else 'is not an MCAP file (no MCAP magic at its start)'
 
 
+def no_mcap_line(path: Path) -> str:
+    """'cannot read PATH: it ...' when ``path`` holds no MCAP data at all (``not_mcap``), the
+    line every reader of a bag gives; '' when it starts with the MCAP magic."""
+    reason = not_mcap(path)
+    return f'cannot read {path}: it {reason}' if reason else ''
+
+
 def _closed(path: Path) -> bool:
     """Whether an MCAP file ends with the magic its writer writes when it closes the file."""
     with path.open('rb') as handle:
@@ -187,9 +194,9 @@ def _closed(path: Path) -> bool:
 
 def _read_summary(path: Path, bag: Path) -> Any:
     """The MCAP summary section of one file; BagError (one line) when it is missing or bad."""
-    reason = not_mcap(path)
-    if reason:
-        raise BagError(f'cannot read {path}: it {reason}')
+    unreadable = no_mcap_line(path)
+    if unreadable:
+        raise BagError(unreadable)
     try:
         if not _closed(path):
             raise BagError(f'cannot read {path}: truncated (it ends before the MCAP footer: its '

@@ -26,7 +26,7 @@ from soaring_common.command_errors import CommandEnd, failing, refusing, run_com
 from soaring_common.exit_codes import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.private_apis import RCLError
 from soaring_common.signals import init_with_stop_request
-from soaring_sim.bags.inspect import BagSummary, summarize
+from soaring_sim.bags.inspect import BagSummary, no_mcap_line, summarize
 from soaring_sim.bags.messages import iter_raw, message_class
 from soaring_sim.bags.qos import playback_qos
 from soaring_sim.bags.run_bag import BagError
@@ -63,6 +63,13 @@ def make_plan(bag: Path, *, topics: list[str] | None = None,
     if not (math.isfinite(start_offset_s) and start_offset_s >= 0.0):
         raise ValueError(f'--start-offset must be a finite number >= 0, got {start_offset_s!r}')
     summary = summarize(bag)
+    unreadable = next(filter(None, map(no_mcap_line, summary.files)), '')
+    if unreadable:  # what bag info says of it; nothing of such a file can be played
+        raise BagError(unreadable)
+    span = summary.messages_span_ns
+    if span is not None and start_offset_s * 1e9 > span[1] - span[0]:
+        raise ValueError(f'--start-offset {start_offset_s:g} s is past the end of the bag: its '
+                         f'messages span {(span[1] - span[0]) / 1e9:.3f} s')
     recorded = {t.name: t.type for t in summary.topics}
     chosen = list(recorded) if not topics else topics
     unknown = [t for t in chosen if t not in recorded]
@@ -217,7 +224,12 @@ def run(args: argparse.Namespace) -> int:
         rclpy.try_shutdown()
     counts = ', '.join(f'{plan.remap[t]} {n}' for t, n in sent.items())
     print(f'soaring bag play: published {counts}', file=sys.stderr)
-    return EXIT_INTERRUPTED if stop.requested else 0
+    if stop.requested:
+        return EXIT_INTERRUPTED
+    if not any(sent.values()):
+        raise CommandEnd(EXIT_BAD_INPUT, 'published nothing: the topics played have no message '
+                                         f'at or after --start-offset {plan.start_offset_s:g} s')
+    return 0
 
 
 if __name__ == '__main__':

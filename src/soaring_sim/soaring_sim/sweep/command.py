@@ -37,9 +37,10 @@ from soaring_common.cli import OneLineParser, whole_number
 from soaring_common.command_errors import CommandEnd, failing, refusing, run_command
 from soaring_common.outputs import output_dir
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
+from soaring_common.progress import say
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError, error_line, one_line
-from soaring_sim.core.compiled import ENGINES, resolve_engine
+from soaring_sim.core.compiled import ENGINES, KERNELS, resolve_engine, warm_up
 from soaring_sim.core.version import code_version
 from soaring_sim.sweep.chunks import DEFAULT_ENGINE
 from soaring_sim.sweep.config import SweepConfig, load_sweep_config
@@ -53,6 +54,7 @@ from soaring_sim.sweep.grid_sample import (
     scale,
     short,
     subset_size,
+    whole_grid_line,
 )
 from soaring_sim.sweep.run import (
     SweepError,
@@ -66,6 +68,9 @@ from soaring_sim.sweep.run import (
 from soaring_sim.sweep.selection import combined_table, config_variant, count_table
 
 PROG = 'soaring sweep'
+COMPILE_ABOUT_S = {'vector': 30, 'compiled': 15}
+"""Seconds numba took to compile each kernel from an empty cache on the shared 2-core machine
+(2026-12-22: 27.4 s and 15.2 s; 0.6 s to load the vector kernel from its cache)."""
 EXIT_RUN_FAILED = 3
 DESCRIPTION = ('Fly every combination of a sweep config (supplement Table 2) with the batch '
                'engine, in chunks on a Dask cluster (default: one worker per core here), keep '
@@ -161,6 +166,9 @@ def _sweep(args: argparse.Namespace) -> int:
         prepare_dir(out, config, args.grid_sample)
     for line in count_lines(config):
         print(line)
+    whole = whole_grid_line(config.combinations(), args.limit, args.grid_sample)
+    if whole:
+        print(whole)
     chunks = plan_chunks(config, args.limit, args.grid_sample)
     todo = missing_chunks(out, config, chunks)
     climbs = sum(len(c) for c in chunks)
@@ -172,6 +180,8 @@ def _sweep(args: argparse.Namespace) -> int:
     print(f'{climbs:,} climbs{part} in {len(chunks)} chunks; {len(chunks) - len(todo)} '
           f'already in {out / "chunks"}; flying {min(len(todo), args.max_chunks or len(todo))} '
           f'in {where}', flush=True)
+    if todo:
+        _load_kernel(resolve_engine(args.engine))
     started = time.perf_counter()
     try:
         # Exception: a worker's failure or a lost scheduler, whatever Dask calls it
@@ -185,6 +195,17 @@ def _sweep(args: argparse.Namespace) -> int:
                          f'chunks are kept in {out / "chunks"}; run the same command to resume') \
             from None
     return _report(config, out, args, outcome, time.perf_counter() - started, others)
+
+
+def _load_kernel(engine: str) -> None:
+    """Load (or compile) a numba kernel before the first chunk, saying so: a first run after a
+    clone, or after an edit of the physics, compiles it for tens of seconds in silence."""
+    if engine not in KERNELS:
+        return
+    say(f'{PROG}: loading the {engine} kernel (numba compiles it on the first run after a '
+        f'clone or an edit of the physics, about {COMPILE_ABOUT_S[engine]} s; else it loads '
+        'from its cache in about a second) ...')
+    say(f'{PROG}: the {engine} kernel is ready ({warm_up(engine):.1f} s)')
 
 
 def _timed_feedback(config: SweepConfig, args: argparse.Namespace) -> tuple[Any, float]:

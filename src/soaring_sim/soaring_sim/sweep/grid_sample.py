@@ -67,10 +67,31 @@ def subset_size(combinations: int, limit: int | None = None,
     return combinations if n is None else min(n, combinations)
 
 
+def covers_grid(combinations: int, limit: int | None = None,
+                sample: GridSample | None = None) -> bool:
+    """Whether the run flies every combination: no ``limit`` nor ``sample``, or one at least
+    the grid's size."""
+    return subset_size(combinations, limit, sample) >= combinations
+
+
+def whole_grid_line(combinations: int, limit: int | None = None,
+                    sample: GridSample | None = None) -> str | None:
+    """What the command says when ``--sample`` or ``--limit`` asks for the whole grid or more
+    (None otherwise): that it flies the whole grid."""
+    if (limit is None and sample is None) or not covers_grid(combinations, limit, sample):
+        return None
+    option, n = ('--sample', sample.climbs) if sample is not None else ('--limit', limit)
+    return (f'{option} {n:,} is at least the grid\'s {combinations:,} combinations per '
+            'species-objective: flying the whole grid')
+
+
 def describe(combinations: int, limit: int | None = None,
              sample: GridSample | None = None) -> str | None:
-    """What part of the grid a run flies, as printed (None: the whole grid)."""
+    """What part of the grid a run flies, as printed (None: the whole grid, also when
+    ``limit`` or ``sample`` asks for all of it or more)."""
     n = subset_size(combinations, limit, sample)
+    if n >= combinations:
+        return None
     if sample is not None:
         return (f'a sample of {n:,} of the {combinations:,} combinations per '
                 f'species-objective (uniform without replacement, seed {sample.seed}, the '
