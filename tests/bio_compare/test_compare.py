@@ -192,8 +192,10 @@ def test_dataset_against_dataset(sweep_bag: Path, tmp_path: Path) -> None:
     mean_va = np.mean([np.mean(datasets['J_edot'].resample(r)['V_a'])
                        for r in datasets['J_edot'].resamples])
     assert float(rows['J_edot']['mean_V_a']) == pytest.approx(mean_va, rel=1e-12)
-    assert float(rows['J_Wdot']['mean_V_a']) == pytest.approx(
-        np.mean(datasets['J_Wdot'].columns['V_a']), rel=1e-12)
+    # the reference's mean is a dataset's mean too: over its resamplings, not its samples pooled
+    ref_mean_va = np.mean([np.mean(datasets['J_Wdot'].resample(r)['V_a'])
+                           for r in datasets['J_Wdot'].resamples])
+    assert float(rows['J_Wdot']['mean_V_a']) == pytest.approx(ref_mean_va, rel=1e-12)
 
 
 def test_the_histogram_reading_reaches_the_table(sweep_bag: Path, tmp_path: Path) -> None:
@@ -452,3 +454,56 @@ def test_field_samples_name_their_species_as_a_sweep_does() -> None:
                                     'species': np.array(['WAN', 'BBA', ''], dtype=object)},
                            source='typed here')
     assert field_dataset(samples).columns['species'].tolist() == ['WAN_a', 'BBA', '']
+
+
+def _table3(sweep_bag: Path, out: Path, reference: str) -> tuple[list[str], dict, str]:
+    from bio_compare.compare_cli import main
+
+    assert main([str(sweep_bag), '--reference-dataset', reference, '--out', str(out)]) == 0
+    with (out / 'table3.csv').open() as handle:
+        reader = csv.DictReader(handle)
+        rows = {r['dataset']: r for r in reader}
+    with (out / 'table3_paper.csv').open() as handle:
+        paper_header = next(csv.reader(handle))
+    return list(rows['J_edot']), rows, ','.join(paper_header)
+
+
+def test_a_datasets_means_are_the_same_whatever_its_role(sweep_bag: Path,
+                                                         tmp_path: Path, capsys) -> None:
+    """J_Wdot's means as the reference and as a dataset compared with J_edot are one number:
+    each resampling's mean averaged over the resamplings (worked out here from the bag's
+    columns with numpy, grouping by resample)."""
+    _, as_reference, _ = _table3(sweep_bag, tmp_path / 'ref', 'J_Wdot')
+    _, as_compared, _ = _table3(sweep_bag, tmp_path / 'cmp', 'J_edot')
+    capsys.readouterr()
+    wdot = next(d for d in sweep_datasets(sweep_bag) if d.name == 'J_Wdot')
+    resample = np.asarray(wdot.columns['resample'])
+    for name in ('VW_ref', 'V_g', 'V_a'):
+        values = np.asarray(wdot.columns[name], dtype=np.float64)
+        by_hand = np.mean([values[resample == r].mean() for r in np.unique(resample)])
+        assert float(as_reference['J_Wdot'][f'mean_{name}']) == pytest.approx(by_hand,
+                                                                              rel=1e-12)
+        assert as_reference['J_Wdot'][f'mean_{name}'] == as_compared['J_Wdot'][f'mean_{name}']
+
+
+def test_ours_and_the_papers_rows_order_their_columns_alike(sweep_bag: Path, tmp_path: Path,
+                                                            capsys) -> None:
+    """Table 3's order, VW_ref, V_g, V_a (the paper's), in our table and beside the paper's."""
+    header, _, paper = _table3(sweep_bag, tmp_path / 'order', 'J_Wdot')
+    capsys.readouterr()
+    for kind in ('mean', 'L2', 'DW'):
+        assert [c for c in header if c.startswith(f'{kind}_')] == [
+            f'{kind}_VW_ref', f'{kind}_V_g', f'{kind}_V_a']
+    ours = [c for c in header if c.startswith(('L2_', 'DW_'))]
+    assert [c for c in paper.split(',') if c.startswith(('L2_', 'DW_'))] == ours
+
+
+def test_the_pennycuick_output_names_its_own_units(three_species_bag: Path,
+                                                   tmp_path: Path, capsys) -> None:
+    from bio_compare.compare_cli import main
+
+    assert main([str(three_species_bag), '--style', 'pennycuick', '--lines',
+                 str(EXAMPLE_LINES), '--out', str(tmp_path / 'p')]) == 0
+    out = capsys.readouterr().out
+    assert "the paper's rows beside ours (signed percent errors; mean airspeed error in m/s):" \
+        in out and 'D_W' not in out

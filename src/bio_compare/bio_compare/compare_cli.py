@@ -174,7 +174,8 @@ def _compare(args: argparse.Namespace) -> int:
             paper = table4_rows(rows)
             _write(paper, args.out / 'table4_paper')
     print(_markdown(rows))
-    print('the paper\'s rows beside ours (signed percent errors; D_W in m/s):')
+    units = 'D_W in m/s' if args.style == 'richardson' else 'mean airspeed error in m/s'
+    print(f'the paper\'s rows beside ours (signed percent errors; {units}):')
     print(_markdown(paper))
     if args.style == 'richardson':
         print(f'({TABLE3_NOTE})')

@@ -43,6 +43,12 @@ class Dataset:
         keep = self.columns['resample'] == r
         return {k: v[keep] for k, v in self.columns.items()}
 
+    def mean(self, name: str) -> float:
+        """The mean of column ``name``: each resampling's mean, averaged over the resamplings
+        (the one mean of a dataset, whether it is compared or the reference; field data have
+        one resampling, so theirs is the mean of every sample)."""
+        return float(np.mean([np.mean(self.resample(r)[name]) for r in self.resamples]))
+
     def of_species(self, species: str) -> Dataset:
         keep = self.columns['species'] == species
         return Dataset(name=f'{self.name} {species}',

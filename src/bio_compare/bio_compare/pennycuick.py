@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numpy as np
-
 from .datasets import Dataset, resampled_lines
 from .metrics import Line, mean_line, percent_error
 
@@ -28,7 +26,7 @@ def species_rows(dataset: Dataset, reference_lines: dict[str, Line],
             continue
         mine = dataset.of_species(species)
         line, ref = regression(mine), reference_lines[species]
-        mean_va = float(np.mean([np.mean(mine.resample(r)['V_a']) for r in mine.resamples]))
+        mean_va = mine.mean('V_a')
         ref_mean = reference_mean_Va.get(species)
         rows.append({
             'species': species, 'dataset': dataset.name, 'slope': line.slope,
@@ -58,5 +56,5 @@ def lines_by_species(dataset: Dataset) -> tuple[dict[str, Line], dict[str, float
         sub = dataset.of_species(species)
         if len(sub) >= 2:
             lines[species] = regression(sub)
-            means[species] = float(np.mean(sub.columns['V_a']))
+            means[species] = sub.mean('V_a')
     return lines, means

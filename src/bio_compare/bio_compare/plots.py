@@ -55,7 +55,7 @@ def plot_fig3(datasets: list[Dataset], path: Path,
             axh.hist(one, bins=edges, density=True, histtype='step', color=color, lw=1.6,
                      ls=STEP_STYLES[i % len(STEP_STYLES)],
                      label=d.name + (' (reference)' if i == 0 else ''))
-            mean = np.mean([np.mean(d.resample(r)[name]) for r in d.resamples])
+            mean = d.mean(name)
             axh.axvline(mean, color=color, ls=':', lw=1.5,
                         label=f'{d.name} mean {mean:.2f} m/s')
         axh.set_xlabel(f'{name} (m/s)')

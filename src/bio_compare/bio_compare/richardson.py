@@ -17,6 +17,7 @@ from .metrics import (
     percent_error,
     wasserstein,
 )
+from .published_tables import VARIABLES
 
 HISTOGRAM_BIN_MPS = default_widths()
 """Default bin widths of the histograms, m/s (declared in ``histograms.BIN_WIDTH_MPS``)."""
@@ -69,7 +70,7 @@ def compare(dataset: Dataset, reference: Dataset,
     ref_all = reference.columns
     for name, width in histograms.widths.items():
         per = [dataset.resample(r)[name] for r in dataset.resamples]
-        means[name] = float(np.mean([np.mean(v) for v in per]))
+        means[name] = dataset.mean(name)
         l2[name] = float(np.mean([l2_distance(v, ref_all[name],
                                               common_edges(v, ref_all[name], width),
                                               histograms.l2)
@@ -82,18 +83,19 @@ def compare(dataset: Dataset, reference: Dataset,
 
 
 def table_rows(rows: list[RichardsonRow], reference: Dataset) -> list[dict[str, object]]:
-    """Table 3 as flat rows (reference first, with its own line and means)."""
+    """Table 3 as flat rows (reference first, with its own line and means), each quantity's
+    columns in the paper's order (published_tables.VARIABLES: VW_ref, V_g, V_a)."""
     ref_line = regression(reference)
     out = [{'dataset': reference.name, 'slope': ref_line.slope,
             'intercept': ref_line.intercept, 'e_a_pct': 0.0, 'e_b_pct': 0.0}
-           | {f'mean_{n}': float(np.mean(reference.columns[n])) for n in HISTOGRAM_BIN_MPS}
-           | {f'L2_{n}': 0.0 for n in HISTOGRAM_BIN_MPS}
-           | {f'DW_{n}': 0.0 for n in HISTOGRAM_BIN_MPS}]
+           | {f'mean_{n}': reference.mean(n) for n in VARIABLES}
+           | {f'L2_{n}': 0.0 for n in VARIABLES}
+           | {f'DW_{n}': 0.0 for n in VARIABLES}]
     for row in rows:
         out.append({'dataset': row.dataset, 'slope': row.line.slope,
                     'intercept': row.line.intercept, 'e_a_pct': row.e_a_pct,
                     'e_b_pct': row.e_b_pct}
-                   | {f'mean_{n}': v for n, v in row.means.items()}
-                   | {f'L2_{n}': v for n, v in row.l2.items()}
-                   | {f'DW_{n}': v for n, v in row.wasserstein.items()})
+                   | {f'mean_{n}': row.means[n] for n in VARIABLES}
+                   | {f'L2_{n}': row.l2[n] for n in VARIABLES}
+                   | {f'DW_{n}': row.wasserstein[n] for n in VARIABLES})
     return out
