@@ -1,10 +1,15 @@
-"""The natural modes of a JSBSim aircraft, measured in JSBSim: trimmed in a still-air glide
-with the inner loops off (surfaces held), the aircraft is disturbed and the response fitted.
+"""The natural modes of a JSBSim aircraft, measured in JSBSim with the inner loops off
+(surfaces held).
 
-- short period: an elevator pulse (0.1 s); pitch rate q(t) over the next 2 s fitted to a
-  damped sinusoid A exp(-zeta w t) sin(w sqrt(1 - zeta^2) t + phi) + c;
-- phugoid: the airspeed over the next 60 s after the same pulse, fitted the same way from 3 s
-  on (the short period has died out);
+- short period and phugoid: the aircraft glides SETTLE_S seconds from its trim at the C_L
+  asked for, then JSBSim's own model is linearised there: the body velocities u, w, the pitch
+  rate q and the pitch angle theta are set one at a time a little off (``ic/...``,
+  ``run_ic``) and JSBSim's accelerations read back (central differences). Each eigenvalue of
+  that Jacobian is named by its eigenvector, not by its speed: the short period moves alpha
+  and q with the airspeed almost still, the phugoid trades airspeed and pitch at almost
+  constant alpha (``alpha_share``, the part of alpha against the relative airspeed change).
+  A light glider's short period may be slower than a heavy one's phugoid, and overdamped
+  (two real eigenvalues: damping >= 1, no period).
 - roll: an aileron step; roll rate p(t) over the first 0.2 s fitted to p_ss (1 - exp(-t/tau))
   (later the sideslip it builds, with no fin to stop it, turns p back).
 The textbook estimates beside them (Etkin & Reid): phugoid w = sqrt(2) g/V and
@@ -20,41 +25,80 @@ import numpy as np
 from scipy.optimize import curve_fit
 
 from soaring_sim.core.species import get_airframe
-from soaring_sim.jsbsim.glide import glide_config, point_mass_glide
+from soaring_sim.jsbsim.glide import glide_config
 from soaring_sim.jsbsim.vehicle import JSBSimVehicle
 
 DT_S = 0.005
+SETTLE_S = 30.0
+"""Glide with the surfaces held before the linearisation: the start (trimmed on C_L, not on
+the pitching moment) settles towards the glide the held surfaces give."""
+LONGITUDINAL = ('u-fps', 'w-fps', 'q-rad_sec', 'theta-rad')
+"""The longitudinal states, by their JSBSim names (velocities/..., attitude/...; ic/...)."""
+JACOBIAN_STEP = 0.01
+"""Central-difference step: 1% of the airspeed in u and w, 0.01 rad/s in q, 0.01 rad in theta
+(between half and twice it the birds' eigenvalues move by less than 0.05%, minisgs' by 1.3%)."""
 
 
 @dataclass(frozen=True, kw_only=True)
 class Mode:
-    """A fitted mode: natural frequency rad/s and damping ratio (oscillatory), or time
-    constant s (first order)."""
+    """A mode: natural frequency rad/s and damping ratio (a pair of eigenvalues; overdamped,
+    damping >= 1, when both are real), or time constant s (first order)."""
 
     name: str
     omega_radps: float = float('nan')
     zeta: float = float('nan')
     tau_s: float = float('nan')
+    eigenvalues: tuple[complex, ...] = ()
+    alpha_share: float = float('nan')
+    """|alpha| / (|alpha| + |dV / V|) of its eigenvector: near 1 for a short period, near 0
+    for a phugoid."""
 
     def text(self) -> str:
         if math.isfinite(self.tau_s):
             return f'{self.name}: time constant {self.tau_s:.3f} s'
-        period = 2.0 * math.pi / (self.omega_radps * math.sqrt(max(1e-12, 1 - self.zeta ** 2)))
-        return (f'{self.name}: {self.omega_radps:.2f} rad/s, damping {self.zeta:.3f} '
-                f'(period {period:.2f} s)')
+        head = f'{self.name}: {self.omega_radps:.2f} rad/s, damping {self.zeta:.3f}'
+        if self.zeta >= 1.0:
+            taus = ' and '.join(f'{-1.0 / lam.real:.3f}' for lam in sorted(
+                self.eigenvalues, key=lambda lam: lam.real))
+            return f'{head} (overdamped, no period: time constants {taus} s)'
+        period = 2.0 * math.pi / (self.omega_radps * math.sqrt(1 - self.zeta ** 2))
+        return f'{head} (period {period:.2f} s)'
 
 
-def _damped(t, A, zeta, omega, phi, c):
-    return A * np.exp(-zeta * omega * t) * np.sin(omega * np.sqrt(np.clip(1 - zeta ** 2, 1e-9,
-                                                                          None)) * t + phi) + c
+def named_modes(jacobian: np.ndarray, u_fps: float, w_fps: float) -> tuple[Mode, Mode]:
+    """(short period, phugoid) of the longitudinal Jacobian in (u, w, q, theta), about the
+    body velocities ``u_fps``, ``w_fps``: the eigenvalues ranked by their eigenvectors'
+    ``alpha_share``, the two with the most alpha the short period (module docstring)."""
+    lam, vectors = np.linalg.eig(jacobian)
+    V2 = u_fps ** 2 + w_fps ** 2
+    dV = np.abs(u_fps * vectors[0] + w_fps * vectors[1]) / V2  # dV / V
+    dalpha = np.abs(u_fps * vectors[1] - w_fps * vectors[0]) / V2
+    share = dalpha / (dalpha + dV)
+    first, second = _two_modes(lam, share)
+    if share[first].mean() < share[second].mean():
+        first, second = second, first
+    return (_mode('short period', lam[first], float(share[first].mean())),
+            _mode('phugoid', lam[second], float(share[second].mean())))
 
 
-def _fit_oscillation(name: str, t: np.ndarray, y: np.ndarray, omega_guess: float) -> Mode:
-    guess = (float(np.ptp(y)) / 2 or 1e-3, 0.3, omega_guess, 0.0, float(np.mean(y)))
-    (A, zeta, omega, phi, c), _ = curve_fit(_damped, t, y, p0=guess, maxfev=20000,
-                                            bounds=([-np.inf, 0.0, 0.05, -10.0, -np.inf],
-                                                    [np.inf, 0.999, 200.0, 10.0, np.inf]))
-    return Mode(name=name, omega_radps=float(omega), zeta=float(zeta))
+def _two_modes(lam: np.ndarray, share: np.ndarray) -> tuple[list[int], list[int]]:
+    """The four eigenvalues' indices as two modes: a conjugate pair is a mode, the other two
+    the other; four reals pair by their alpha share (the two with the most alpha, the rest)."""
+    pair = [i for i in range(4) if lam[i].imag > 0.0]
+    if pair:
+        i = pair[0]
+        mate = int(np.argmin(np.abs(lam - np.conj(lam[i]))))
+        return [i, mate], [j for j in range(4) if j not in (i, mate)]
+    order = [int(i) for i in np.argsort(-share)]
+    return order[:2], order[2:]
+
+
+def _mode(name: str, pair: np.ndarray, share: float) -> Mode:
+    """The mode of two eigenvalues (a conjugate pair, or two reals)."""
+    omega = math.sqrt(abs((pair[0] * pair[1]).real))
+    zeta = -float((pair[0] + pair[1]).real) / (2.0 * omega)
+    return Mode(name=name, omega_radps=omega, zeta=zeta,
+                eigenvalues=tuple(complex(v) for v in pair), alpha_share=share)
 
 
 def _trimmed(aircraft: str, CL: float) -> JSBSimVehicle:
@@ -77,18 +121,41 @@ def _run(vehicle: JSBSimVehicle, seconds: float, names: tuple[str, ...],
 
 
 def longitudinal_modes(aircraft: str, CL: float = 0.8) -> tuple[Mode, Mode]:
-    """Short period and phugoid of ``aircraft`` trimmed at ``CL``, surfaces held."""
+    """Short period and phugoid of ``aircraft`` gliding at ``CL``, surfaces held (module
+    docstring)."""
     vehicle = _trimmed(aircraft, CL)
-    trim = vehicle.fdm['fcs/elevator-cmd-norm']
-    pulse = {0.0: {'fcs/elevator-cmd-norm': trim + 0.05}, 0.1: {'fcs/elevator-cmd-norm': trim}}
-    r = _run(vehicle, 60.0, ('velocities/q-rad_sec', 'velocities/vt-fps'), pulse)
-    t, q, V = r['t'], r['velocities/q-rad_sec'], r['velocities/vt-fps'] * 0.3048
-    after = (t > 0.12) & (t < 2.0)
-    short = _fit_oscillation('short period', t[after] - 0.12, q[after], 10.0)
-    late = t > 3.0
-    V0 = point_mass_glide(get_airframe(aircraft), CL).V_a_mps
-    phugoid = _fit_oscillation('phugoid', t[late] - 3.0, V[late], math.sqrt(2) * 9.81 / V0)
-    return short, phugoid
+    _run(vehicle, SETTLE_S, (), {})
+    fdm = vehicle.fdm
+    return named_modes(longitudinal_jacobian(fdm), fdm['velocities/u-fps'],
+                       fdm['velocities/w-fps'])
+
+
+def longitudinal_jacobian(fdm) -> np.ndarray:
+    """d(u, w, q, theta)/dt against (u, w, q, theta) (ft/s, rad/s, rad) at the aircraft's
+    state, from JSBSim's accelerations at states set a little off it (``run_ic``); the other
+    states held. Leaves the aircraft at the last state set."""
+    held = {name: fdm[prop] for name, prop in (
+        ('h-sl-ft', 'position/h-sl-ft'), ('phi-rad', 'attitude/phi-rad'),
+        ('psi-true-rad', 'attitude/psi-rad'), ('v-fps', 'velocities/v-fps'),
+        ('p-rad_sec', 'velocities/p-rad_sec'), ('r-rad_sec', 'velocities/r-rad_sec'))}
+    x0 = np.array([fdm[f'velocities/{LONGITUDINAL[0]}'], fdm[f'velocities/{LONGITUDINAL[1]}'],
+                   fdm[f'velocities/{LONGITUDINAL[2]}'], fdm['attitude/theta-rad']])
+
+    def rates(x: np.ndarray) -> np.ndarray:
+        for name, value in held.items():
+            fdm[f'ic/{name}'] = value
+        for name, value in zip(LONGITUDINAL, x, strict=True):
+            fdm[f'ic/{name}'] = value
+        fdm.run_ic()
+        return np.array([fdm['accelerations/udot-ft_sec2'], fdm['accelerations/wdot-ft_sec2'],
+                         fdm['accelerations/qdot-rad_sec2'], fdm['velocities/q-rad_sec']])
+
+    speed = math.hypot(x0[0], x0[1])
+    steps = np.array([JACOBIAN_STEP * speed, JACOBIAN_STEP * speed, JACOBIAN_STEP,
+                      JACOBIAN_STEP])
+    columns = [(rates(x0 + step * e) - rates(x0 - step * e)) / (2.0 * step)
+               for step, e in zip(steps, np.eye(4), strict=True)]
+    return np.stack(columns, axis=1)
 
 
 def roll_mode(aircraft: str, CL: float = 0.8) -> Mode:

@@ -21,7 +21,9 @@ def test_modes_are_the_textbooks_for_a_bird_of_that_size(bird: str) -> None:
     airframe, spec = get_airframe(bird), bird_spec(bird)
     glide = point_mass_glide(airframe, 0.8)
     short, phugoid = longitudinal_modes(bird, 0.8)
-    assert 5.0 < short.omega_radps < 25.0 and 0.2 < short.zeta < 0.8  # WAN 10.6, 0.37
+    assert 5.0 < short.omega_radps < 25.0 and 0.2 < short.zeta < 0.8  # WAN 10.3, 0.41
+    # named by their eigenvectors: the short period moves alpha, the phugoid the airspeed
+    assert short.alpha_share > 0.9 and phugoid.alpha_share < 0.1  # WAN 0.98, 0.05
     assert phugoid.omega_radps == pytest.approx(math.sqrt(2) * 9.81 / glide.V_a_mps, rel=0.15)
     assert phugoid.zeta == pytest.approx(1 / (math.sqrt(2) * glide.L_over_D), rel=0.3)
     q_S = 0.5 * RHO_KGPM3 * glide.V_a_mps ** 2 * airframe.S_m2

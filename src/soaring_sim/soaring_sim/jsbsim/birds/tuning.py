@@ -1,7 +1,7 @@
 """The inner-loop gains of each bird aircraft, beside its own trimmed elevator gain K_e.
 
-The birds' short period lies near the ESC's 10 rad/s dither (WAN: 10.6 rad/s at C_L 0.8,
-damping 0.37: Iyy is small against Cm_alpha q S c), so an elevator loop on the C_L error alone
+The birds' short period lies near the ESC's 10 rad/s dither (WAN: 10.3 rad/s at C_L 0.8,
+damping 0.41: Iyy is small against Cm_alpha q S c), so an elevator loop on the C_L error alone
 rings there (measured on WAN with minisgs' k_p 4, k_i 10: the elevator beats from stop to stop
 in a held glide). The birds' loops add a pitch damper (elevator per pitch rate) and a longer
 lead on the commanded dC_L/dt. Each bird's gains were chosen on a held glide at C_L 0.8 whose
