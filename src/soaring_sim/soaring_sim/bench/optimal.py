@@ -1,9 +1,10 @@
 """Benchmark of the optimal windward climb against the ESC climb of the same config.
 
-Prints the wall time of one optimal climb (transcription and IPOPT, warm-started from the ESC
-climb, which is flown beforehand and not counted) for each t_f_max, beside the wall time of the
-ESC climb (``fly_climb``), all measured in one run so a noisy shared machine affects both alike.
-The paper's GPOPS-II took 20-30 s per trajectory.
+Prints the wall time of one optimal climb (transcription and IPOPT) for each t_f_max under the
+reading named (``soaring_sim.optimal.readings``; default esc-warm: warm-started from the ESC
+climb, which is flown beforehand and not counted, C_L boxed; fig2g's own default is caption),
+beside the wall time of the ESC climb (``fly_climb``), all measured in one run so a noisy
+shared machine affects both alike. The paper's GPOPS-II took 20-30 s per trajectory.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from soaring_common.cli import OneLineParser
 from soaring_common.command_errors import refusing, run_command
 from soaring_sim.core.config import config_from_mapping
 from soaring_sim.optimal.ocp_args import add_ocp_arguments
+from soaring_sim.optimal.readings import DEFAULT_READING, ESC_WARM, READINGS
 from soaring_sim.vehicles import fly_climb
 
 PAPER_GPOPS_S = (20.0, 30.0)
@@ -26,6 +28,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = OneLineParser(prog='soaring bench_optimal', description=__doc__.split('\n')[0])
     parser.add_argument('--repeats', type=int, default=3, help='solves per t_f_max')
     add_ocp_arguments(parser)
+    parser.add_argument('--reading', choices=tuple(READINGS), default=ESC_WARM.name,
+                        help='how the optimal climb is posed (soaring_sim.optimal.readings); '
+                             f'fig2g\'s default is {DEFAULT_READING}')
     parser.add_argument('--target-s', type=float, default=2.0,
                         help='wall time per optimal trajectory to stay under')
     args = parser.parse_args(argv)
@@ -49,15 +54,16 @@ def _bench(args: argparse.Namespace) -> int:
         esc_walls.append(time.perf_counter() - started)
     esc_wall = statistics.median(esc_walls)
     t_f_esc = float(esc.t_s[-1])
+    reading = READINGS[args.reading]
     print(f'climb: {config.species}, phi {config.phi_deg:g} deg, ESC t_f {t_f_esc:.4g} s '
           f'({len(esc.t_s) - 1} steps of {config.dt_s * 1e3:g} ms); collocation: {n} '
-          f'Hermite-Simpson intervals', flush=True)
+          f'Hermite-Simpson intervals; reading {reading.name}: {reading.summary}', flush=True)
     print(f'{"t_f_max (s)":<14}{"solve (s, med.)":>16}{"IPOPT (s)":>11}{"iter.":>7}'
           f'{"delta_E (J)":>13}  status', flush=True)
     worst = 0.0
     failures = 0
     for t_f_max in sorted({*args.t_f_max_s, t_f_esc}):
-        runs = [solve_climb(config, t_f_max, esc=esc, n_intervals=n)
+        runs = [solve_climb(config, t_f_max, esc=esc, n_intervals=n, reading=reading)
                 for _ in range(args.repeats)]
         solve_s = statistics.median(r.solution.solve_s for r in runs)
         ipopt_s = statistics.median(r.solution.ipopt_s for r in runs)
