@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from figure_checks import check_figure
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
 from soaring_sim.core.loop import Trajectory
 from soaring_sim.jsbsim.climb_setup import climb_setup
@@ -39,7 +40,8 @@ def by_hand() -> dict[tuple[str, str], Trajectory]:
 
 
 def test_each_vehicle_is_flown_three_ways(tmp_path: Path, capsys: pytest.CaptureFixture[str],
-                                          by_hand: dict[tuple[str, str], Trajectory]) -> None:
+                                          by_hand: dict[tuple[str, str], Trajectory],
+                                          kept_figures: list) -> None:
     assert main(['--out', str(tmp_path)]) == 0
     with (tmp_path / 'comparison.csv').open() as handle:
         rows = list(csv.DictReader(handle))
@@ -69,6 +71,31 @@ def test_each_vehicle_is_flown_three_ways(tmp_path: Path, capsys: pytest.Capture
         assert line in out.splitlines()
         assert line in (tmp_path / 'comparison.md').read_text()
     assert (tmp_path / 'comparison.png').stat().st_size > 20_000
+    _check_comparison_figure(kept_figures, by_hand)
+
+
+ABLATION_STYLES = {'ESC': '-', 'dither alone': ':', 'constant C_L': '--'}
+"""The line style of each part in every figure of the project (typed here)."""
+
+
+def _check_comparison_figure(kept_figures: list,
+                             by_hand: dict[tuple[str, str], Trajectory]) -> None:
+    """comparison.png: on its canvas, nothing outside its axes unmarked, the ablation's one
+    line style, what the feedback adds over the dither alone said in J (the curves alone hide
+    it), and JSBSim's lift curve over every angle of attack the ESC climb flew."""
+    (figure,) = kept_figures
+    check_figure(figure)
+    energy, lift = figure.axes[0], figure.axes[-1]
+    for line in energy.get_lines():
+        vehicle, _, part = line.get_label().partition(' ')
+        assert line.get_linestyle() == ABLATION_STYLES[part.split(':')[0]], line.get_label()
+    for vehicle in VEHICLES:
+        adds = _gain(by_hand[(vehicle, 'ESC')]) - _gain(by_hand[(vehicle, 'dither alone')])
+        assert f'{vehicle} {adds:+.1f} J' in energy.get_title()
+    assert 'lift curve' in figure.texts[0].get_text()
+    curve = next(line for line in lift.get_lines() if line.get_label() == 'JSBSim lift curve')
+    flown = next(line for line in lift.get_lines() if line.get_label().endswith('ESC climb'))
+    assert min(curve.get_xdata()) <= min(flown.get_xdata())
 
 
 def test_the_inner_loop_holds_the_target_at_CL0_with_constant_CL(
