@@ -87,7 +87,8 @@ def plot_fig2(runs: Sequence[Fig2Run], path: Path) -> Path:
         ax_e.legend(handles=_legend_handles(name, phis, objectives), fontsize=7, ncol=2,
                     loc='lower right', title='shade: roll angle; line: objective',
                     title_fontsize=7)
-    fig.suptitle('Windward climbs under one ESC tuning (shade: roll angle $\\phi$; '
+    # two lines: one species' column is narrower than the whole key on one line
+    fig.suptitle('Windward climbs under one ESC tuning\n(shade: roll angle $\\phi$; '
                  'solid: $J_{\\dot e}$, dashed: $J_{\\dot W}$)')
     fig.savefig(path, dpi=120)
     return path
