@@ -11,10 +11,13 @@ import pytest
 from esc_controller.averaging import (
     averaged_lift_rate,
     demodulate,
+    demodulated_in_phase,
+    demodulation_step,
     dither_amplitude,
     dither_peak_rate,
     lag_in_phase_gain,
     level_offset,
+    trajectory_in_phase,
 )
 from esc_controller.law import EscGains, lift_rate_command
 
@@ -126,3 +129,48 @@ def test_demodulate_recovers_in_phase_and_quadrature_parts() -> None:
     in_phase, quadrature = demodulate(t, y, omega, phase_deg)
     assert in_phase == pytest.approx(1.3, abs=1e-4)
     assert quadrature == pytest.approx(-0.4, abs=1e-4)
+
+
+@pytest.mark.parametrize('phase_deg', [0.0, 135.0, 270.0])
+def test_the_running_demodulation_recovers_the_in_phase_part_over_whole_periods(
+        phase_deg: float) -> None:
+    """J = 3 + 0.4 sin(wt + theta) - 0.7 cos(wt + theta) sampled every 1 ms for 3.3 periods:
+    the running sums (the batch engines') over the 3 whole periods give I = 0.4 to the
+    sampling's O(dt) (the level and the quadrature part average away over whole periods), and
+    equal ``demodulate`` (trapezoids, a second implementation) to 1e-3."""
+    omega, dt = 5.0, 1e-3
+    t = np.arange(0.0, 3.3 * 2 * math.pi / omega, dt)
+    phase = omega * t + math.radians(phase_deg)
+    J = 3.0 + 0.4 * np.sin(phase) - 0.7 * np.cos(phase)
+    seen = trajectory_in_phase(t, J, dt, omega, phase_deg)
+    assert seen == pytest.approx(0.4, abs=0.02)
+    assert seen == pytest.approx(demodulate(t, J, omega, phase_deg)[0], abs=1e-3 * 3.0)
+
+
+def test_a_climb_shorter_than_a_period_is_demodulated_over_all_of_it() -> None:
+    """0.3 of a period: no whole period, so 2 / T times the sum of J sin over every step (by
+    hand, the rectangle rule the ESC's sampled command follows); a dropped (NaN) J is held at
+    the last finite one, as the ESC holds it."""
+    omega, dt = 2.0, 0.01
+    t = np.arange(0.0, 0.3 * 2 * math.pi / omega, dt)
+    J = 1.0 + t
+    J[5] = math.nan
+    held = J.copy()
+    held[5] = held[4]
+    by_hand = 2.0 / t[-1] * sum(held[k] * math.sin(omega * t[k]) * dt for k in range(len(t) - 1))
+    assert trajectory_in_phase(t, J, dt, omega, 0.0) == pytest.approx(by_hand, rel=1e-12)
+
+
+def test_the_running_sums_count_whole_periods_as_they_pass() -> None:
+    """omega 2 pi rad/s (a 1 s period) stepped at 0.25 s: the sums at the ends of periods 1
+    and 2 are kept with their times; half a period later the totals run on."""
+    sums = (0.0, 0.0, 0.0, 0.0)
+    t = np.arange(0.0, 2.75, 0.25)
+    for k in range(len(t) - 1):
+        sums = demodulation_step(sums, 1.0, t[k], t[k + 1], 0.25, 2 * math.pi, 90.0)
+    total, whole, whole_s, periods = (float(v) for v in sums)
+    assert (periods, whole_s) == (2.0, 2.0)
+    # sin(2 pi t + 90 deg) = cos(2 pi t) at t = 0, .25, .5, .75 sums to 0 over a period
+    assert whole == pytest.approx(0.0, abs=1e-12)
+    assert total == pytest.approx(0.25 * (1.0 + 0.0), abs=1e-12)  # t = 2, 2.25 after them
+    assert float(demodulated_in_phase(sums, 2.5)) == pytest.approx(0.0, abs=1e-12)

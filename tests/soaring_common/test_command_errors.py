@@ -81,3 +81,42 @@ def test_an_error_of_no_mapped_kind_is_not_swallowed(capsys) -> None:
     with pytest.raises(RuntimeError, match='a bug'):
         run_command('soaring test', work)
     assert capsys.readouterr().err == ''
+
+
+@pytest.mark.filterwarnings('ignore::pytest.PytestUnraisableExceptionWarning')
+def test_an_interrupt_swallowed_in_a_gc_callback_still_ends_the_command_as_interrupted(
+        capsys) -> None:
+    """A real SIGINT delivered while the garbage collector runs a callback (as distributed's
+    GC diagnosis does in a sweep): Python ignores the KeyboardInterrupt raised there, yet the
+    command ends interrupted, exit 130, and the next command is not."""
+    import gc
+    import os
+    import signal
+    import time
+
+    from soaring_common.signals import interrupt_on_signals
+
+    previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    fired = []
+
+    def callback(phase: str, info: dict) -> None:
+        if phase == 'start' and not fired:
+            fired.append(True)
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)  # the handler runs here, inside the callback
+
+    def work() -> int:
+        gc.callbacks.append(callback)
+        try:
+            gc.collect()
+        finally:
+            gc.callbacks.remove(callback)
+        return 0
+    try:
+        interrupt_on_signals()
+        assert run_command('soaring x', work) == 130
+        assert fired and capsys.readouterr().err.strip().endswith('soaring x: interrupted')
+        assert run_command('soaring x', lambda: 0) == 0
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

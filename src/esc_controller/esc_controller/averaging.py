@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from .law import FloatArray
+from .law import FloatArray, dither_pair
 
 
 def dither_amplitude(omega_radps: float | FloatArray, a2: float | FloatArray) -> FloatArray:
@@ -76,3 +76,55 @@ def demodulate(t_s: FloatArray, response: FloatArray, omega_radps: float,
     in_phase = 2.0 * float(np.trapezoid(y * np.sin(phase), t)) / span
     quadrature = 2.0 * float(np.trapezoid(y * np.cos(phase), t)) / span
     return in_phase, quadrature
+
+
+def dither_turns(t_s: FloatArray | float, omega_radps: float | FloatArray) -> FloatArray:
+    """How many dither periods have passed at time ``t_s``: omega t / (2 pi)."""
+    return t_s * omega_radps / (2.0 * np.pi)
+
+
+def demodulation_step(sums: tuple, J: FloatArray | float, t_s: FloatArray | float,
+                      t_next_s: FloatArray | float, dt_s: float,
+                      omega_radps: float | FloatArray,
+                      phase_deg: float | FloatArray) -> tuple:
+    """One command step of the running demodulation of J against the dither's C_L swing
+    sin(omega t + theta), as the ESC's own J-weighted term weighs it.
+
+    ``sums`` = (total, whole, whole_s, periods): the sum of J sin(omega t + theta) dt over the
+    steps so far, its value and the time at the end of the last whole dither period, and the
+    whole periods counted (all 0 at the start). The step from ``t_s`` to ``t_next_s`` adds
+    J(t_s) sin(omega t_s + theta) dt_s (the command's sample, held over the step). Scalars
+    or arrays alike (the batch engines run it per climb)."""
+    total, whole, whole_s, periods = sums
+    u21, _ = dither_pair(t_s, omega_radps, phase_deg)
+    total = total + J * u21 * dt_s
+    crossed = dither_turns(t_next_s, omega_radps) >= periods + 1.0
+    return (total, np.where(crossed, total, whole), np.where(crossed, t_next_s, whole_s),
+            np.where(crossed, periods + 1.0, periods))
+
+
+def demodulated_in_phase(sums: tuple, t_f_s: FloatArray | float) -> FloatArray:
+    """The in-phase part I of J (``demodulate``'s) from the running ``sums`` of a climb that
+    lasted ``t_f_s``: 2 / T times the sum over the whole dither periods flown (over the whole
+    climb when it is shorter than one period). Divide by the swing a2 / sqrt(omega) for the
+    gradient the dither sees (units of J per unit C_L)."""
+    total, whole, whole_s, _ = sums
+    span = np.where(whole_s > 0.0, whole_s, t_f_s)
+    return 2.0 * np.where(whole_s > 0.0, whole, total) / span
+
+
+def trajectory_in_phase(t_s: FloatArray, J: FloatArray, dt_s: float, omega_radps: float,
+                        phase_deg: float) -> float:
+    """``demodulated_in_phase`` of one flown climb: its states' times ``t_s`` and the J
+    answered at each (a non-finite J held at the last finite one, as the ESC holds it)."""
+    held = np.asarray(J, dtype=np.float64).copy()
+    last = 0.0
+    for i, value in enumerate(held):
+        last = value if math.isfinite(value) else last
+        held[i] = last
+    sums: tuple = (0.0, 0.0, 0.0, 0.0)
+    for k in range(len(t_s) - 1):
+        sums = tuple(float(v) for v in demodulation_step(
+            sums, float(held[k]), float(t_s[k]), float(t_s[k + 1]), dt_s, omega_radps,
+            phase_deg))
+    return float(demodulated_in_phase(sums, float(t_s[-1])))

@@ -62,11 +62,26 @@ def ending(kinds: tuple[type[BaseException], ...], code: int, prefix: str,
         raise CommandEnd(code, f'{prefix}{text(exc)}') from exc
 
 
+_INTERRUPTS: list[int] = []
+"""The signals that asked this command to stop (``note_interrupt``)."""
+
+
+def note_interrupt(signum: int) -> None:
+    """Remember that signal ``signum`` asked the command to stop: the KeyboardInterrupt its
+    handler raises can be swallowed where Python ignores exceptions (a garbage-collector
+    callback, a finaliser), and the command must still end as interrupted."""
+    _INTERRUPTS.append(signum)
+
+
 def run_command(prog: str, work: Callable[[], int]) -> int:
     """``work()``'s exit code, or the code of how it ended (module docstring), its reason
-    printed as ``'<prog>: <reason>'`` on stderr."""
+    printed as ``'<prog>: <reason>'`` on stderr; a command a signal asked to stop ends as
+    interrupted even when the interrupt was swallowed on the way."""
     try:
-        return work()
+        code = work()
+        if _INTERRUPTS:
+            raise KeyboardInterrupt
+        return code
     except CommandEnd as end:
         print(f'{prog}: {end.reason}', file=sys.stderr, flush=True)
         return end.code
@@ -76,3 +91,5 @@ def run_command(prog: str, work: Callable[[], int]) -> int:
     except BrokenPipeError:
         _stdout_to_devnull()
         return EXIT_BROKEN_PIPE
+    finally:
+        _INTERRUPTS.clear()

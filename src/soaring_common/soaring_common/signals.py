@@ -19,6 +19,8 @@ from rclpy.duration import Duration
 from rclpy.publisher import Publisher
 from rclpy.signals import SignalHandlerOptions
 
+from soaring_common.command_errors import note_interrupt
+
 FLUSH_TIMEOUT_S = 10.0
 """How long a node that is done waits, in all, for its subscribers to acknowledge what it
 published. A recorder starved of CPU can lag the run by a second or more; a dead subscriber is
@@ -85,6 +87,7 @@ def interrupt_on_signals() -> None:
     stopped, bags closed, finished work kept), even when started with SIGINT ignored, as a
     background job of a script is."""
     def handler(signum: int, frame: FrameType | None) -> None:
+        note_interrupt(signum)
         raise KeyboardInterrupt
 
     for sig in (signal.SIGINT, signal.SIGTERM):

@@ -1,5 +1,5 @@
-"""The three-way judgement of a climb (ESC, dither alone, constant C_L) and the adaptation test,
-against climbs flown one at a time with the gains set by hand."""
+"""The three-way judgement of a climb (ESC, dither alone, constant C_L), against climbs flown
+one at a time with the gains set by hand."""
 
 from __future__ import annotations
 
@@ -10,15 +10,7 @@ from functools import partial
 import numpy as np
 import pytest
 
-from soaring_sim.core.ablation import (
-    ADAPTATION_CL0,
-    Ablation,
-    Floors,
-    ablate,
-    adaptation,
-    feedback_share,
-    with_part,
-)
+from soaring_sim.core.ablation import Ablation, ablate, feedback_share, with_part
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.fly_many import fly_each, fly_many
 from soaring_sim.vehicles import fly_climb
@@ -79,42 +71,3 @@ def test_feedback_share_by_hand_and_its_undefined_cases() -> None:
     assert math.isnan(feedback_share(math.nan, 3.0))
     assert Ablation(esc_J=125.0, dither_J=100.0, constant_J=90.0).met_by() == 'ESC'  # +25%
     assert Ablation(esc_J=124.0, dither_J=100.0, constant_J=90.0).met_by() == 'dither'
-
-
-def test_adaptation_flies_every_start_three_ways_and_scores_it_by_hand() -> None:
-    (test,) = adaptation([BASE], fly=partial(fly_many, engine='numpy'))
-    assert test.CL0 == ADAPTATION_CL0
-    for c0, esc, dither, constant in zip(test.CL0, test.esc_J, test.dither_J,
-                                         test.constant_J, strict=True):
-        start = dataclasses.replace(BASE, CL0=c0)
-        assert esc == pytest.approx(_gain(start), rel=1e-9)
-        assert dither == pytest.approx(_gain(dataclasses.replace(start, a1=0.0)), rel=1e-9)
-        assert constant == pytest.approx(_gain(dataclasses.replace(start, a1=0.0, a2=0.0)),
-                                         rel=1e-9)
-    gains = test.esc_J
-    expected_ratio = min(gains) / max(gains) if max(gains) > 0 else -math.inf
-    assert test.ratio == pytest.approx(expected_ratio)
-    assert test.poor_start_share == pytest.approx(
-        (gains[0] - test.dither_J[0]) / abs(test.dither_J[0]))
-    assert test.dither_swing == pytest.approx(0.6 / math.sqrt(6.0))
-
-
-def test_seeking_needs_both_floors_and_a_dither_inside_the_ceiling() -> None:
-    from soaring_sim.core.ablation import Adaptation
-    good = Adaptation(CL0=(0.5, 1.0), esc_J=np.array([80.0, 100.0]),
-                      dither_J=np.array([50.0, 100.0]), constant_J=np.array([-900.0, 95.0]),
-                      dither_swing=0.3)
-    assert good.ratio == 0.8 and good.poor_start_share == pytest.approx(0.6)
-    assert good.seeks(Floors())
-    assert not good.seeks(Floors(adaptation_floor=0.85))
-    assert not good.seeks(Floors(share_floor=0.7))
-    assert not dataclasses.replace(good, dither_swing=0.8).seeks(Floors())
-    losing = dataclasses.replace(good, esc_J=np.array([-10.0, -5.0]))
-    assert losing.ratio == -math.inf and not losing.seeks(Floors())
-
-
-def test_floors_refuse_values_out_of_range_by_name() -> None:
-    with pytest.raises(ValueError, match='adaptation_floor'):
-        Floors(adaptation_floor=1.5)
-    with pytest.raises(ValueError, match='dither_swing_max'):
-        Floors(dither_swing_max=0.0)

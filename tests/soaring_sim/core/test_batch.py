@@ -216,8 +216,10 @@ def test_mixed_shared_settings_and_sensor_faults_are_refused() -> None:
         fly_batch([BASE, dataclasses.replace(BASE, objective='wdot')])
     with pytest.raises(ValueError, match=r'must share dt_s'):
         fly_batch([BASE, dataclasses.replace(BASE, dt_s=0.005)])
-    with pytest.raises(ValueError, match=r'ideal sensor'):
-        fly_batch([dataclasses.replace(BASE, bias=0.1)])
+    with pytest.raises(ValueError, match=r'ideal sensor or a constant bias; set noise_sigma'):
+        fly_batch([dataclasses.replace(BASE, noise_sigma=0.1)])
+    with pytest.raises(ValueError, match=r'set .*delay_steps'):
+        fly_batch([dataclasses.replace(BASE, delay_steps=2)])
     with pytest.raises(ValueError, match=r'no climbs'):
         fly_batch([])
     with pytest.raises(ValueError, match=r'sample order must be one of'):

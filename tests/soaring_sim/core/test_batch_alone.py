@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from esc_controller.averaging import trajectory_in_phase
 from soaring_sim.core.compiled import ENGINES, fly_batch_with
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.model import CL
@@ -29,7 +30,13 @@ which may differ in the last bit on some CPUs (soaring_sim.core.compiled.equalit
 def _groups() -> dict[str, list[ClimbConfig]]:
     groups = {'hand-picked': HAND_PICKED,
               # ended by the time limit mid-climb: the batch's end step is the climb's own
-              'time-limited': [dataclasses.replace(c, t_max_s=0.37) for c in HAND_PICKED]}
+              'time-limited': [dataclasses.replace(c, t_max_s=0.37) for c in HAND_PICKED],
+              # the one sensor fault a batch flies, per climb, beside a dither swinging C_L
+              # onto its limits and a J-weighted term that acts
+              'biased': [dataclasses.replace(c, bias=b, omega_radps=4.0, a1=0.5, a2=3.0,
+                                             dither_phase_deg=p)
+                         for c, b, p in zip(HAND_PICKED, (0.4, -0.7, 1.5, 0.0),
+                                            (0.0, 90.0, 200.0, 315.0), strict=True)]}
     for name in ('pennycuick', 'richardson'):
         config = load_sweep_config(CONFIGS / f'{name}.yaml')
         climbs = [dataclasses.replace(point_config(config, g, c), dt_s=0.01)
@@ -57,3 +64,18 @@ def test_each_climb_of_a_batch_is_the_climb_flown_alone(engine: str, group: str)
         assert batch.n_max[i] == pytest.approx(alone.column('n').max(), **TOLERANCE)
         assert batch.CL_min[i] == pytest.approx(alone.x[:, CL].min(), **TOLERANCE)
         assert batch.CL_max[i] == pytest.approx(alone.x[:, CL].max(), **TOLERANCE)
+        at_limit = (alone.x[:, CL] <= config.CL_min) | (alone.x[:, CL] >= config.CL_max)
+        assert batch.limit_steps[i] == int(at_limit.sum())
+        assert batch.J_in_phase[i] == pytest.approx(trajectory_in_phase(
+            alone.t_s, alone.J, config.dt_s, config.omega_radps, config.dither_phase_deg),
+            **TOLERANCE)
+
+
+def test_the_biased_climbs_hit_the_limits_and_feel_the_bias() -> None:
+    """The 'biased' group is what it claims: C_L sits on a limit in most of its climbs, and a
+    bias changes the climb (the sensor's offset reaches the law)."""
+    biased = GROUPS['biased']
+    batch = fly_batch_with('numpy', biased)
+    assert (batch.limit_steps > 0).sum() >= 3
+    plain = fly_batch_with('numpy', [dataclasses.replace(c, bias=0.0) for c in biased])
+    assert (batch.delta_E_J[:3] != plain.delta_E_J[:3]).all()

@@ -35,6 +35,7 @@ pytestmark = pytest.mark.skipif(compiled.engine_problem() is not None,
 CONFIGS = Path(__file__).resolve().parents[3] / 'configs'
 ENGINES = {'numpy': fly_batch, 'compiled': compiled.fly_batch_compiled}
 SUMMARY = ('delta_E_J', 'n_max', 'CL_min', 'CL_max', 't_f_s', 'end_code', 'steps',
+           'limit_steps', 'J_in_phase',
            'any_passing', 'drawn_passing')
 BIT_FOR_BIT = compiled.numpy_math_is_libm()
 """Whether this host's numpy calls libm for float64 sin, cos and log (then the engines agree bit
@@ -87,7 +88,7 @@ def test_a_diverging_or_limited_climb_ends_alike() -> None:
               dataclasses.replace(base, CL0=base.CL_max), dataclasses.replace(base, V0_mps=1e300)]
     a, b = fly_batch(climbs), compiled.fly_batch_compiled(climbs)
     assert {'time_limit', 'stall', 'diverged'} <= set(a.end_reasons())
-    for name in SUMMARY[:7]:
+    for name in SUMMARY[:9]:
         assert_engines_agree(getattr(a, name), getattr(b, name), name)
 
 

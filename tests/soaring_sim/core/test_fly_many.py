@@ -38,6 +38,7 @@ def test_a_mixed_list_comes_back_in_order_as_each_climb_alone(engine: str) -> No
 def test_a_sensor_fault_or_another_vehicle_flies_one_at_a_time() -> None:
     noisy = dataclasses.replace(BASE, noise_sigma=0.05, seed=3)
     assert batch_ready(BASE) and not batch_ready(noisy)
+    assert batch_ready(dataclasses.replace(BASE, bias=0.3))  # the one fault batches fly
     with pytest.raises(ValueError, match='ideal sensor'):
         fly_many([noisy])
     flown = fly_any([BASE, noisy])

@@ -103,7 +103,8 @@ def test_every_regime_lies_on_the_grids_and_the_default_is_the_climb_defaults() 
         for species, state in regime.states.items():
             for name, value in state.items():
                 assert np.isclose(_grid(*TABLE2_PENNYCUICK[name]), value).any(), (species, name)
-    seeking = esc_regime('wdot-seeking').gains
+    assert esc_regime('wdot-seeking') is esc_regime('wdot-level')  # its former name
+    seeking = esc_regime('wdot-level').gains
     for name, (start, ratio) in {'omega_radps': (0.5, 2 ** 0.5), 'a1': (1e-3, 2.0),
                                  'a2': (1e-2, 2.0)}.items():
         steps = np.log(seeking[name] / start) / np.log(ratio)
@@ -113,11 +114,11 @@ def test_every_regime_lies_on_the_grids_and_the_default_is_the_climb_defaults() 
 
 
 def test_fig2_config_takes_the_gains_and_state_of_its_regime() -> None:
-    config = fig2_config('BBA', 'wdot', 15.0, regime='wdot-seeking')
+    config = fig2_config('BBA', 'wdot', 15.0, regime='wdot-level')
     assert (config.omega_radps, config.a1, config.a2) == (2.0, 1.024, 0.32)
     assert (config.VW_ref_mps, config.z0_m, config.V0_mps, config.CL0) == (16.0, 2.0, 16.0, 1.0)
-    assert fig2_config('BBA', regime='wdot-seeking', a1=0.0).a1 == 0.0  # overrides win
-    assert fig2_state('WAN', 'wdot-seeking')['VW_ref_mps'] == 14.0
+    assert fig2_config('BBA', regime='wdot-level', a1=0.0).a1 == 0.0  # overrides win
+    assert fig2_state('WAN', 'wdot-level')['VW_ref_mps'] == 14.0
 
 
 def test_the_fig2_climbs_start_straight_upwind_at_the_featured_roll() -> None:

@@ -101,7 +101,8 @@ def test_each_lane_flies_its_climb_as_if_alone() -> None:
     batch = vector(climbs, climb_ids=ids, samples=spec)
     for i, climb in enumerate(climbs):
         alone = vector([climb], climb_ids=ids[i:i + 1], samples=spec)
-        for name in ('delta_E_J', 't_f_s', 'n_max', 'CL_min', 'CL_max', 'steps', 'end_code'):
+        for name in ('delta_E_J', 't_f_s', 'n_max', 'CL_min', 'CL_max', 'steps', 'end_code',
+                     'limit_steps', 'J_in_phase'):
             assert getattr(batch, name)[i] == getattr(alone, name)[0], name
         for name, values in batch.samples.items():
             np.testing.assert_array_equal(values[i], alone.samples[name][0], err_msg=name)

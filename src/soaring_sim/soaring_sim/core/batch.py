@@ -22,9 +22,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from esc_controller.averaging import demodulated_in_phase, demodulation_step
 from esc_controller.law import GAIN_SETTINGS, EscGains, lift_rate_command
 from soaring_common.simtime import step_time_s
-from soaring_sim.core.climb import END_REASONS, Plant, advance, end_codes, initial_state
+from soaring_sim.core.climb import (
+    END_REASONS,
+    Plant,
+    advance,
+    end_codes,
+    initial_state,
+    on_lift_limit,
+)
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.derived import DERIVED_NAMES, derived_quantities
 from soaring_sim.core.model import (
@@ -44,10 +52,14 @@ from soaring_sim.core.sample_quantities import horizontal_ground_speed_mps, wind
 from wind_sensor.faults import FAULT_NAMES
 from wind_sensor.measurement import SOURCE_QUANTITY
 
+BATCH_FAULTS = ('bias',)
+"""The sensor faults a batch engine flies, per climb: a constant offset of the measured J."""
+UNBATCHED_FAULTS = tuple(name for name in FAULT_NAMES if name not in BATCH_FAULTS)
+"""The sensor faults only the one-climb loop flies (noise, delay, dropout, quantisation)."""
 SHARED_FIELDS = ('objective', 'dt_s', 't_max_s', 'V_min_mps', 'CL_min', 'CL_max', 'z_ref_m',
-                 'h0_m', *FAULT_NAMES)
-"""Settings every climb of one batch must share (the rest, the ESC gains included, may differ
-per climb)."""
+                 'h0_m', *UNBATCHED_FAULTS)
+"""Settings every climb of one batch must share (the rest, the ESC gains and the bias
+included, may differ per climb)."""
 GAIN_FIELDS = tuple(GAIN_SETTINGS)
 SAMPLE_FIELDS = ('t_s', 'V_a', 'V_g', 'V_wf', 'z', 'psi_deg', 'gamma_deg', 'xdot', 'ydot',
                  'zdot', 'W')
@@ -148,6 +160,11 @@ class BatchResult:
     """1 + index into END_REASONS."""
     steps: np.ndarray
     samples: dict[str, FloatArray]
+    limit_steps: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    """How many of the climb's states (steps + 1 of them) have C_L on a limit."""
+    J_in_phase: FloatArray = field(default_factory=lambda: np.zeros(0))
+    """The in-phase part of the measured J against the dither's C_L swing over the climb's
+    whole dither periods (esc_controller.averaging.demodulated_in_phase; units of J)."""
     any_passing: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     drawn_passing: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=bool))
 
@@ -166,8 +183,9 @@ def shared_settings(configs: Sequence[ClimbConfig]) -> ClimbConfig:
         if _SHARED_KEY(config) != shared:
             name = next(n for n in SHARED_FIELDS if getattr(config, n) != getattr(first, n))
             raise ValueError(f'climbs of one batch must share {name}')
-    if any(getattr(first, name) for name in FAULT_NAMES):
-        raise ValueError('the batch engine flies an ideal sensor; set the sensor faults to 0')
+    if any(getattr(first, name) for name in UNBATCHED_FAULTS):
+        raise ValueError('the batch engine flies an ideal sensor or a constant bias; set '
+                         + ', '.join(UNBATCHED_FAULTS) + ' to 0')
     if any(config.vehicle != 'point_mass' for config in configs):
         raise ValueError('the batch engine flies the point-mass model; set vehicle=point_mass')
     return first
@@ -193,6 +211,7 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
         'AR': np.array([a.AR for a in frames]),
         'VW_ref_mps': np.array([c.VW_ref_mps for c in configs]),
         **{name: np.array([getattr(c, name) for c in configs]) for name in GAIN_FIELDS},
+        'bias': np.array([c.bias for c in configs], dtype=np.float64),
         'floor': (np.zeros(count) if sample_floor_mps is None
                   else np.asarray(sample_floor_mps, dtype=np.float64)),
     }
@@ -204,6 +223,7 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
     result = _empty_result(ids, samples)
     draws = _Draws.empty(count, samples.resamples) if samples else None
     codes = np.zeros(count, dtype=np.int8)
+    sums = np.zeros((4, count))  # averaging.demodulation_step's running sums, per climb
     k = 0
     while True:
         d = derived_quantities(x, plant.airframe, plant.wind)
@@ -212,6 +232,7 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
         result.n_max[active] = np.maximum(result.n_max[active], n)
         result.CL_min[active] = np.minimum(result.CL_min[active], x[CL])
         result.CL_max[active] = np.maximum(result.CL_max[active], x[CL])
+        result.limit_steps[active] += on_lift_limit(x[CL], shared.CL_min, shared.CL_max)
         finishing = codes != 0
         if samples and (k % samples.every_steps == 0 or finishing.any()):
             due = np.ones(len(active), bool) if k % samples.every_steps == 0 else finishing
@@ -223,15 +244,22 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
             result.t_f_s[done] = step_time_s(k, shared.dt_s)
             result.end_code[done] = codes[finishing]
             result.steps[done] = k
+            result.J_in_phase[done] = demodulated_in_phase(tuple(sums[:, done]),
+                                                           result.t_f_s[done])
             keep = ~finishing
             active, x, codes = active[keep], x[:, keep], codes[keep]
             d = d[:, keep]
             if not len(active):
                 return _with_samples(result, draws, samples, per_climb['VW_ref_mps'], shared)
             plant, plant_gains = _plant(shared, per_climb, active), _gains(per_climb, active)
-        u = lift_rate_command(step_time_s(k, shared.dt_s), d[source], plant_gains)
+        t_s, t_next_s = step_time_s(k, shared.dt_s), step_time_s(k + 1, shared.dt_s)
+        J = d[source] + per_climb['bias'][active]
+        u = lift_rate_command(t_s, J, plant_gains)
+        sums[:, active] = demodulation_step(tuple(sums[:, active]), J, t_s, t_next_s,
+                                            shared.dt_s, plant_gains.omega_radps,
+                                            plant_gains.dither_phase_deg)
         x_next = advance(x, u, plant)
-        codes = end_codes(x, x_next, step_time_s(k + 1, shared.dt_s), plant)
+        codes = end_codes(x, x_next, t_next_s, plant)
         x = x_next
         k += 1
 
@@ -258,6 +286,7 @@ def _empty_result(ids: np.ndarray, samples: SampleSpec | None) -> BatchResult:
         t_f_s=np.full(count, np.nan), end_code=np.zeros(count, dtype=np.int8),
         steps=np.zeros(count, dtype=np.int64),
         samples={name: np.full((count, resamples), np.nan) for name in SAMPLE_FIELDS},
+        limit_steps=np.zeros(count, dtype=np.int64), J_in_phase=np.full(count, np.nan),
         any_passing=np.zeros(count, dtype=bool),
         drawn_passing=np.zeros((count, resamples), dtype=bool))
 

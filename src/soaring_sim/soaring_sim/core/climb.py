@@ -82,6 +82,12 @@ def limited_lift_rate(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plan
     return lift_rate_within_limits(x[CL], u_CL_per_s, plant)
 
 
+def on_lift_limit(C_L: FloatArray | float, CL_min: float, CL_max: float) -> FloatArray:
+    """Whether ``C_L`` sits on a limit of [CL_min, CL_max] (the time a climb spends there is
+    time its controller does not steer)."""
+    return (C_L <= CL_min) | (C_L >= CL_max)
+
+
 def lift_rate_within_limits(C_L: FloatArray | float, u_CL_per_s: FloatArray | float,
                             plant: Plant) -> FloatArray:
     """dC_L/dt zeroed where ``C_L`` sits on a limit of ``plant`` and the command pushes past it

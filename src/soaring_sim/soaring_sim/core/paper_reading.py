@@ -62,21 +62,28 @@ ESC_REGIMES: dict[str, EscRegime] = {r.name: r for r in (
         summary='the default: meets every Fig. 2 target, by the dither (the feedback moves the '
                 'featured climb by -0.4%); `soaring calibrate --reading dither-dominated`'),
     EscRegime(
-        name='wdot-seeking', gains={'omega_radps': 2.0, 'a1': 1.024, 'a2': 0.32},
+        name='wdot-level', gains={'omega_radps': 2.0, 'a1': 1.024, 'a2': 0.32},
         states={'WAN': {'VW_ref_mps': 14.0, 'z0_m': 2.5, 'V0_mps': 20.0, 'CL0': 1.0},
                 'BBA': {'VW_ref_mps': 16.0, 'z0_m': 2.0, 'V0_mps': 16.0, 'CL0': 1.0},
                 'GHA': {'VW_ref_mps': 16.0, 'z0_m': 2.0, 'V0_mps': 16.0, 'CL0': 1.0}},
-        summary='seeks with J_Wdot on the featured climb (adapts from C_L0 0.5-1.5, the '
-                'feedback adds from C_L0 0.5); meets the Fig. 2 numbers from these states, but '
-                'its feedback costs energy there; `soaring calibrate --floor-objectives wdot`'),
+        summary='a J_Wdot tuning whose feedback adapts at dither phase 0 through J\'s level (the '
+                'phase-0 floors of an earlier seeking study passed it; by the phase-robust '
+                'criteria it seeks at no phase, docs/seeking.md); meets the Fig. 2 numbers from '
+                'these states, but its feedback costs energy there'),
 )}
 """The ESC regimes one switch away (``soaring fig2 --regime``, ``soaring demo --regime``): README,
 "What the ESC's feedback does"."""
 DEFAULT_REGIME = 'dither-dominated'
+REGIME_ALIASES = {'wdot-seeking': 'wdot-level'}
+"""Former names, still accepted: ``wdot-level`` was ``wdot-seeking`` until the seeking study
+judged tunings at every dither phase."""
+REGIME_NAMES = (*ESC_REGIMES, *REGIME_ALIASES)
+"""What ``--regime`` accepts."""
 
 
 def esc_regime(name: str) -> EscRegime:
-    """The regime named ``name`` (ValueError naming the known ones)."""
+    """The regime named ``name`` or a former name of it (ValueError naming the known ones)."""
+    name = REGIME_ALIASES.get(name, name)
     if name not in ESC_REGIMES:
         raise ValueError(f'unknown ESC regime {name!r} (known: {", ".join(ESC_REGIMES)})')
     return ESC_REGIMES[name]
@@ -158,11 +165,12 @@ READINGS: tuple[Reading, ...] = (
                 '`dither-dominated` regime), grid values chosen by `./scripts/calibrate '
                 '--reading dither-dominated` among tunings whose dither completes at least 5 '
                 'periods in the 3.26 s climb',
-        alternatives='`--regime wdot-seeking` (fig2, soaring demo, demo); `--set '
+        alternatives='`--regime wdot-level` (fig2, soaring demo, demo); `--set '
                      'omega_radps=... --set a1=... --set a2=...`; the ESC node\'s parameters',
         effect='`./scripts/seeking`: over 2,805 tunings (omega 0.5-128 rad/s, a1 1e-3-16, a2 '
-               '0.01-10) none seeks with J_edot with a dither inside the C_L range; with '
-               'J_Wdot 10 do (docs/seeking.md)'),
+               '0.01-10) flown at eight dither phases, none seeks at every phase with J_edot '
+               'or with J_Wdot (at one phase: 9 with J_edot, at 180 or 225 deg, none with '
+               'J_Wdot) (docs/seeking.md)'),
     Reading(
         choice='ESC regime: seeking or dither-dominated',
         words='"the ESC is directly applied to the system dynamics, and adapt in real-time '
@@ -170,15 +178,16 @@ READINGS: tuple[Reading, ...] = (
               '"ESC with J_edot and J_Wdot measurements yield almost identical energy gains"',
         default='`dither-dominated`: the Fig. 2 targets are met, and fig2 prints each as met by '
                 'the dither (feedback share -2.2% to +2.7% on every Fig. 2 climb); no tuning '
-                'that seeks with J_edot exists to take its place',
-        alternatives='`--regime wdot-seeking` (omega 2, a1 1.024, a2 0.32 and its own grid '
-                     'states: seeks with J_Wdot on the featured climb); `soaring calibrate '
-                     '--floor-objectives wdot` chooses it',
-        effect='wdot-seeking meets every Fig. 2 number (worst error 0.88) but not by the ESC: '
+                'that seeks at every dither phase exists to take its place, with J_edot or '
+                'J_Wdot (`./scripts/seeking`, `./scripts/calibrate`)',
+        alternatives='`--regime wdot-level` (omega 2, a1 1.024, a2 0.32 and its own grid '
+                     'states: a J_Wdot tuning whose feedback adapts at phase 0 through J\'s '
+                     'level; it seeks at no phase); `wdot-seeking`, its former name, is still '
+                     'accepted',
+        effect='wdot-level meets every Fig. 2 number (worst error 0.88) but not by the ESC: '
                'its feedback costs 18-45% against the dither alone at its states, where '
                'constant C_L gains 136 J on the featured climb against its 85 J '
-               '(`./scripts/fig2 --regime wdot-seeking`, `./scripts/calibrate '
-               '--floor-objectives wdot`)'),
+               '(`./scripts/fig2 --regime wdot-level`)'),
     Reading(
         choice='Dither phase',
         words='"u_{i,1}(t), u_{i,2}(t) are periodic and zero-average dither signals with '
@@ -191,7 +200,9 @@ READINGS: tuple[Reading, ...] = (
                'against 48.3 J, BBA 31.4 against 23.0 J) and misses four Fig. 2 targets (the '
                'three ranges and the WAN t_f); the averaged law ignores the phase, so on these '
                'climbs of a few dither periods the phase, not the averaging, decides much of '
-               'delta_E (`./scripts/fig2 --set dither_phase_deg=180`)'),
+               'delta_E (`./scripts/fig2 --set dither_phase_deg=180`); the seeking study flies '
+               'every tuning at 0, 45, ..., 315 deg and counts a tuning as seeking only at '
+               'every phase (`./scripts/seeking --phases ...`)'),
     Reading(
         choice='Dither pair and sign',
         words='"b_{2,1} = J(x), b_{2,2} = 1"; "two objective functions to be maximized"',

@@ -28,7 +28,12 @@ from soaring_common.outputs import output_dir
 from soaring_common.params import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
-from soaring_sim.core.paper_reading import DEFAULT_REGIME, ESC_REGIMES, esc_regime, fig2_state
+from soaring_sim.core.paper_reading import (
+    DEFAULT_REGIME,
+    REGIME_NAMES,
+    esc_regime,
+    fig2_state,
+)
 from soaring_sim.core.summary import climb_summary_of, format_summary
 from soaring_sim.core.version import code_version
 from soaring_sim.graph.launcher import GraphInterrupted, GraphRun, run_graph_and_read
@@ -63,7 +68,7 @@ def build_parser() -> argparse.ArgumentParser:
                              'from its own climb set-up (soaring_sim.jsbsim.climb_setup)')
     parser.add_argument('--objective', choices=('edot', 'wdot'), help='J measured (default edot)')
     parser.add_argument('--phi-deg', type=float, help='fixed roll angle in deg (default 10)')
-    parser.add_argument('--regime', choices=tuple(ESC_REGIMES), default=DEFAULT_REGIME,
+    parser.add_argument('--regime', choices=REGIME_NAMES, default=DEFAULT_REGIME,
                         help='the ESC tuning (soaring_sim.core.paper_reading.ESC_REGIMES); '
                              '--set overrides its gains')
     parser.add_argument('--fig2-start', action='store_true',

@@ -16,8 +16,8 @@ from esc_controller.esc_node import SETTINGS as ESC_SETTINGS
 from soaring_common.cli import OneLineParser
 from soaring_common.relay import RELAY_SETTINGS
 from soaring_common.settings import markdown_table
-from soaring_sim.core.ablation import FLOOR_SETTINGS
 from soaring_sim.core.config import CLIMB_SETTINGS
+from soaring_sim.core.seeking_criteria import FLOOR_SETTINGS
 from soaring_sim.nodes.dynamics_node import NODE_SETTINGS, PLANT_FIELDS
 from soaring_sim.nodes.recorder_node import BAG_SETTINGS
 from soaring_sim.sweep.config import (

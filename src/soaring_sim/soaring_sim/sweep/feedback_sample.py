@@ -15,8 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from soaring_sim.core.ablation import DEFAULT_FLOORS, Ablation, Floors, ablate
+from soaring_sim.core.ablation import Ablation, ablate
 from soaring_sim.core.fly_many import fly_many
+from soaring_sim.core.seeking_criteria import DEFAULT_FLOORS, Floors
 from soaring_sim.sweep.config import SweepConfig
 from soaring_sim.sweep.grid_sample import GridSample, sample_indices
 
@@ -43,7 +44,8 @@ def feedback_sample(config: SweepConfig, *, limit: int | None = None,
         picks = pool[sample_indices(len(pool), size, seed + group)]
         configs = [config.climb_configs(group, int(i), int(i) + 1)[0] for i in picks]
         esc = fly_many(configs, engine=engine)
-        ablations = ablate(configs, fly=lambda c: fly_many(c, engine=engine), esc=esc)
+        ablations = ablate(configs, fly=lambda c: fly_many(c, engine=engine),
+                           esc_J=esc.delta_E_J)
         candidate = ((np.array(esc.end_reasons) == 'climb_end') & (esc.delta_E_J > 0.0)
                      & ((esc.n_max < n_limit) if n_limit is not None else True))
         out.append({'species': species, 'objective': objective, 'seed': seed + group,

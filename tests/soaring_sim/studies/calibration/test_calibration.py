@@ -9,6 +9,7 @@ import numpy as np
 
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.paper_reading import FIG2_STATES, fig2_config
+from soaring_sim.core.seeking_criteria import Floors
 from soaring_sim.studies.calibration.search import ROLL_SETS, Grids, search, widest_met
 from soaring_sim.studies.calibration.study import fig2_errors, fig2_misfit, sensitivity
 from soaring_sim.studies.fig2.study import fly_in_process, plan
@@ -118,27 +119,34 @@ def test_sensitivity_flies_each_value_for_each_species_and_objective() -> None:
     assert all(len(series) == 2 and all(g > 0 for g in series) for series in gains.values())
 
 
-def test_the_seeking_floors_are_the_adaptation_test_flown_by_hand() -> None:
-    """floors_pass keeps a tuning exactly when its featured climb, flown from every C_L0 with
-    fly_climb and scored by hand (ratio, poor-start share, dither swing), passes the floors."""
-    from soaring_sim.core.ablation import ADAPTATION_CL0
+LOOSE = Floors(adaptation_floor=-5.0, closure_floor=-5.0, feedback_closure_floor=-5.0,
+               sign_test=False, limit_share_max=1.0)
+"""Floors loose enough that some tunings seek at every phase and some do not."""
+
+
+def test_the_seeking_floors_are_the_adaptation_test_at_every_phase_flown_alone() -> None:
+    """floors_pass keeps a tuning exactly when its featured climb, flown one at a time with
+    fly_climb (core.adaptation with fly_each) from every C_L0 at each phase and again with J
+    offset by + and - its range, passes every criterion each time (four phases here)."""
+    from soaring_sim.core.adaptation import adaptation
+    from soaring_sim.core.fly_many import fly_each
     from soaring_sim.studies.calibration.seeking_search import floors_pass
     from soaring_sim.vehicles import fly_climb
+    phases = (0.0, 90.0, 180.0, 270.0)
     base = dataclasses.replace(fig2_config('WAN', 'wdot', 10.0), dt_s=0.01)
-    tunings = np.array([[2.0, 1.024, 0.32], [10.0, 0.05, 1.0], [4.0, 2.048, 2.56]])
-    kept = floors_pass(tunings, base, objectives=['wdot'], engine='numpy')
-
-    def gain(c: ClimbConfig) -> float:
-        E = fly_climb(c).column('E')
-        return float(E[-1] - E[0])
+    tunings = np.array([[2.0, 1.024, 0.32], [10.0, 0.05, 1.0], [22.6, 0.512, 1.28]])
+    kept = floors_pass(tunings, base, objectives=['wdot'], floors=LOOSE, phases=phases,
+                       engine='numpy')
+    held = fly_climb(dataclasses.replace(base, a1=0.0, a2=0.0)).column('Wdot')
+    J_range = float(held.max() - held.min())
     for (omega, a1, a2), keep in zip(tunings, kept, strict=True):
         tuned = dataclasses.replace(base, omega_radps=omega, a1=a1, a2=a2)
-        esc = [gain(dataclasses.replace(tuned, CL0=c)) for c in ADAPTATION_CL0]
-        dither = gain(dataclasses.replace(tuned, CL0=0.5, a1=0.0))
-        ratio = min(esc) / max(esc) if max(esc) > 0 else -math.inf
-        share = (esc[0] - dither) / abs(dither)
-        assert bool(keep) == (ratio >= 0.75 and share >= 0.25 and a2 / math.sqrt(omega) <= 0.75)
-    assert not kept[2], 'a dither swinging C_L by 1.28 is not a search'
+        configs = [dataclasses.replace(tuned, dither_phase_deg=p, bias=b)
+                   for p in phases for b in (0.0, J_range, -J_range)]
+        tests = adaptation(configs, fly=fly_each)
+        fig2_state = [fly_climb(c).end_reason == 'climb_end' for c in configs]
+        assert bool(keep) == all(t.seeks(LOOSE) for t in tests) and all(fig2_state)
+    assert kept.tolist() == [False, True, True]  # both outcomes are exercised
 
 
 def test_the_seeking_ranking_scores_each_state_as_fig2_errors_do() -> None:
@@ -147,15 +155,15 @@ def test_the_seeking_ranking_scores_each_state_as_fig2_errors_do() -> None:
     from soaring_sim.studies.calibration.seeking_search import SCREEN_DT_S, rank
     from soaring_sim.studies.fig2.study import featured_errors, species_errors
     from soaring_sim.vehicles import fly_climb
-    tuning = np.array([[2.0, 1.024, 0.32]])
+    tuning = np.array([[10.0, 0.05, 1.0]])
     states = np.array([[14.0, 2.5, 20.0, 1.0], [10.0, 1.5, 20.0, 1.0]])
-    (pick,) = rank(tuning, states, objectives=['wdot'], engine='numpy')
+    (pick,) = rank(tuning, states, objectives=['wdot'], floors=LOOSE, engine='numpy')
     for species, state in pick.states.items():
         rows = []
         for objective in ('edot', 'wdot'):
             for phi in (0.0, 5.0, 10.0, 15.0, 20.0):
-                config = fig2_config(species, objective, phi, dt_s=SCREEN_DT_S, omega_radps=2.0,
-                                     a1=1.024, a2=0.32, **state)
+                config = fig2_config(species, objective, phi, dt_s=SCREEN_DT_S, omega_radps=10.0,
+                                     a1=0.05, a2=1.0, **state)
                 flown = fly_climb(config)
                 E = flown.column('E')
                 rows.append({'species': species, 'objective': objective, 'phi_deg': phi,

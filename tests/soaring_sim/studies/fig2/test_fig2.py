@@ -212,7 +212,7 @@ def test_fig2_command_writes_figure_table_and_target_report(tmp_path: Path) -> N
         assert (out / name).stat().st_size > 0, name
     assert len(report['adaptation']['rows']) == 4 * 5  # every climb from five C_L0
     assert 'GHA J_edot: ESC' in result.stdout and 'dither alone' in result.stdout
-    assert ' of 4 climbs pass both floors' in result.stdout
+    assert ' of 4 climbs pass every seeking criterion at their own dither phase' in result.stdout
 
 
 @pytest.mark.parametrize('argv, named', [

@@ -230,7 +230,7 @@ def fly_batch_compiled(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray 
 
 
 AIRFRAME_COLUMNS = ('m_kg', 'S_m2', 'AR', 'CD0', 'oswald_e')
-CLIMB_COLUMNS = ('VW_ref_mps', 'omega_radps', 'a1', 'a2', 'dither_phase_deg')
+CLIMB_COLUMNS = ('VW_ref_mps', 'omega_radps', 'a1', 'a2', 'dither_phase_deg', 'bias')
 AIRFRAME_SETTINGS = ('species', 'm_kg', 'S_m2', 'AR', 'vehicle')
 """ClimbConfig fields that change the airframe (or the vehicle): a grid over them flies
 through ``fly_batch_compiled``'s configs."""
@@ -309,7 +309,8 @@ def _fly_columns(which: str, shared: ClimbConfig, columns: dict[str, np.ndarray]
     out = Results(delta_E_J=result.delta_E_J, n_max=result.n_max, CL_min=result.CL_min,
                   CL_max=result.CL_max, t_f_s=result.t_f_s, end_code=end_code,
                   steps=result.steps, any_passing=result.any_passing,
-                  drawn_passing=result.drawn_passing, drawn=drawn)
+                  drawn_passing=result.drawn_passing, drawn=drawn,
+                  limit_steps=result.limit_steps, J_in_phase=result.J_in_phase)
     if which == 'vector':
         _run_ranges(run, count, threads, climbs, settings, out)
     else:

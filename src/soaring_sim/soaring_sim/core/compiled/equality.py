@@ -47,16 +47,16 @@ def numpy_math_is_libm(count: int = 20_000, seed: int = 0) -> bool:
 
 VECTOR_RTOL = 1e-6
 VECTOR_ATOL = 1e-6
-"""The vector kernel against the numpy engine, per climb: delta_E, t_f, n_max, the C_L range
-and the sampled instants' values agree to this relative (absolute: J, s, m, m/s, rad) tolerance.
-Its sin, cos and log are within a couple of ulp of libm's, not equal: about 1e-16 per call,
-grown over a climb's thousands of steps to 3e-11 at most in 1,499 of 1,500 random grid climbs,
-and to 1.1e-7 in one that grazes the ground (where the wind law's clip of z at h0 and the
-J-weighted ESC amplify a last-bit difference; measured on pennycuick's grid, seed 5). A few
-climbs are so sensitive that their delta_E moves beyond it (1 in 4,000 on pennycuick's grid,
-bench seed 1: 0.036 J of 1,730 J), as far as the numpy engine's own moves when the start
+"""The vector kernel against the numpy engine, per climb: delta_E, t_f, n_max, the C_L range, the
+demodulated J and the sampled instants' values agree to this relative (absolute: J, s, m, m/s,
+rad) tolerance. Its sin, cos and log are within a couple of ulp of libm's, not equal: about
+1e-16 per call, grown over a climb's thousands of steps to 3e-11 at most in 1,499 of 1,500
+random grid climbs, and to 1.1e-7 in one that grazes the ground (where the wind law's clip of z
+at h0 and the J-weighted ESC amplify a last-bit difference; measured on pennycuick's grid, seed
+5). A few climbs are so sensitive that their delta_E moves beyond it (1 in 4,000 on pennycuick's
+grid, bench seed 1: 0.036 J of 1,730 J), as far as the numpy engine's own moves when the start
 moves by one ulp (``own_sensitivity_J``: 0.090 J for that climb)."""
-CLIMB_FIELDS = ('delta_E_J', 't_f_s', 'n_max', 'CL_min', 'CL_max')
+CLIMB_FIELDS = ('delta_E_J', 't_f_s', 'n_max', 'CL_min', 'CL_max', 'J_in_phase')
 
 
 @dataclass(frozen=True)

@@ -36,6 +36,7 @@ from numba.extending import overload
 
 import soaring_sim.core.compiled.numba_types as numba_types  # not via the package: no cycle
 import soaring_sim.core.compiled.twins as twins
+from esc_controller.averaging import demodulated_in_phase, demodulation_step
 from esc_controller.law import EscGains, lift_rate_command
 from soaring_common.simtime import step_time_s
 from soaring_sim.core.batch import (
@@ -45,7 +46,14 @@ from soaring_sim.core.batch import (
     instant_key,
     upwind_instants,
 )
-from soaring_sim.core.climb import END_CHECKS, END_REASONS, Plant, end_checks, limited_lift_rate
+from soaring_sim.core.climb import (
+    END_CHECKS,
+    END_REASONS,
+    Plant,
+    end_checks,
+    limited_lift_rate,
+    on_lift_limit,
+)
 from soaring_sim.core.compiled.numba_types import choose, inline, make_state, njit, with_cl
 from soaring_sim.core.compiled.twins import TWINNED_SOURCES, twin, twin_type
 from soaring_sim.core.derived import DERIVED_NAMES, derived_rows
@@ -55,7 +63,7 @@ from soaring_sim.core.model import CL, Airframe, LogWind, state_derivative
 
 class Climbs(NamedTuple):
     """Per climb i: the initial state ``x0[:, i]`` (8, N), the id keying its draws, its
-    airframe, wind, ESC gains and sample floor (arrays of N)."""
+    airframe, wind, ESC gains, sensor bias and sample floor (arrays of N)."""
 
     x0: np.ndarray
     ids: np.ndarray
@@ -70,6 +78,7 @@ class Climbs(NamedTuple):
     a1: np.ndarray
     a2: np.ndarray
     dither_phase_deg: np.ndarray
+    bias: np.ndarray
     sample_floor_mps: np.ndarray
 
 
@@ -106,6 +115,8 @@ class Results(NamedTuple):
     any_passing: np.ndarray
     drawn_passing: np.ndarray
     drawn: np.ndarray
+    limit_steps: np.ndarray
+    J_in_phase: np.ndarray
 
 
 ALL, UPWIND, FLOOR = range(3)
@@ -118,6 +129,8 @@ E_ROW, N_ROW = DERIVED_NAMES.index('E'), DERIVED_NAMES.index('n')
 derived, law, limit, rk4, checks = (twin(derived_rows), twin(lift_rate_command),
                                     twin(limited_lift_rate), twin(rk4_step), twin(end_checks))
 stamp, key = twin(step_time_s), twin(instant_key)
+at_limit, demodulate_step, in_phase = (twin(on_lift_limit), twin(demodulation_step),
+                                       twin(demodulated_in_phase))
 upwind, floor_ok = twin(upwind_instants), twin(airspeed_floor_instants)
 AirframeTwin = twin_type(Airframe, skip=('name',))
 LogWindTwin = twin_type(LogWind)
@@ -189,6 +202,8 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
     best_any = np.zeros((1, s.resamples), dtype=np.uint64)
     best_passing = np.zeros((1, s.resamples), dtype=np.uint64)
     lo, hi, top = np.inf, -np.inf, -np.inf
+    limited = 0
+    sums = (0.0, 0.0, 0.0, 0.0)
     code = 0
     k = 0
     while True:
@@ -196,6 +211,7 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
         top = np.maximum(top, d[N_ROW])
         lo = np.minimum(lo, x[CL])
         hi = np.maximum(hi, x[CL])
+        limited += 1 if at_limit(x[CL], s.CL_min, s.CL_max) else 0
         if s.resamples and (k % s.every_steps == 0 or code != 0):  # batch._draw, one climb
             passes = passes_filter(x, plant, climbs.sample_floor_mps[i], s.filter_code)
             offer_instant(i, k, x, passes, s, climbs, out, best_any, best_passing, 0)
@@ -205,11 +221,17 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
             out.end_code[i] = code
             out.steps[i] = k
             out.n_max[i], out.CL_min[i], out.CL_max[i] = top, lo, hi
+            out.limit_steps[i] = limited
+            out.J_in_phase[i] = in_phase(sums, out.t_f_s[i])
             return
-        u = law(stamp(k, s.dt_s), d[s.source], gains)
+        t_now, t_next = stamp(k, s.dt_s), stamp(k + 1, s.dt_s)
+        J = d[s.source] + climbs.bias[i]
+        u = law(t_now, J, gains)
+        sums = demodulate_step(sums, J, t_now, t_next, s.dt_s, gains.omega_radps,
+                               gains.dither_phase_deg)
         x_next = rk4(vehicle_rhs, x, s.dt_s, (limit(x, u, plant), airframe, wind))
         x_next = with_cl(x_next, np.minimum(np.maximum(x_next[CL], s.CL_min), s.CL_max))
-        code = int(end_code_of(checks(x, x_next, stamp(k + 1, s.dt_s), plant)))
+        code = int(end_code_of(checks(x, x_next, t_next, plant)))
         x = x_next
         k += 1
 

@@ -39,10 +39,11 @@ import numpy as np
 from numba.extending import overload
 
 import soaring_sim.core.compiled.vector_math as vector_math
+from esc_controller.averaging import demodulated_in_phase, demodulation_step
 from esc_controller.law import lift_rate_command
 from soaring_common.simtime import NS_PER_S
 from soaring_sim.core.batch import airspeed_floor_instants, upwind_instants
-from soaring_sim.core.climb import end_checks, limited_lift_rate
+from soaring_sim.core.climb import end_checks, limited_lift_rate, on_lift_limit
 from soaring_sim.core.compiled.kernel import (
     ALL,
     DRAWN_INDEX,
@@ -85,11 +86,12 @@ NARROWEST = 4
 # components of the state it stepped from (4 rows from DRAWN, in DRAWN_INDEX order), the
 # climb's settings, its step k (a float: exact below 2^53), the time of step k, its energy at
 # step k and at the start, its running n and C_L range, its end code at step k + 1, whether the
-# state at step k passes the sample filter (1.0 or 0.0).
+# state at step k passes the sample filter (1.0 or 0.0), its sensor bias, how many of its states
+# had C_L on a limit, and the four running sums of its demodulation (averaging's).
 (X, DRAWN, M_KG, S_M2, AR, CD0, OSWALD_E, VW_REF, SHEAR_SCALE, OMEGA, A1, A2, PHASE, COS_PHI,
- SIN_PHI, FLOOR, STEP, T_NOW, E_NOW, E_START, N_TOP, CL_LO, CL_HI, CODE_NEXT, PASSES) = (
-    LANES * row for row in (0, 8, *range(12, 35)))
-FLOAT_ROWS = 35
+ SIN_PHI, FLOOR, STEP, T_NOW, E_NOW, E_START, N_TOP, CL_LO, CL_HI, CODE_NEXT, PASSES, BIAS,
+ LIMITED, SUMS) = (LANES * row for row in (0, 8, *range(12, 38)))
+FLOAT_ROWS = 41
 # rows of the integer lane block I (LANES columns): the climb (-1: empty), steps to its next
 # draw, its end code at step k
 CLIMB, DUE, CODE = range(3)
@@ -100,6 +102,8 @@ v_derived, v_law, v_limit, v_rk4, v_checks = (
     twin(derived_rows, VECTOR), twin(lift_rate_command, VECTOR), twin(limited_lift_rate, VECTOR),
     twin(rk4_step, VECTOR), twin(end_checks, VECTOR))
 v_upwind, v_floor_ok = twin(upwind_instants, VECTOR), twin(airspeed_floor_instants, VECTOR)
+v_at_limit, v_demodulate = twin(on_lift_limit, VECTOR), twin(demodulation_step, VECTOR)
+in_phase = twin(demodulated_in_phase)
 _v_rolled_derivative = twin(rolled_state_derivative, VECTOR)
 
 
@@ -174,13 +178,28 @@ def _step_lanes(width, F, s):  # noqa: ANN001, ANN202
         F[N_TOP + i] = maximum(F[N_TOP + i], d[N_ROW])
         F[CL_LO + i] = minimum(F[CL_LO + i], x[CL])
         F[CL_HI + i] = maximum(F[CL_HI + i], x[CL])
-        u = v_law(t_now, _pick(d, s.source), gains)
+        F[LIMITED + i] += choose(v_at_limit(x[CL], s.CL_min, s.CL_max), 1.0, 0.0)
+        J = _pick(d, s.source) + F[BIAS + i]
+        u = v_law(t_now, J, gains)
         held = (v_limit(x, u, plant), airframe, wind, F[COS_PHI + i], F[SIN_PHI + i])
         x_next = v_rk4(rolled_vehicle_rhs, x, s.dt_s, held)
         x_next = with_cl(x_next, minimum(maximum(x_next[CL], s.CL_min), s.CL_max))
         t_next = _step_time(F[STEP + i] + 1.0, s.dt_s)
+        _sum_step(F, i, F[CODE_NEXT + i] == 0.0, J, t_now, t_next, s.dt_s)
         F[CODE_NEXT + i] = end_code_of(v_checks(x, x_next, t_next, plant))
         _store_state(F, X, i, x_next)
+
+
+@inline
+def _sum_step(F, i, live, J, t_now, t_next, dt_s):  # noqa: ANN001, ANN202
+    """Lane i's demodulation sums advanced by the command of a ``live`` step (not by the pass
+    over a state that ends its climb: the scalar kernel gives that state no command)."""
+    old = (F[SUMS + i], F[SUMS + LANES + i], F[SUMS + 2 * LANES + i], F[SUMS + 3 * LANES + i])
+    new = v_demodulate(old, J, t_now, t_next, dt_s, F[OMEGA + i], F[PHASE + i])
+    F[SUMS + i] = choose(live, new[0], old[0])
+    F[SUMS + LANES + i] = choose(live, new[1], old[1])
+    F[SUMS + 2 * LANES + i] = choose(live, new[2], old[2])
+    F[SUMS + 3 * LANES + i] = choose(live, new[3], old[3])
 
 
 @inline
@@ -227,7 +246,10 @@ def _load(lane, c, climbs, s, F, I, best_any, best_passing):  # noqa: ANN001, AN
     F[PHASE + lane], F[FLOOR + lane] = climbs.dither_phase_deg[c], climbs.sample_floor_mps[c]
     F[COS_PHI + lane] = math.cos(climbs.x0[PHI, c])
     F[SIN_PHI + lane] = math.sin(climbs.x0[PHI, c])
-    F[STEP + lane] = 0.0
+    F[BIAS + lane] = climbs.bias[c]
+    F[STEP + lane], F[CODE_NEXT + lane], F[LIMITED + lane] = 0.0, 0.0, 0.0
+    for j in range(4):
+        F[SUMS + j * LANES + lane] = 0.0
     F[E_START + lane] = derived(_state(F, X, lane), _airframe(F, lane), _wind(F, lane, s))[E_ROW]
     F[N_TOP + lane], F[CL_LO + lane], F[CL_HI + lane] = -np.inf, np.inf, -np.inf
     I[CLIMB, lane], I[DUE, lane], I[CODE, lane] = c, 0, 0
@@ -254,6 +276,10 @@ def _finish(lane, out, F, I):  # noqa: ANN001, ANN202, E741
     out.end_code[c] = I[CODE, lane]
     out.steps[c] = int(F[STEP + lane])
     out.n_max[c], out.CL_min[c], out.CL_max[c] = F[N_TOP + lane], F[CL_LO + lane], F[CL_HI + lane]
+    out.limit_steps[c] = int(F[LIMITED + lane])
+    sums = (F[SUMS + lane], F[SUMS + LANES + lane], F[SUMS + 2 * LANES + lane],
+            F[SUMS + 3 * LANES + lane])
+    out.J_in_phase[c] = in_phase(sums, F[T_NOW + lane])
 
 
 @njit(nogil=True)

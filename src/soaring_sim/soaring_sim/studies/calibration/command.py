@@ -1,10 +1,10 @@
 """``soaring calibrate``: choose the Fig. 2 set-up and the one ESC tuning on the batch engine.
 
 Two readings (``--reading``). ``seeking`` (the default): only tunings whose feedback seeks on
-the featured climb (the adaptation and feedback-share floors of ``core.ablation``, over the
-seeking study's grid) are ranked, each species taking its best Table 2 grid state
-(``soaring_sim.studies.calibration.seeking_search``); the best is adopted whether or not it
-meets the Fig. 2 targets, and the command says which it misses. ``dither-dominated``: the
+the featured climb (the criteria of ``core.seeking_criteria`` at every dither phase, as the
+seeking study judges them, over its grid) are ranked, each species taking its best Table 2
+grid state (``soaring_sim.studies.calibration.seeking_search``); the best is adopted whether
+or not it meets the Fig. 2 targets, and the command says which it misses. ``dither-dominated``: the
 earlier search without floors (``soaring_sim.studies.calibration.search``): every (tuning,
 initial state) pair of its gain grid and the Table 2 grid through staged screens, each
 candidate roll-angle set ranked, the widest that meets every Fig. 2 target taken. Either way
@@ -22,7 +22,7 @@ from pathlib import Path
 from soaring_common.cli import OneLineParser, add_setting_options, finite_float, whole_number
 from soaring_common.command_errors import refusing, run_command
 from soaring_common.outputs import output_dir
-from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors
+from soaring_sim.core.seeking_criteria import FLOOR_SETTINGS, Floors
 
 PROG = 'soaring calibrate'
 READINGS = ('seeking', 'dither-dominated')

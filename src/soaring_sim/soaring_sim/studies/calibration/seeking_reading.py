@@ -1,7 +1,9 @@
 """``soaring calibrate`` (the seeking reading): only tunings whose feedback seeks on the
-featured climb are ranked (``soaring_sim.studies.calibration.seeking_search``), the best few
-confirmed at the default step, the pick's Fig. 2 targets checked three ways and written to
-calibration.json (with sensitivity.png)."""
+featured climb (every criterion of core.seeking_criteria at every dither phase, and with J
+offset by its range: the seeking study's judgement) are ranked
+(``soaring_sim.studies.calibration.seeking_search``), the best few confirmed at the default
+step, the pick's Fig. 2 targets checked three ways and written to calibration.json (with
+sensitivity.png)."""
 
 from __future__ import annotations
 
@@ -13,15 +15,16 @@ from typing import Any
 import numpy as np
 
 from soaring_common import jsonio, progress
-from soaring_sim.core.ablation import Floors, adaptation
 from soaring_sim.core.paper_reading import FIG2_PHI_DEG, fig2_config
+from soaring_sim.core.seeking_criteria import Floors
 from soaring_sim.studies.calibration.search import Pick, describe
 from soaring_sim.studies.calibration.seeking_search import floors_pass, rank, states_grid
 from soaring_sim.studies.calibration.study import fig2_misfit, fig2_rows, table2_states
 from soaring_sim.studies.fig2.mechanism import ablated_rows
 from soaring_sim.studies.fig2.study import check_targets, fig2_errors, fly_in_process, plan
-from soaring_sim.studies.seeking.command import _axes
+from soaring_sim.studies.seeking.command import quick_axes
 from soaring_sim.studies.seeking.grid import as_array, tunings_of
+from soaring_sim.studies.seeking.study import PHASES_DEG
 
 CONFIRM_PICKS = 3
 """The best picks flown again at the default step."""
@@ -34,23 +37,25 @@ def calibrate_seeking(out: Path, floors: Floors, *, objectives: Sequence[str], q
     """The seeking reading (module docstring): print what it finds, write
     ``out``/calibration.json (and sensitivity.png unless ``sensitivity`` is False)."""
     out.mkdir(parents=True, exist_ok=True)
-    tunings = as_array(tunings_of(_axes(quick, FEATURED.dt_s)))
+    tunings = as_array(tunings_of(quick_axes(quick, FEATURED.dt_s)))
     J = ' and '.join('J_' + ('edot' if o == 'edot' else 'Wdot') for o in objectives)
     print(f'soaring calibrate (seeking): {len(tunings):,} tunings of the seeking grid on the '
-          f'featured climb from C_L0 0.5-1.5 with {J}; seeking: adaptation >= '
-          f'{floors.adaptation_floor:g}, share from C_L0 0.5 >= {floors.share_floor:+.0%}, '
-          f'dither swing <= {floors.dither_swing_max:g}')
-    progress.say('soaring calibrate: flying every tuning on the featured climb from every C_L0, '
-                 'with the ESC and its dither alone (the floors) ...')
+          f'featured climb from C_L0 0.5-1.5 at {len(PHASES_DEG)} dither phases with {J}; a '
+          f'tuning seeks when it passes every criterion of docs/seeking.md at every phase and '
+          f'with J offset by its range (gap closure >= {floors.closure_floor:g}, feedback '
+          f'closure >= {floors.feedback_closure_floor:g}, adaptation >= '
+          f'{floors.adaptation_floor:g}, dither swing <= {floors.dither_swing_max:g}, ...)')
+    progress.say('soaring calibrate: flying every tuning on the featured climb at every phase '
+                 'from every C_L0, with the ESC and its dither alone ...')
     keep = floors_pass(tunings, FEATURED, objectives=objectives, floors=floors)
     report: dict[str, object] = {'reading': 'seeking', 'floors': floors.__dict__,
                                  'floor_objectives': objectives,
                                  'tunings': len(tunings), 'passing': int(keep.sum())}
-    print(f'{int(keep.sum())} tunings seek')
+    print(f'{int(keep.sum())} tunings seek at every phase')
     if not keep.any():
-        print(f'no tuning of the grid seeks on the featured climb with {J}: nothing to adopt '
-              '(the default stays the dither-dominated regime; docs/seeking.md, "What the ESC\'s '
-              'feedback does")')
+        print(f'no tuning of the grid seeks on the featured climb with {J} at every dither '
+              'phase: nothing to adopt (the default stays the dither-dominated regime; '
+              'docs/seeking.md)')
         (out / 'calibration.json').write_text(jsonio.dumps(report))
         return
     picks = ranked(tunings[keep], objectives, floors, quick)
@@ -101,8 +106,8 @@ def confirmed_best(picks: Sequence[Pick], objectives: Sequence[str], floors: Flo
         rows = fig2_rows(chosen, phi_deg=FIG2_PHI_DEG, states=pick.states)
         featured = dataclasses.replace(fig2_config('WAN', 'edot', 10.0, **pick.states['WAN']),
                                        **pick.gains)
-        seeks = all(t.seeks(floors) for t in adaptation(
-            [dataclasses.replace(featured, objective=o) for o in objectives]))
+        seeks = bool(floors_pass(np.array([[pick.gains[k] for k in ('omega_radps', 'a1', 'a2')]]),
+                                 featured, objectives=objectives, floors=floors)[0])
         confirmed.append((fig2_misfit(rows), not seeks, pick, rows))
     return min(confirmed, key=lambda c: (c[1], c[0]))
 

@@ -2,12 +2,13 @@
 feedback seeks, with a Table 2 grid state per species.
 
 1. floors: every tuning of the grid flies the featured climb (WAN, phi = 10 deg, from its
-   Fig. 2 state) from every C_L0 of the adaptation test with the ESC and with its dither alone,
-   with each objective of ``floor_objectives``; a tuning is kept when it passes both floors
-   (``ablation.Floors``) with each;
+   Fig. 2 state) as the seeking study flies it (every C_L0 of the adaptation test, every
+   dither phase, the ESC and its dither alone, J offset by its range) with each objective of
+   ``floor_objectives``; a tuning is kept when it seeks with each
+   (``studies.seeking.study.phase_robust_seekers``);
 2. states: each kept tuning flies every species from every Table 2 grid state (VW_ref, z0, V0,
    C_L0) at the Fig. 2 roll angles with both objectives, at ``SCREEN_DT_S``; a WAN state is a
-   candidate only where the floors still hold from its wind, height and speed;
+   candidate only where the tuning still seeks from its wind, height and speed;
 3. ranking: under each tuning each species takes its best state (the Fig. 2 errors of
    ``fig2.species_errors``, the featured t_f, n < 3, every climb complete); the tuning's misfit
    is the largest error plus a tenth of the mean, as in ``search``.
@@ -25,12 +26,14 @@ from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
-from soaring_sim.core.ablation import ADAPTATION_CL0, DEFAULT_FLOORS, Floors, adaptation
+from soaring_sim.core.adaptation import ADAPTATION_CL0
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.core.fly_many import fly_many
 from soaring_sim.core.paper_reading import FIG2_PHI_DEG, fig2_config
+from soaring_sim.core.seeking_criteria import DEFAULT_FLOORS, Floors
 from soaring_sim.studies.calibration.search import STATE_FIELDS, Pick
 from soaring_sim.studies.fig2.study import N_LIMIT, SPECIES, featured_errors, species_errors
+from soaring_sim.studies.seeking.study import ENGINE, PHASES_DEG, phase_robust_seekers
 
 SCREEN_DT_S = 0.01
 ROLL_SET = '0-20/5'
@@ -38,16 +41,14 @@ CHUNK = 20_000
 
 
 def floors_pass(tunings: np.ndarray, base: ClimbConfig, *, objectives: Sequence[str],
-                floors: Floors = DEFAULT_FLOORS, engine: str = 'compiled') -> np.ndarray:
-    """Which tunings (rows omega, a1, a2) pass both floors on ``base``'s climb with every
-    objective of ``objectives``."""
-    keep = np.ones(len(tunings), dtype=bool)
-    for objective in objectives:
-        configs = [dataclasses.replace(base, objective=objective, omega_radps=float(g[0]),
-                                       a1=float(g[1]), a2=float(g[2])) for g in tunings]
-        tests = adaptation(configs, fly=lambda c: fly_many(c, engine=engine))
-        keep &= np.array([t.seeks(floors) for t in tests])
-    return keep
+                floors: Floors = DEFAULT_FLOORS, phases: Sequence[float] = PHASES_DEG,
+                engine: str = ENGINE) -> np.ndarray:
+    """Which tunings (rows omega, a1, a2) seek on ``base``'s climb (a WAN climb at 10 deg)
+    with every objective of ``objectives``, as the seeking study judges it: every criterion at
+    every phase, and with J offset by its range."""
+    state = {name: getattr(base, name) for name in STATE_FIELDS if name != 'CL0'}
+    return phase_robust_seekers(tunings, objectives=objectives, floors=floors, phases=phases,
+                                overrides=state | {'dt_s': base.dt_s}, engine=engine)
 
 
 def _fly(configs: list[ClimbConfig], engine: str) -> dict[str, np.ndarray]:
@@ -60,19 +61,16 @@ def _fly(configs: list[ClimbConfig], engine: str) -> dict[str, np.ndarray]:
 
 def wan_state_floors(tuning: Sequence[float], states: np.ndarray, *, objectives: Sequence[str],
                      floors: Floors, engine: str) -> np.ndarray:
-    """Per grid state (rows STATE_FIELDS), whether the featured climb from its wind, height
-    and speed passes the floors under ``tuning`` (at the screening step)."""
+    """Per grid state (rows STATE_FIELDS), whether ``tuning`` still seeks on the featured
+    climb from its wind, height and speed (at the screening step)."""
     triples = sorted({tuple(s[:3]) for s in states})
-    base = dataclasses.replace(fig2_config('WAN', 'edot', 10.0), dt_s=SCREEN_DT_S)
-    configs = [dataclasses.replace(base, VW_ref_mps=float(t[0]), z0_m=float(t[1]),
-                                   V0_mps=float(t[2]), omega_radps=float(tuning[0]),
-                                   a1=float(tuning[1]), a2=float(tuning[2])) for t in triples]
-    ok = np.ones(len(triples), dtype=bool)
-    for objective in objectives:
-        tests = adaptation([dataclasses.replace(c, objective=objective) for c in configs],
-                           fly=lambda c: fly_many(c, engine=engine))
-        ok &= np.array([t.seeks(floors) for t in tests])
-    passing = {t for t, good in zip(triples, ok, strict=True) if good}
+    passing = set()
+    for t in triples:
+        base = dataclasses.replace(fig2_config('WAN', 'edot', 10.0), dt_s=SCREEN_DT_S,
+                                   VW_ref_mps=float(t[0]), z0_m=float(t[1]), V0_mps=float(t[2]))
+        if floors_pass(np.asarray([tuning], dtype=float), base, objectives=objectives,
+                       floors=floors, engine=engine)[0]:
+            passing.add(t)
     return np.array([tuple(s[:3]) in passing for s in states])
 
 

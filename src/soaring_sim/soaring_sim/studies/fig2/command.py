@@ -27,9 +27,14 @@ from soaring_common.command_errors import failing, refusing, run_command
 from soaring_common.outputs import output_dir
 from soaring_common.signals import interrupt_on_signals
 from soaring_sim.bags.run_bag import BagError
-from soaring_sim.core.ablation import FLOOR_SETTINGS, Floors
 from soaring_sim.core.config import ClimbConfig, config_from_mapping
-from soaring_sim.core.paper_reading import DEFAULT_REGIME, ESC_REGIMES, esc_regime, fig2_state
+from soaring_sim.core.paper_reading import (
+    DEFAULT_REGIME,
+    REGIME_NAMES,
+    esc_regime,
+    fig2_state,
+)
+from soaring_sim.core.seeking_criteria import FLOOR_SETTINGS, Floors
 from soaring_sim.core.version import code_version
 from soaring_sim.graph.supervisor import GraphError
 from soaring_sim.studies.fig2.mechanism import (
@@ -37,6 +42,7 @@ from soaring_sim.studies.fig2.mechanism import (
     ADAPTATION_TABLE_COLUMNS,
     ablated_rows,
     ablation_lines,
+    adaptation_line,
     adaptation_tables,
 )
 from soaring_sim.studies.fig2.plot import plot_fig2, plot_fig2_adaptation
@@ -77,7 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help='override a ClimbConfig default for every run (repeatable)')
     parser.add_argument('--no-step-study', action='store_true',
                         help=f'skip flying every run again at a {STEP_STUDY_FACTOR}x smaller step')
-    parser.add_argument('--regime', choices=tuple(ESC_REGIMES), default=DEFAULT_REGIME,
+    parser.add_argument('--regime', choices=REGIME_NAMES, default=DEFAULT_REGIME,
                         help='the ESC tuning and the grid states it was calibrated with '
                              '(soaring_sim.core.paper_reading.ESC_REGIMES); --set overrides '
                              'its gains and states')
@@ -135,12 +141,7 @@ def _fig2(args: argparse.Namespace) -> int:
                     args.out / 'fig2_adaptation.md', ADAPTATION_TABLE_COLUMNS)
         plot_fig2_adaptation(configs, tests, args.out / 'fig2_adaptation.png')
         print(markdown_table(summary, ADAPTATION_SUMMARY_COLUMNS))
-        seeking = sum(s['seeks'] for s in summary)
-        ratios = [s['adaptation_ratio'] for s in summary]
-        print(f'adaptation: worst over best ESC gain across C_L0 0.5-1.5 from {min(ratios):.2f} '
-              f'to {max(ratios):.2f}; {seeking} of {len(summary)} climbs pass both floors '
-              f'(ratio >= {floors.adaptation_floor:g}, share from C_L0 0.5 >= '
-              f'{floors.share_floor:+.0%})')
+        print(adaptation_line(summary, floors))
         report['adaptation'] = {'rows': adaptation_rows, 'summary': summary}
     if not args.no_step_study:
         study = step_study(configs, factor=STEP_STUDY_FACTOR,

@@ -8,39 +8,27 @@ process (the graph adds transport, not physics: the two agree bit for bit).
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
-
-from soaring_sim.core.ablation import (
-    ADAPTATION_COLUMNS,
-    DEFAULT_FLOORS,
-    Adaptation,
-    Floors,
-    ablate,
-    adaptation,
-)
+from soaring_sim.core.ablation import ablate
+from soaring_sim.core.adaptation import ADAPTATION_COLUMNS, Adaptation, adaptation
 from soaring_sim.core.config import ClimbConfig
-from soaring_sim.core.fly_many import Outcomes
+from soaring_sim.core.seeking_criteria import DEFAULT_FLOORS, Floors
 from soaring_sim.studies.fig2.study import Fig2Run
 
 ADAPTATION_TABLE_COLUMNS = ('species', 'objective', 'phi_deg', *ADAPTATION_COLUMNS)
-ADAPTATION_SUMMARY_COLUMNS = ('species', 'objective', 'phi_deg', 'delta_E_poor_J',
-                              'delta_E_fig2_J', 'adaptation_ratio', 'poor_start_share', 'seeks')
+ADAPTATION_SUMMARY_COLUMNS = ('species', 'objective', 'phi_deg', 'best_constant_CL',
+                              'delta_E_best_constant_J', 'delta_E_fig2_J', 'adaptation_ratio',
+                              'worst_closure', 'worst_feedback_closure', 'seeks', 'fails')
 
 
 def ablated_rows(runs: Sequence[Fig2Run], floors: Floors = DEFAULT_FLOORS) -> list[dict[str, Any]]:
     """Each run's table row with the ablation columns (its dither alone, constant C_L, the
     feedback share, the gain over constant C_L and who meets it at the floor)."""
     rows = [run.row() for run in runs]
-    esc = Outcomes(delta_E_J=np.array([r['delta_E_J'] for r in rows]),
-                   t_f_s=np.array([r['t_f_s'] for r in rows]),
-                   n_max=np.array([r['n_max'] for r in rows]),
-                   CL_min=np.array([r['CL_min'] for r in rows]),
-                   CL_max=np.array([r['CL_max'] for r in rows]),
-                   end_reasons=tuple(r['end_reason'] for r in rows))
-    ablations = ablate([run.config for run in runs], esc=esc)
+    ablations = ablate([run.config for run in runs], esc_J=[r['delta_E_J'] for r in rows])
     return [row | a.columns(floors) for row, a in zip(rows, ablations, strict=True)]
 
 
@@ -56,10 +44,11 @@ def adaptation_tables(configs: Sequence[ClimbConfig], floors: Floors = DEFAULT_F
         rows += [key | row for row in test.rows()]
         at = test.CL0.index(config.CL0) if config.CL0 in test.CL0 else None
         summary.append(key | {
-            'delta_E_poor_J': float(test.esc_J[int(np.argmin(test.CL0))]),
+            'best_constant_CL': test.best_CL, 'delta_E_best_constant_J': test.best_J,
             'delta_E_fig2_J': float(test.esc_J[at]) if at is not None else float('nan'),
-            'adaptation_ratio': test.ratio, 'poor_start_share': test.poor_start_share,
-            'seeks': test.seeks(floors)})
+            'adaptation_ratio': test.ratio(floors), 'worst_closure': test.worst_closure(floors),
+            'worst_feedback_closure': test.worst_feedback_closure(floors),
+            'seeks': test.seeks(floors), 'fails': ' '.join(test.failed(floors)) or '-'})
     return tests, rows, summary
 
 
@@ -81,3 +70,17 @@ def ablation_lines(rows: Sequence[dict[str, Any]], floors: Floors = DEFAULT_FLOO
                      f'feedback share {min(shares):+.1%} to {max(shares):+.1%} '
                      f'({by_esc} of {len(mine)} climbs at the {floors.share_floor:+.0%} floor)')
     return lines
+
+
+def adaptation_line(summary: Sequence[dict[str, Any]], floors: Floors = DEFAULT_FLOORS) -> str:
+    """The adaptation test in one line: the ratios' range, how many climbs seek at their own
+    dither phase, and the criterion failed most."""
+    ratios = [s['adaptation_ratio'] for s in summary]
+    seeking = sum(s['seeks'] for s in summary)
+    fails = Counter(name for s in summary for name in s['fails'].split() if name != '-')
+    common = ', '.join(f'{name} {count}' for name, count in fails.most_common(3))
+    return (f'adaptation: worst over best ESC gain across the scored starts from '
+            f'{min(ratios):.2f} to {max(ratios):.2f}; {seeking} of {len(summary)} climbs pass '
+            f'every seeking criterion at their own dither phase (docs/seeking.md; a tuning '
+            f'seeks only at every phase: soaring seeking)'
+            + (f'; criteria failed most: {common}' if common else ''))

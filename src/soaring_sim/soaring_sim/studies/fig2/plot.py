@@ -15,7 +15,7 @@ from matplotlib import colormaps
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from soaring_sim.core.ablation import Adaptation
+from soaring_sim.core.adaptation import Adaptation
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.studies.fig2.study import Fig2Run
 
@@ -114,7 +114,7 @@ def plot_fig2_adaptation(configs: Sequence[ClimbConfig], tests: Sequence[Adaptat
                 rank = sorted(phis).index(cf.phi_deg) / max(1, len(phis) - 1)
                 color = cmap(0.45 + 0.55 * rank)
                 ax.plot(test.CL0, test.esc_J, 'o-', color=color,
-                        label=f'phi {cf.phi_deg:g}: ratio {test.ratio:.2f}')
+                        label=f'phi {cf.phi_deg:g}: ratio {test.ratio():.2f}')
                 ax.plot(test.CL0, test.dither_J, ':', color=color)
                 ax.plot(test.CL0, test.constant_J, '--', color='k', lw=0.8, alpha=0.5)
                 low = min(low, float(np.min(test.esc_J)))

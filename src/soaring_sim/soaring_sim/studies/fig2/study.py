@@ -18,10 +18,11 @@ from typing import Any
 
 from soaring_common import tables
 from soaring_common.contract import STATE_TOPIC
-from soaring_sim.core.ablation import ABLATION_COLUMNS, DEFAULT_FLOORS, Floors
+from soaring_sim.core.ablation import ABLATION_COLUMNS
 from soaring_sim.core.config import ClimbConfig, validate
 from soaring_sim.core.model import FloatArray
 from soaring_sim.core.paper_reading import FIG2_PHI_DEG
+from soaring_sim.core.seeking_criteria import DEFAULT_FLOORS, Floors
 from soaring_sim.core.summary import climb_summary_of
 from soaring_sim.graph.launcher import run_graph_and_read
 from soaring_sim.vehicles import fly_climb

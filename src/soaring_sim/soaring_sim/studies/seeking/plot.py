@@ -1,6 +1,9 @@
-"""The seeking study's figures: maps over (a1, a2) at several omega, every tuning's energy
-against its feedback share and its adaptation, J's response to the dither against omega, and
-the featured climb from every C_L0."""
+"""The seeking study's figures: how many tunings seek at each dither phase, maps over (a1, a2)
+of the gap closure at one phase and at every phase, every tuning's closure at its best and its
+worst phase, J's response to the dither against omega, and the featured climb from every C_L0.
+
+Values beyond an axis are drawn at its edge as open triangles (``mark_clipped``), so nothing
+plotted leaves the axes unmarked."""
 
 from __future__ import annotations
 
@@ -11,17 +14,26 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from soaring_sim.core.ablation import DEFAULT_FLOORS, Adaptation, Floors
+from soaring_sim.core.adaptation import Adaptation
+from soaring_sim.core.seeking_criteria import Floors
+from soaring_sim.studies.seeking.answers import ObjectiveAnswer, gains_text
 from soaring_sim.studies.seeking.response import ClimbGradient, Response
-from soaring_sim.studies.seeking.study import OBJECTIVES, Study, measures
+from soaring_sim.studies.seeking.study import OBJECTIVES, Measures, Study
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
 MAP_OMEGAS = (1.0, 2.83, 4.0, 8.0, 32.0)
 """Dither frequencies of the maps (the nearest grid values)."""
 J_NAME = {'edot': 'J_edot', 'wdot': 'J_Wdot'}
 J_UNIT = {'edot': 'm/s', 'wdot': 'm/s^2'}
+J_COLOR = {'edot': 'tab:blue', 'wdot': 'tab:orange'}
+PART_STYLE = {'esc': '-', 'dither': ':', 'constant': '--'}
+"""One line style per ESC part in every figure: the ESC solid, its dither alone dotted, constant
+C_L dashed."""
+CLOSURE_RANGE = (-1.5, 1.5)
+"""The gap closures' axis range (values beyond it are marked at the edge)."""
 
 
 def _figure(**kwargs: Any) -> Figure:
@@ -29,6 +41,16 @@ def _figure(**kwargs: Any) -> Figure:
     matplotlib loads only when a figure is drawn."""
     from matplotlib.figure import Figure
     return Figure(constrained_layout=True, **kwargs)
+
+
+def mark_clipped(ax: Axes, x: Sequence[float], y: Sequence[float], *, color: Any) -> None:
+    """Open triangles at the y limits of ``ax`` where ``y`` lies beyond them (pointing out)."""
+    low, high = ax.get_ylim()
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    for beyond, edge, marker in ((y < low, low, 'v'), (y > high, high, '^')):
+        if beyond.any():
+            ax.scatter(x[beyond], np.full(int(beyond.sum()), edge), marker=marker, s=36,
+                       facecolors='none', edgecolors=color, clip_on=False, zorder=5)
 
 
 def _nearest(values: Sequence[float], targets: Sequence[float]) -> list[float]:
@@ -40,56 +62,115 @@ def _nearest(values: Sequence[float], targets: Sequence[float]) -> list[float]:
     return chosen
 
 
-def plot_maps(study: Study, objective: str, path: Path, floors: Floors = DEFAULT_FLOORS,
+def plot_phases(study: Study, answers: Mapping[str, ObjectiveAnswer],
+                final: Mapping[str, Measures], path: Path, floors: Floors) -> Path:
+    """Tunings that seek on the featured climb at each phase; the nearest misses' least gap
+    closure against the phase; how many phases tunings pass at."""
+    fig = _figure(figsize=(15, 4.8))
+    axes = fig.subplots(1, 3)
+    phases = np.array(study.phases)
+    width = 0.8 * (np.min(np.diff(phases)) if len(phases) > 1 else 45.0) / len(OBJECTIVES)
+    ax = axes[0]
+    for j, (objective, a) in enumerate(answers.items()):
+        counts = list(a.seeking_per_phase.values())
+        ax.bar(phases + (j - 0.5) * width, counts, width, color=J_COLOR[objective],
+               label=f'{J_NAME[objective]}: {a.seeking} at every phase (with the bias probe)')
+    ax.set_xticks(phases)
+    ax.set_xlabel('dither phase (deg)')
+    ax.set_ylabel(f'tunings passing every criterion (of {len(study.tunings):,})')
+    ax.set_title('featured climb: seeking tunings per dither phase', fontsize=10)
+    ax.legend(fontsize=8, loc='upper left')
+    ax.grid(alpha=0.3, axis='y')
+    ax = axes[1]
+    ax.set_ylim(*CLOSURE_RANGE)
+    for objective, a in answers.items():
+        if a.nearest_miss is None:
+            continue
+        y = np.array(a.nearest_miss.worst_closure)
+        ax.plot(phases, y, 'o-', color=J_COLOR[objective],
+                label=f'{J_NAME[objective]} nearest miss: {gains_text(a.nearest_miss.gains)}')
+        mark_clipped(ax, phases, y, color=J_COLOR[objective])
+    ax.axhline(floors.closure_floor, color='k', lw=0.8, ls=':',
+               label=f'closure floor {floors.closure_floor:g}')
+    ax.axhline(0.0, color='k', lw=0.5)
+    ax.set_xticks(phases)
+    ax.set_xlabel('dither phase (deg)')
+    ax.set_ylabel('least gap closure over the poor starts')
+    ax.set_title('the tuning nearest to seeking at every phase (triangles: below the axis)',
+                 fontsize=10)
+    ax.legend(fontsize=7, loc='upper left')
+    ax.grid(alpha=0.3)
+    ax = axes[2]
+    f = study.featured
+    bins = np.arange(len(phases) + 2) - 0.5
+    for j, objective in enumerate(OBJECTIVES):
+        passed = final[objective].seeks_at_phase[:, :, f].sum(axis=1)
+        counts, _ = np.histogram(passed, bins=bins)
+        ax.bar(np.arange(len(phases) + 1) + (j - 0.5) * 0.4, np.maximum(counts, 0.8), 0.4,
+               color=J_COLOR[objective], label=J_NAME[objective])
+    ax.set_yscale('log')
+    ax.set_ylim(0.7, None)
+    ax.set_xticks(np.arange(len(phases) + 1))
+    ax.set_xlabel(f'phases (of {len(phases)}) at which a tuning passes every criterion')
+    ax.set_ylabel('tunings (log; a bar at the bottom: none)')
+    ax.set_title('featured climb: how phase-robust the tunings are', fontsize=10)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, axis='y')
+    fig.savefig(path, dpi=100)
+    return path
+
+
+def plot_maps(study: Study, objective: str, m: Measures, path: Path, floors: Floors,
               omegas: Sequence[float] = MAP_OMEGAS) -> Path:
-    """delta_E at the Fig. 2 state, the feedback share there and from C_L0 = 0.5, over
-    (a1, a2), one column per omega; seeking tunings ringed."""
-    from matplotlib.colors import SymLogNorm, TwoSlopeNorm
-    m = measures(study, objective, floors)
+    """Over (a1, a2), one column per omega: the least gap closure at phase 0 and over every
+    phase, and the phases at which it closes the gap from every poor start; rings: seeks at
+    every phase."""
+    from matplotlib.colors import BoundaryNorm, TwoSlopeNorm
     f = study.featured
     a1s = np.array(study.axes['a1'].values)
     a2s = np.array(study.axes['a2'].values)
     chosen = _nearest(study.axes['omega_radps'].values, omegas)
-    fig = _figure(figsize=(3.3 * len(chosen), 9.0))
+    fig = _figure(figsize=(3.4 * len(chosen) + 1.5, 10.0))
     axes = fig.subplots(3, len(chosen), squeeze=False)
-    panels = (('delta_E (J) at the Fig. 2 state', m.delta_E_J[:, f], 'viridis', None),
-              ('feedback share at the Fig. 2 state', m.share[:, f], 'RdBu', 'share'),
-              ('feedback share from C_L0 = 0.5', m.poor_share[:, f], 'RdBu', 'share'))
-    for row, (title, values, cmap, kind) in enumerate(panels):
-        finite = values[np.isfinite(values)]
-        if kind == 'share':
-            norm = SymLogNorm(linthresh=0.1, vmin=-10.0, vmax=10.0)
+    first = study.phases.index(0.0) if 0.0 in study.phases else 0
+    closure = np.clip(m.worst_closure[:, :, f], *CLOSURE_RANGE)
+    closing = m.checks['closes'][:, :, f].sum(axis=1).astype(float)
+    panels = ((f'least gap closure, phase {study.phases[first]:g} deg', closure[:, first]),
+              ('least gap closure over every phase', np.nanmin(closure, axis=1)),
+              (f'phases closing the gap (>= {floors.closure_floor:g})', closing))
+    for row, (title, values) in enumerate(panels):
+        if row < 2:
+            norm, cmap, ticks = TwoSlopeNorm(vcenter=0.0, vmin=CLOSURE_RANGE[0],
+                                             vmax=CLOSURE_RANGE[1]), 'RdBu', None
         else:
-            norm = TwoSlopeNorm(vcenter=0.0, vmin=min(-1.0, float(np.percentile(finite, 2))),
-                                vmax=max(1.0, float(finite.max())))
+            edges = np.arange(len(study.phases) + 2) - 0.5
+            norm, cmap, ticks = BoundaryNorm(edges, 256), 'viridis', range(len(study.phases) + 1)
         for col, omega in enumerate(chosen):
             ax = axes[row, col]
             grid = np.full((len(a2s), len(a1s)), np.nan)
-            ringed: dict[bool, list[tuple[float, float]]] = {True: [], False: []}
+            rings = []
             for i in np.flatnonzero(np.isclose(study.tunings[:, 0], omega)):
                 j = int(np.argmin(np.abs(np.log(a1s / study.tunings[i, 1]))))
                 k = int(np.argmin(np.abs(np.log(a2s / study.tunings[i, 2]))))
                 grid[k, j] = values[i]
-                if m.floored[i, f]:
-                    ringed[bool(m.seeks[i, f])].append((a1s[j], a2s[k]))
+                if m.seeks[i, f]:
+                    rings.append((a1s[j], a2s[k]))
             mesh = ax.pcolormesh(_edges(a1s), _edges(a2s), grid, cmap=cmap, norm=norm)
-            for seeks, points in ringed.items():
-                if points:
-                    ax.scatter([p[0] for p in points], [p[1] for p in points], s=22,
-                               facecolors='none', edgecolors='k' if seeks else '0.55',
-                               lw=1.0)
+            if rings:
+                ax.scatter(*zip(*rings, strict=True), s=22, facecolors='none', edgecolors='k')
             ax.set_xscale('log')
             ax.set_yscale('log')
             ax.set_title(f'omega {omega:.3g} rad/s', fontsize=9)
-            ax.set_xlabel(f'a1 (1/({J_UNIT[objective]}))')
+            ax.set_xlabel(f'a1 (1/({J_UNIT[objective]}))', fontsize=8)
             if col == 0:
-                ax.set_ylabel(f'{title}\na2')
-        fig.colorbar(mesh, ax=axes[row, :].tolist(), shrink=0.85)
-    fig.suptitle(f'{J_NAME[objective]}, featured climb (WAN, phi = 10 deg): rings seek '
-                 f'(adaptation >= {floors.adaptation_floor:g}, share from C_L0 0.5 >= '
-                 f'{floors.share_floor:+.0%}, dither swing a2/sqrt(omega) <= '
-                 f'{floors.dither_swing_max:g}); grey rings pass the two floors with a larger '
-                 'swing')
+                ax.set_ylabel(f'{title}\na2', fontsize=8)
+        bar = fig.colorbar(mesh, ax=axes[row, :].tolist(), shrink=0.85, ticks=ticks)
+        bar.set_label(title if row == 2 else f'{title} (clipped to +-{CLOSURE_RANGE[1]:g})',
+                      fontsize=8)
+    fig.suptitle(f'{J_NAME[objective]}, featured climb (WAN, phi 10 deg): closure = '
+                 f'(dE_ESC - dE_start) / (dE_best - dE_start) from the poor starts;\nrings: '
+                 f'passes every criterion at every phase ({int(m.seeks[:, f].sum())} tunings)',
+                 fontsize=10)
     fig.savefig(path, dpi=100)
     return path
 
@@ -102,59 +183,46 @@ def _edges(values: np.ndarray) -> np.ndarray:
     return np.exp(np.concatenate([[logs[0] - half[0]], inner, [logs[-1] + half[-1]]]))
 
 
-def plot_scatter(study: Study, path: Path, floors: Floors = DEFAULT_FLOORS,
-                 marks: Mapping[str, Mapping[str, float]] | None = None) -> Path:
-    """Per objective: delta_E at the Fig. 2 state against the feedback share there, and the
-    adaptation ratio against delta_E; colour = omega, black rings = seeks; ``marks`` names
-    tunings to point at (label -> gains)."""
+def plot_scatter(study: Study, final: Mapping[str, Measures], path: Path,
+                 floors: Floors) -> Path:
+    """Per objective: every tuning's least gap closure at its best phase against that at its
+    worst; a phase-robust seeker lies above the floor on both axes. Colour: omega."""
     from matplotlib.colors import LogNorm
     f = study.featured
-    fig = _figure(figsize=(12, 9))
-    axes = fig.subplots(2, 2)
+    fig = _figure(figsize=(12, 5.4))
+    axes = fig.subplots(1, 2)
     omega = study.tunings[:, 0]
-    for row, objective in enumerate(OBJECTIVES):
-        m = measures(study, objective, floors)
-        keep = m.complete[:, f]
-        share = np.clip(m.share[:, f], -10, 10)
-        ratio = np.clip(m.ratio[:, f], -2, 1)
-        for ax, (x, y, xlabel, ylabel) in zip(axes[row], (
-                (share, m.delta_E_J[:, f], 'feedback share at the Fig. 2 state (symlog, '
-                 'clipped to +-10)', 'delta_E (J) at the Fig. 2 state'),
-                (m.delta_E_J[:, f], ratio, 'delta_E (J) at the Fig. 2 state',
-                 'adaptation ratio, worst / best over C_L0 0.5-1.5 (clipped at -2)')), strict=True):
-            points = ax.scatter(x[keep], y[keep], c=omega[keep], s=6, cmap='plasma',
-                                norm=LogNorm(vmin=omega.min(), vmax=omega.max()))
-            seek = keep & m.seeks[:, f]
-            wide = keep & m.floored[:, f] & ~m.seeks[:, f]
-            ax.scatter(x[seek], y[seek], s=40, facecolors='none', edgecolors='k', lw=1.0,
-                       label=f'seeks ({int(seek.sum())})')
-            ax.scatter(x[wide], y[wide], s=40, facecolors='none', edgecolors='0.55', lw=1.0,
-                       label=f'both floors, swing > {floors.dither_swing_max:g} '
-                             f'({int(wide.sum())})')
-            for label, gains in (marks or {}).items():
-                i = _index_of(study, gains)
-                if i is not None:
-                    ax.annotate(label, (x[i], y[i]), fontsize=8, xytext=(6, 6),
-                                textcoords='offset points', arrowprops={'arrowstyle': '-'})
-            ax.set_xlabel(xlabel)
-            ax.set_ylabel(ylabel)
-            ax.grid(alpha=0.3)
-            ax.set_title(f'{J_NAME[objective]}: {int(keep.sum())} complete featured climbs')
-            ax.legend(fontsize=8, loc='lower left')
-        if row == 0:
-            fig.colorbar(points, ax=axes[:, 1].tolist(), label='omega (rad/s)', shrink=0.6)
-        axes[row, 1].axhline(floors.adaptation_floor, color='k', lw=0.8, ls=':')
-        axes[row, 0].axvline(0.0, color='k', lw=0.8, ls=':')
-        axes[row, 0].set_xscale('symlog', linthresh=0.1)
-    fig.suptitle('Every tuning of the seeking study on the featured climb (WAN, phi = 10 deg)')
+    low, high = CLOSURE_RANGE
+    for ax, objective in zip(axes, OBJECTIVES, strict=True):
+        m = final[objective]
+        closure = np.where(np.isnan(m.worst_closure[:, :, f]), -np.inf, m.worst_closure[:, :, f])
+        best, worst = closure.max(axis=1), closure.min(axis=1)
+        keep = np.isfinite(best) & np.isfinite(worst)
+        x, y = np.clip(best[keep], low, high), np.clip(worst[keep], low, high)
+        edge = (best[keep] < low) | (best[keep] > high) | (worst[keep] < low) | \
+            (worst[keep] > high)
+        points = ax.scatter(x[~edge], y[~edge], c=omega[keep][~edge], s=7, cmap='plasma',
+                            norm=LogNorm(vmin=omega.min(), vmax=omega.max()))
+        ax.scatter(x[edge], y[edge], c=omega[keep][edge], s=14, marker='^', cmap='plasma',
+                   norm=LogNorm(vmin=omega.min(), vmax=omega.max()),
+                   label=f'beyond +-{high:g}, drawn at the edge ({int(edge.sum())})')
+        ax.axvline(floors.closure_floor, color='k', lw=0.8, ls=':')
+        ax.axhline(floors.closure_floor, color='k', lw=0.8, ls=':',
+                   label=f'closure floor {floors.closure_floor:g}')
+        ax.plot([low, high], [low, high], color='0.6', lw=0.6)
+        ax.set_xlim(low - 0.05, high + 0.05)
+        ax.set_ylim(low - 0.05, high + 0.05)
+        ax.set_xlabel('least gap closure at its best phase')
+        ax.set_ylabel('least gap closure at its worst phase')
+        ax.set_title(f'{J_NAME[objective]}: {int(keep.sum()):,} tunings with a poor start '
+                     f'at every phase', fontsize=10)
+        ax.legend(fontsize=8, loc='upper left')
+        ax.grid(alpha=0.3)
+    fig.colorbar(points, ax=axes.tolist(), label='omega (rad/s)', shrink=0.8)
+    fig.suptitle('Featured climb (WAN, phi 10 deg): what one phase shows against what every '
+                 'phase shows', fontsize=11)
     fig.savefig(path, dpi=100)
     return path
-
-
-def _index_of(study: Study, gains: Mapping[str, float]) -> int | None:
-    target = np.array([gains['omega_radps'], gains['a1'], gains['a2']])
-    hits = np.flatnonzero(np.all(np.isclose(study.tunings, target, rtol=1e-6), axis=1))
-    return int(hits[0]) if len(hits) else None
 
 
 def plot_response(responses: Sequence[Response], gradient: ClimbGradient,
@@ -162,7 +230,8 @@ def plot_response(responses: Sequence[Response], gradient: ClimbGradient,
     """J's in-phase and quadrature response to the dither against omega (J_edot and J_Wdot),
     the gradient that matters as a mean energy rate, and constant-C_L delta_E against C_L0."""
     omega = np.array([r.omega_radps for r in responses])
-    fig = _figure(figsize=(16, 4.8))
+    periods = np.array([r.periods for r in responses])
+    fig = _figure(figsize=(16, 5.6))
     axes = fig.subplots(1, 3)
     for ax, objective in zip(axes[:2], OBJECTIVES, strict=True):
         parts = np.array([r.parts[objective] for r in responses])
@@ -173,58 +242,91 @@ def plot_response(responses: Sequence[Response], gradient: ClimbGradient,
                        label=f'gradient that matters: (d dE/d C_L0) / (m g t_f) = '
                              f'{gradient.mean_edot_per_CL:+.3f}')
         ax.axhline(0.0, color='k', lw=0.6)
-        periods = np.array([r.periods for r in responses])
-        for w, p in zip(omega[::3], periods[::3], strict=True):
-            ax.annotate(f'{p:.1f}', (w, 0.0), fontsize=7, xytext=(0, -14),
-                        textcoords='offset points', ha='center', color='0.4')
-        ax.set_xlabel('omega (rad/s)  [grey: dither periods in the climb]')
+        top = ax.secondary_xaxis('top', functions=(
+            lambda w: w * gradient.t_f_s / (2 * math.pi),
+            lambda p: np.maximum(p, 1e-9) * 2 * math.pi / gradient.t_f_s))
+        top.set_xlabel('dither periods in the climb', fontsize=8)
+        ax.set_xlabel('omega (rad/s)')
         ax.set_ylabel(f'dJ / dC_L seen by the dither ({J_UNIT[objective]} per unit C_L)')
-        ax.set_title(f'{J_NAME[objective]} on the featured climb, C_L swing 0.02')
+        ax.set_title(f'{J_NAME[objective]} on the featured climb, C_L swing 0.02', fontsize=10)
         ax.grid(alpha=0.3, which='both')
-        ax.legend(fontsize=8)
+        span = np.ptp(parts) or 1.0
+        ax.set_ylim(parts.min() - 0.1 * span, parts.max() + 0.55 * span)
+        ax.legend(fontsize=7, loc='upper right')
+    del periods
     ax = axes[2]
-    ax.plot(constant_CL0, constant_J, 'o-', color='tab:green')
+    CL0, J = np.asarray(constant_CL0, dtype=float), np.asarray(constant_J, dtype=float)
     slope = gradient.dE_dCL0_J
     x = np.array([gradient.CL0 - 0.15, gradient.CL0 + 0.15])
-    y0 = float(np.interp(gradient.CL0, constant_CL0, constant_J))
+    y0 = float(np.interp(gradient.CL0, CL0, J))
+    ax.set_ylim(max(float(J.min()), -150.0) - 10.0, float(J.max()) * 1.3)
+    ax.plot(CL0, J, 'o' + PART_STYLE['constant'], color='tab:green', label='constant C_L')
+    mark_clipped(ax, CL0, J, color='tab:green')
     ax.plot(x, y0 + slope * (x - gradient.CL0), color='tab:red',
-            label=f'd delta_E / d C_L0 = {slope:+.1f} J at C_L0 {gradient.CL0:g}')
-    ax.set_ylim(max(min(constant_J), -150.0), max(constant_J) * 1.15)
+            label=f'd delta_E / d C_L0 = {slope:+.1f} J at C_L0 {gradient.CL0:g} (step +-0.05)')
     ax.set_xlabel('C_L held at C_L0')
     ax.set_ylabel('delta_E (J)')
-    ax.set_title('the gradient that matters: constant C_L')
+    ax.set_title('the gradient that matters: constant C_L (triangles: below the axis)',
+                 fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc='upper left')
     fig.savefig(path, dpi=100)
     return path
 
 
-def plot_adaptation(groups: Mapping[str, Mapping[str, Adaptation]], path: Path) -> Path:
+def plot_adaptation(groups: Mapping[str, Mapping[str, Adaptation]], path: Path,
+                    floors: Floors) -> Path:
     """delta_E of the featured climb against C_L0, one panel per starting state (title ->
-    label -> test): each tuning's ESC solid, its dither alone dotted, constant C_L dashed."""
+    label -> test): each tuning's ESC solid, its dither alone dotted, constant C_L dashed;
+    values below the axis marked at its edge."""
     from matplotlib import rcParams
     colors = rcParams['axes.prop_cycle'].by_key()['color']
-    fig = _figure(figsize=(7.0 * len(groups), 5.6))
+    fig = _figure(figsize=(7.5 * len(groups), 6.4))
     axes = fig.subplots(1, len(groups), squeeze=False)
     for ax, (title, curves) in zip(axes[0], groups.items(), strict=True):
-        low = 0.0
-        for (label, curve), color in zip(curves.items(), colors, strict=False):
-            ax.plot(curve.CL0, curve.esc_J, 'o-', color=color,
-                    label=f'{label}: ratio {curve.ratio:.2f}, share from 0.5 '
-                          f'{curve.poor_start_share:+.0%}')
-            ax.plot(curve.CL0, curve.dither_J, ':', color=color)
-            low = min(low, float(np.min(curve.esc_J)))
+        tops = [float(np.max(c.esc_J)) for c in curves.values()]
         first = next(iter(curves.values()))
-        ax.plot(first.CL0, first.constant_J, 'k--', label='constant C_L')
-        ax.set_ylim(max(-150.0, low - 20.0), None)
+        ax.set_ylim(-150.0, max(*tops, float(np.max(first.constant_J))) * 1.1)
+        for (label, curve), color in zip(curves.items(), colors, strict=False):
+            ax.plot(curve.CL0, curve.esc_J, 'o' + PART_STYLE['esc'], color=color,
+                    label=f'{label}: ratio {curve.ratio(floors):.2f}, least closure '
+                          f'{curve.worst_closure(floors):+.2f}')
+            ax.plot(curve.CL0, curve.dither_J, PART_STYLE['dither'], color=color)
+            mark_clipped(ax, curve.CL0, curve.esc_J, color=color)
+            mark_clipped(ax, curve.CL0, curve.dither_J, color=color)
+        ax.plot(first.CL0, first.constant_J, 'k' + PART_STYLE['constant'], label='constant C_L')
+        mark_clipped(ax, first.CL0, first.constant_J, color='k')
+        ax.plot([first.best_CL], [first.best_J], 'k*', ms=10,
+                label=f'best constant C_L {first.best_CL:.3g}: {first.best_J:.1f} J')
         ax.set_xlabel('C_L0')
         ax.set_ylabel('delta_E (J)')
         ax.set_title(f'featured climb (WAN, phi 10 deg), {title}\nsolid: ESC, dotted: its '
-                     'dither alone', fontsize=9)
+                     'dither alone, dashed: constant C_L; triangles: below -150 J', fontsize=9)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc='lower right')
+        ax.legend(fontsize=7, loc='upper center', bbox_to_anchor=(0.5, -0.12), ncol=1)
     fig.savefig(path, dpi=100)
     return path
 
 
-__all__ = ['plot_adaptation', 'plot_maps', 'plot_response', 'plot_scatter']
+def draw_all(study: Study, final: Mapping[str, Measures], answers: Mapping[str, ObjectiveAnswer],
+             responses: Sequence[Response], gradient: ClimbGradient,
+             groups: Mapping[str, Mapping[str, Adaptation]], floors: Floors,
+             out: Path) -> list[str]:
+    """Every figure of the study into ``out``; their file names."""
+    names = []
+    plot_phases(study, answers, final, out / 'seeking_phases.png', floors)
+    names.append('seeking_phases.png')
+    for objective in OBJECTIVES:
+        name = f'seeking_maps_{objective}.png'
+        plot_maps(study, objective, final[objective], out / name, floors)
+        names.append(name)
+    plot_scatter(study, final, out / 'seeking_scatter.png', floors)
+    f = study.featured
+    plot_response(responses, gradient, study.starts, study.constant.delta_E_J[0, 0, f],
+                  out / 'seeking_response.png')
+    plot_adaptation(groups, out / 'seeking_adaptation.png', floors)
+    return names + ['seeking_scatter.png', 'seeking_response.png', 'seeking_adaptation.png']
+
+
+__all__ = ['draw_all', 'mark_clipped', 'plot_adaptation', 'plot_maps', 'plot_phases',
+           'plot_response', 'plot_scatter']
