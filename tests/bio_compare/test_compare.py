@@ -13,6 +13,7 @@ from small_sweep import COMPARE, SMALL
 from bio_compare import pennycuick, richardson
 from bio_compare.datasets import Dataset, sweep_datasets
 from bio_compare.richardson import FIELD_VW_REF_BELOW_MPS, below_reference_wind
+from figure_checks import check_figure
 from soaring_sim.sweep import run_sweep
 from soaring_sim.sweep.config import sweep_config_from_mapping
 
@@ -407,6 +408,7 @@ def test_the_documented_pennycuick_comparison_keeps_WAN(three_species_bag: Path,
     paper_wan = out.index('| WAN_a | J_edot | paper, Table 4 | 10.31 | -1.09 | 1.06 |')
     assert out.index('| WAN_a | J_edot | ours |') > paper_wan
     (figure,) = kept_figures
+    check_figure(figure)
     titles = [ax.get_title() for ax in figure.axes]
     assert titles == ['BBA', 'GHA', 'WAN_a']
     for ax in figure.axes:
@@ -507,3 +509,4 @@ def test_the_pennycuick_output_names_its_own_units(three_species_bag: Path,
     out = capsys.readouterr().out
     assert "the paper's rows beside ours (signed percent errors; mean airspeed error in m/s):" \
         in out and 'D_W' not in out
+

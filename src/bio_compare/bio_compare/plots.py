@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
 from . import pennycuick, richardson
 from .datasets import Dataset
@@ -14,6 +17,8 @@ from .metrics import Line, common_edges
 COLORS = ['black', 'tab:blue', 'tab:orange', 'tab:green', 'tab:red', 'tab:purple']
 STEP_STYLES = ['-', '--', '-.']
 """Line style of each dataset's histogram outline (in turn), beside its colour."""
+TITLE_CHARS = 70
+"""A histogram's title (its means) wraps at this many characters."""
 
 
 def _line(ax, line: Line, x: np.ndarray, color: str, label: str) -> None:
@@ -27,7 +32,8 @@ def plot_fig3(datasets: list[Dataset], path: Path,
     V_g and VW_ref with mean lines, on bins of ``widths`` (m/s per variable; default
     ``richardson.HISTOGRAM_BIN_MPS``). ``datasets[0]`` is the reference, drawn as a pale
     filled histogram; every dataset has its outline (own colour and line style) and a dotted
-    mean line whose value the legend gives."""
+    mean line whose value its panel's title gives; one legend for the three histograms, below
+    the figure, so that none covers a histogram."""
     fig = Figure(figsize=(13, 6.5), constrained_layout=True)
     grid = fig.add_gridspec(3, 2, width_ratios=[1.4, 1])
     ax = fig.add_subplot(grid[:, 0])
@@ -43,8 +49,15 @@ def plot_fig3(datasets: list[Dataset], path: Path,
     ax.set_title('(a) V_g against V_wf')
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
+    handles = [Patch(facecolor=COLORS[0], alpha=0.15, edgecolor=COLORS[0],
+                     label=f'{datasets[0].name} (reference, filled)')]
+    handles += [Line2D([], [], color=COLORS[i % len(COLORS)], lw=1.6,
+                       ls=STEP_STYLES[i % len(STEP_STYLES)], label=d.name)
+                for i, d in enumerate(datasets)]
+    handles.append(Line2D([], [], color='0.3', ls=':', lw=1.5, label='mean (dotted)'))
     for row, (name, width) in enumerate((widths or richardson.HISTOGRAM_BIN_MPS).items()):
         axh = fig.add_subplot(grid[row, 1])
+        means = []
         edges = common_edges(datasets[0].columns[name],
                              np.concatenate([d.columns[name] for d in datasets]), width)
         for i, d in enumerate(datasets):
@@ -53,16 +66,15 @@ def plot_fig3(datasets: list[Dataset], path: Path,
             if i == 0:
                 axh.hist(one, bins=edges, density=True, color=color, alpha=0.15)
             axh.hist(one, bins=edges, density=True, histtype='step', color=color, lw=1.6,
-                     ls=STEP_STYLES[i % len(STEP_STYLES)],
-                     label=d.name + (' (reference)' if i == 0 else ''))
+                     ls=STEP_STYLES[i % len(STEP_STYLES)], label=d.name)
             mean = d.mean(name)
-            axh.axvline(mean, color=color, ls=':', lw=1.5,
-                        label=f'{d.name} mean {mean:.2f} m/s')
+            axh.axvline(mean, color=color, ls=':', lw=1.5, label=f'{d.name} mean')
+            means.append(f'{d.name} {mean:.2f}')
         axh.set_xlabel(f'{name} (m/s)')
         axh.set_ylabel('density')
-        axh.set_title(f'({"bcd"[row]}) {name}')
-        axh.set_ylim(0.0, 1.5 * axh.get_ylim()[1])  # head room: the legend above the bars
-        axh.legend(fontsize=7, ncol=2, loc='upper left')
+        axh.set_title(textwrap.fill(f'({"bcd"[row]}) {name}, means: {", ".join(means)} m/s',
+                                    TITLE_CHARS), fontsize=9)
+    fig.legend(handles=handles, loc='outside lower center', ncol=len(handles), fontsize=8)
     fig.savefig(path, dpi=110)
     return path
 

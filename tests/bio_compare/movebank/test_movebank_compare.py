@@ -14,6 +14,8 @@ import pytest
 from movebank_tracks import FIXTURE, generate, write
 from small_sweep import COMPARE
 
+from figure_checks import check_figure
+
 # Table 3 of the paper's supplement, typed from the paper (J_edot's e_a is printed "4.83.45")
 PAPER_TABLE3 = {'J_edot': ('4.83', '2.36', '0.111', '0.166', '0.203', '0.512', '1.007', '1.209'),
                 'J_Wdot': ('-1.6', '-3.32', '0.278', '0.162', '0.07', '1.955', '1.123', '0.452')}
@@ -97,3 +99,24 @@ def test_bad_movebank_files_and_settings_get_one_line(sweep_bag: Path, tmp_path:
     assert 'no such Movebank file' in _one_line(
         _compare(str(sweep_bag), '--field', f'movebank:{tmp_path / "absent.csv"}',
                  '--out', str(tmp_path / 'f')))
+
+
+def test_fig3_from_movebank_keeps_its_legend_off_the_histograms(sweep_bag: Path, tmp_path: Path,
+                                                                kept_figures, capsys) -> None:
+    """Three datasets (the field's tracks, J_edot, J_Wdot): one legend below the figure, none
+    on a histogram, each histogram's means in its title; on the canvas, nothing unmarked
+    outside its axes."""
+    from bio_compare.compare_cli import main
+
+    assert main([str(sweep_bag), '--field', f'movebank:{FIXTURE}', '--out',
+                 str(tmp_path / 'mb')]) == 0
+    capsys.readouterr()
+    (figure,) = kept_figures
+    check_figure(figure)
+    renderer = figure.canvas.get_renderer()
+    (legend,) = figure.legends
+    assert all(ax.get_legend() is None for ax in figure.axes[1:])
+    box = legend.get_window_extent(renderer)
+    assert not any(box.overlaps(ax.get_window_extent(renderer)) for ax in figure.axes)
+    for ax in figure.axes[1:]:
+        assert 'means: field ' in ax.get_title() and 'J_edot' in ax.get_title()
