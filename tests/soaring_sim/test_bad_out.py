@@ -21,6 +21,7 @@ VERB_ARGS: dict[str, list[str]] = {
     'fig2': ['fig2', '--species', 'WAN'],
     'fig2g': ['fig2g'],
     'calibrate': ['calibrate', '--quick'],
+    'seeking': ['seeking', '--quick'],
     'robustness': ['robustness', '--fault', 'bias', '--values', '0', '--in-process'],
     'robustness (graph)': ['robustness', '--fault', 'bias', '--values', '0'],
     'sweep': ['sweep', 'configs/richardson.yaml', '--sample', '1', '--no-dask'],
@@ -32,8 +33,6 @@ VERB_ARGS: dict[str, list[str]] = {
     'bench_sweep --keep': ['bench_sweep', '--no-cold-compile'],
 }
 """How each verb is run, short of its output folder (appended as --out, or --keep)."""
-LEFT_TO_ISSUE_31 = {'seeking'}
-"""Verbs whose output folder another change checks (the seeking study's, issue 31)."""
 
 
 def _verb_of(case: str) -> str:
@@ -67,7 +66,7 @@ def test_every_verb_with_an_output_folder_is_run_here(capsys, monkeypatch) -> No
     offering = {verb for verb in VERBS
                 if any('--out' in text or '--keep' in text
                        for text in _helps(verb, capsys, monkeypatch))}
-    assert offering - LEFT_TO_ISSUE_31 == {_verb_of(case) for case in VERB_ARGS}
+    assert offering == {_verb_of(case) for case in VERB_ARGS}
 
 
 def _option(case: str) -> str:

@@ -72,7 +72,9 @@ class Pick:
     failed: tuple[tuple[str, ...], ...]
     """the criteria failed at each phase"""
     seeks_on: int
-    """how many Fig. 2 climbs it seeks on (every phase and the bias probe)"""
+    """how many of the study's climbs it seeks on (every phase and the bias probe)"""
+    climbs: int
+    """how many climbs the study flew"""
     species_range_J: dict[str, tuple[float, float]]
     """delta_E at the Fig. 2 states over the roll angles and phases"""
     fig2_worst_error: tuple[float, ...]
@@ -97,8 +99,8 @@ class Pick:
                 f'the phases; least gap closure {lowest:+.2f} (at {self.worst_phase():g} deg); '
                 f'passes every criterion at {self.phases_passed} of {len(self.phases)} phases'
                 + (f' (fails {", ".join(fails)})' if fails else '')
-                + f'; seeks on {self.seeks_on} of 15 climbs; Fig. 2 states: {ranges}; Fig. 2 '
-                  f'worst error {min(self.fig2_worst_error):.2f}-'
+                + f'; seeks on {self.seeks_on} of {self.climbs} climbs; Fig. 2 states: {ranges}; '
+                  f'Fig. 2 worst error {min(self.fig2_worst_error):.2f}-'
                   f'{max(self.fig2_worst_error):.2f} over the phases')
 
 
@@ -125,7 +127,8 @@ def pick_of(study: Study, tuning: int, m: Measures) -> Pick:
                 worst_feedback_closure=per_phase(m.worst_feedback_closure),
                 ratio=per_phase(m.ratio), share=per_phase(m.share),
                 limit_share=per_phase(m.limit_share), failed=failed,
-                seeks_on=int(m.seeks[tuning].sum()), species_range_J=ranges,
+                seeks_on=int(m.seeks[tuning].sum()), climbs=len(study.climbs),
+                species_range_J=ranges,
                 fig2_worst_error=tuple(worst_fig2_error(fig2_rows(study, tuning, p))
                                        for p in range(len(study.phases))))
 

@@ -44,7 +44,9 @@ REFERENCES = {name: regime.gains for name, regime in ESC_REGIMES.items()}
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog=PROG, description=__doc__.split('\n\n')[0].split(': ', 1)[1])
+    first, examples = __doc__.split('\n\n', 1)
+    parser = OneLineParser(prog=PROG, description=first.split(': ', 1)[1],
+                           epilog='examples:\n' + examples.rstrip())
     parser.add_argument('--out', type=Path, default=Path('runs/seeking'),
                         help='output directory (seeking.json, seeking_tunings.csv, figures)')
     parser.add_argument('--phases', nargs='+', type=finite_float, default=list(PHASES_DEG),

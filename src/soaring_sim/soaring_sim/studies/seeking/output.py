@@ -204,11 +204,10 @@ def evidence_lines(evidence: dict[str, Any]) -> list[str]:
                        f'({s["gap_share"]:.0%})' for s in evidence['starts'])
     lines = [f'the floors\' evidence, featured climb: starts {starts}']
     for objective in OBJECTIVES:
-        e = evidence[objective]
+        e = {k: 'n/a' if v is None else f'{v:.3f}' for k, v in evidence[objective].items()}
         lines.append(f'  {J_NAME[objective]}: feedback closure of negligible feedbacks (a1 <= '
-                     f'{NEGLIGIBLE_A1:g}) 99th percentile '
-                     f'{e["negligible_feedback_closure_p99"]:.3f}, largest '
-                     f'{e["negligible_feedback_closure_max"]:.3f}; share of states on a C_L '
-                     f'limit of tunings whose dither perturbs: median '
-                     f'{e["limit_share_median"]:.3f}, 90th percentile {e["limit_share_p90"]:.3f}')
+                     f'{NEGLIGIBLE_A1:g}) 99th percentile {e["negligible_feedback_closure_p99"]}, '
+                     f'largest {e["negligible_feedback_closure_max"]}; share of states on a C_L '
+                     f'limit of tunings whose dither perturbs: median {e["limit_share_median"]}, '
+                     f'90th percentile {e["limit_share_p90"]}')
     return lines

@@ -2,8 +2,8 @@
 of the gap closure at one phase and at every phase, every tuning's closure at its best and its
 worst phase, J's response to the dither against omega, and the featured climb from every C_L0.
 
-Values beyond an axis are drawn at its edge as open triangles (``mark_clipped``), so nothing
-plotted leaves the axes unmarked."""
+Values beyond an axis are drawn at its edge as open triangles (soaring_sim.figures.mark_clipped),
+so nothing plotted leaves the axes unmarked; the ablation's line styles are the project's."""
 
 from __future__ import annotations
 
@@ -16,12 +16,12 @@ import numpy as np
 
 from soaring_sim.core.adaptation import Adaptation
 from soaring_sim.core.seeking_criteria import Floors
+from soaring_sim.figures import ABLATION_STYLES, mark_clipped
 from soaring_sim.studies.seeking.answers import ObjectiveAnswer, gains_text
 from soaring_sim.studies.seeking.response import ClimbGradient, Response
 from soaring_sim.studies.seeking.study import OBJECTIVES, Measures, Study
 
 if TYPE_CHECKING:
-    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
 MAP_OMEGAS = (1.0, 2.83, 4.0, 8.0, 32.0)
@@ -29,9 +29,6 @@ MAP_OMEGAS = (1.0, 2.83, 4.0, 8.0, 32.0)
 J_NAME = {'edot': 'J_edot', 'wdot': 'J_Wdot'}
 J_UNIT = {'edot': 'm/s', 'wdot': 'm/s^2'}
 J_COLOR = {'edot': 'tab:blue', 'wdot': 'tab:orange'}
-PART_STYLE = {'esc': '-', 'dither': ':', 'constant': '--'}
-"""One line style per ESC part in every figure: the ESC solid, its dither alone dotted, constant
-C_L dashed."""
 CLOSURE_RANGE = (-1.5, 1.5)
 """The gap closures' axis range (values beyond it are marked at the edge)."""
 
@@ -41,16 +38,6 @@ def _figure(**kwargs: Any) -> Figure:
     matplotlib loads only when a figure is drawn."""
     from matplotlib.figure import Figure
     return Figure(constrained_layout=True, **kwargs)
-
-
-def mark_clipped(ax: Axes, x: Sequence[float], y: Sequence[float], *, color: Any) -> None:
-    """Open triangles at the y limits of ``ax`` where ``y`` lies beyond them (pointing out)."""
-    low, high = ax.get_ylim()
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    for beyond, edge, marker in ((y < low, low, 'v'), (y > high, high, '^')):
-        if beyond.any():
-            ax.scatter(x[beyond], np.full(int(beyond.sum()), edge), marker=marker, s=36,
-                       facecolors='none', edgecolors=color, clip_on=False, zorder=5)
 
 
 def _nearest(values: Sequence[float], targets: Sequence[float]) -> list[float]:
@@ -260,7 +247,7 @@ def plot_response(responses: Sequence[Response], gradient: ClimbGradient,
     x = np.array([gradient.CL0 - 0.15, gradient.CL0 + 0.15])
     y0 = float(np.interp(gradient.CL0, CL0, J))
     ax.set_ylim(max(float(J.min()), -150.0) - 10.0, float(J.max()) * 1.3)
-    ax.plot(CL0, J, 'o' + PART_STYLE['constant'], color='tab:green', label='constant C_L')
+    ax.plot(CL0, J, 'o' + ABLATION_STYLES['constant'], color='tab:green', label='constant C_L')
     mark_clipped(ax, CL0, J, color='tab:green')
     ax.plot(x, y0 + slope * (x - gradient.CL0), color='tab:red',
             label=f'd delta_E / d C_L0 = {slope:+.1f} J at C_L0 {gradient.CL0:g} (step +-0.05)')
@@ -288,13 +275,14 @@ def plot_adaptation(groups: Mapping[str, Mapping[str, Adaptation]], path: Path,
         first = next(iter(curves.values()))
         ax.set_ylim(-150.0, max(*tops, float(np.max(first.constant_J))) * 1.1)
         for (label, curve), color in zip(curves.items(), colors, strict=False):
-            ax.plot(curve.CL0, curve.esc_J, 'o' + PART_STYLE['esc'], color=color,
+            ax.plot(curve.CL0, curve.esc_J, 'o' + ABLATION_STYLES['esc'], color=color,
                     label=f'{label}: ratio {curve.ratio(floors):.2f}, least closure '
                           f'{curve.worst_closure(floors):+.2f}')
-            ax.plot(curve.CL0, curve.dither_J, PART_STYLE['dither'], color=color)
+            ax.plot(curve.CL0, curve.dither_J, ABLATION_STYLES['dither'], color=color)
             mark_clipped(ax, curve.CL0, curve.esc_J, color=color)
             mark_clipped(ax, curve.CL0, curve.dither_J, color=color)
-        ax.plot(first.CL0, first.constant_J, 'k' + PART_STYLE['constant'], label='constant C_L')
+        ax.plot(first.CL0, first.constant_J, 'k' + ABLATION_STYLES['constant'],
+                label='constant C_L')
         mark_clipped(ax, first.CL0, first.constant_J, color='k')
         ax.plot([first.best_CL], [first.best_J], 'k*', ms=10,
                 label=f'best constant C_L {first.best_CL:.3g}: {first.best_J:.1f} J')
@@ -328,5 +316,5 @@ def draw_all(study: Study, final: Mapping[str, Measures], answers: Mapping[str, 
     return names + ['seeking_scatter.png', 'seeking_response.png', 'seeking_adaptation.png']
 
 
-__all__ = ['draw_all', 'mark_clipped', 'plot_adaptation', 'plot_maps', 'plot_phases',
+__all__ = ['draw_all', 'plot_adaptation', 'plot_maps', 'plot_phases',
            'plot_response', 'plot_scatter']

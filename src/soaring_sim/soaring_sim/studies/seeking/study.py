@@ -238,11 +238,11 @@ def run(axes: dict[str, Axis], *, climbs: Sequence[tuple[str, float]] | None = N
                   overrides=overrides, engine=engine, climbs_flown=constant.delta_E_J.size)
     _fly_more(study, tunings_of(axes) if tunings is None else
               [tuple(float(v) for v in t) for t in tunings], progress, 'grid')
-    for _ in range(MAX_WIDENINGS if widen else 0):
+    for round_ in range(1, 1 + (MAX_WIDENINGS if widen else 0)):
         if not _widen(study, floors):
             break
         _fly_more(study, new_tunings(study.axes, [tuple(t) for t in study.tunings]), progress,
-                  'widening')
+                  f'widening {round_}')
     return study
 
 
