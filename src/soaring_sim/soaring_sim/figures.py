@@ -7,6 +7,7 @@ matplotlib loads only when a mark is drawn (the axes it is given are matplotlib'
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -42,3 +43,15 @@ def mark_clipped(ax: Axes, x: Sequence[float], y: Sequence[float], *, color: Any
 def clipped_note(count: int, low: float, unit: str) -> str:
     """A legend or title note for ``count`` values marked below ``low`` ('' when none)."""
     return f'triangles: {count} below {low:g} {unit}' if count else ''
+
+
+CHARACTER_WIDTH_EM = 0.5
+"""A character's mean width in ems of matplotlib's default font (DejaVu Sans, about 0.55 for
+prose; 0.5 allows for math text, whose source is longer than what it draws)."""
+
+
+def fit_lines(text: str, width_in: float, fontsize_pt: float = 12.0) -> str:
+    """Each line of ``text`` wrapped at white space to fit ``width_in`` inches of a figure at
+    ``fontsize_pt`` (a title that must stay on a narrow figure's canvas)."""
+    chars = max(20, int(width_in * 72.0 / (CHARACTER_WIDTH_EM * fontsize_pt)))
+    return '\n'.join(textwrap.fill(line, chars) for line in text.split('\n'))

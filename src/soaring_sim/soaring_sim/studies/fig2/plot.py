@@ -17,6 +17,7 @@ from matplotlib.lines import Line2D
 
 from soaring_sim.core.adaptation import Adaptation
 from soaring_sim.core.config import ClimbConfig
+from soaring_sim.figures import ABLATION_STYLES, ABLATION_TEXT, fit_lines, mark_clipped
 from soaring_sim.studies.fig2.study import Fig2Run
 
 SPECIES_COLORMAPS = {'WAN': 'Blues', 'BBA': 'Greens', 'GHA': 'Oranges'}
@@ -24,6 +25,9 @@ SHADE_RANGE = (0.4, 1.0)
 """Colormap levels of the smallest and the largest roll angle."""
 OBJECTIVE_STYLE = {'edot': '-', 'wdot': '--'}
 OBJECTIVE_LABEL = {'edot': r'$J_{\dot e}$', 'wdot': r'$J_{\dot W}$'}
+ADAPTATION_FLOOR_J = -150.0
+"""The adaptation panels' lowest y: a climb from a poor C_L0 can lose over a thousand joules,
+which would flatten the rest; such values are marked on the axis edge."""
 
 Color = tuple[float, float, float, float]
 
@@ -96,35 +100,51 @@ def plot_fig2(runs: Sequence[Fig2Run], path: Path) -> Path:
 
 def plot_fig2_adaptation(configs: Sequence[ClimbConfig], tests: Sequence[Adaptation],
                          path: Path) -> Path:
-    """delta_E against C_L0 per species (columns) and objective (rows): the ESC solid, its
-    dither alone dotted, constant C_L dashed (black, once per panel), shade by roll angle."""
+    """delta_E against C_L0 per species (columns) and objective (rows), each part of the
+    ablation in its line style (soaring_sim.figures: the ESC solid, its dither alone dotted,
+    constant C_L dashed), each in the shade of its roll angle; each panel's y range holds its
+    ESC and dither-alone gains (down to ADAPTATION_FLOOR_J at most), constant-C_L gains below
+    it (a poor start flown without the ESC falls hundreds of joules) marked on its edge."""
     species = list(dict.fromkeys(c.species for c in configs))
     objectives = list(dict.fromkeys(c.objective for c in configs))
     fig = Figure(figsize=(5.0 * len(species), 4.0 * len(objectives)), constrained_layout=True)
     axes = fig.subplots(len(objectives), len(species), squeeze=False)
+    clipped = 0
     for r, objective in enumerate(objectives):
         for c, name in enumerate(species):
             ax = axes[r, c]
             mine = [(cf, t) for cf, t in zip(configs, tests, strict=True)
                     if cf.species == name and cf.objective == objective]
-            phis = [cf.phi_deg for cf, _ in mine]
+            phis = sorted(cf.phi_deg for cf, _ in mine)
             cmap = colormaps[SPECIES_COLORMAPS.get(name, 'Greys')]
-            low = 0.0
+            series = []
             for cf, test in mine:
-                rank = sorted(phis).index(cf.phi_deg) / max(1, len(phis) - 1)
-                color = cmap(0.45 + 0.55 * rank)
-                ax.plot(test.CL0, test.esc_J, 'o-', color=color,
-                        label=f'phi {cf.phi_deg:g}: ratio {test.ratio():.2f}')
-                ax.plot(test.CL0, test.dither_J, ':', color=color)
-                ax.plot(test.CL0, test.constant_J, '--', color='k', lw=0.8, alpha=0.5)
-                low = min(low, float(np.min(test.esc_J)))
-            ax.set_ylim(max(low - 10.0, -150.0), None)
-            ax.set_title(f'{name} {OBJECTIVE_LABEL[objective]}: ESC (solid), dither alone '
-                         '(dotted), constant C_L (dashed)', fontsize=9)
-            ax.set_xlabel('C_L0')
-            ax.set_ylabel('delta_E (J)')
+                color = cmap(0.45 + 0.55 * phis.index(cf.phi_deg) / max(1, len(phis) - 1))
+                for part, J in (('esc', test.esc_J), ('dither', test.dither_J),
+                                ('constant', test.constant_J)):
+                    extra = {'marker': 'o', 'label': f'phi {cf.phi_deg:g}: ratio '
+                             f'{test.ratio():.2f}'} if part == 'esc' else {'lw': 1.0}
+                    ax.plot(test.CL0, J, ABLATION_STYLES[part], color=color, **extra)
+                    series.append((test.CL0, np.asarray(J, dtype=float), color, part))
+            ax.set_ylim(*_adaptation_range([J for _, J, _, part in series if part != 'constant']))
+            clipped += sum(mark_clipped(ax, x, J, color=color) for x, J, color, _ in series)
+            ax.set_title(f'{name} {OBJECTIVE_LABEL[objective]}', fontsize=10)
+            ax.set_xlabel('$C_{L0}$')
+            ax.set_ylabel(r'$\Delta E$ (J)')
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
-    fig.suptitle('Adaptation: each Fig. 2 climb from C_L0 = 0.5 ... 1.5')
+            ax.legend(fontsize=7, loc='lower right')
+    note = f'; triangles: {clipped} values below the axis' if clipped else ''
+    fig.suptitle(fit_lines('Adaptation: each Fig. 2 climb from $C_{L0}$ = 0.5 ... 1.5\n'
+                           f'({ABLATION_TEXT}; shade: roll angle{note})',
+                           fig.get_figwidth()))
     fig.savefig(path, dpi=100)
     return path
+
+
+def _adaptation_range(series: Sequence[np.ndarray]) -> tuple[float, float]:
+    """A panel's y range: ``series``, with 6% head room, down to ADAPTATION_FLOOR_J at most."""
+    values = np.concatenate([J[np.isfinite(J)] for J in series])
+    bottom = max(float(values.min()), ADAPTATION_FLOOR_J)
+    top = float(values.max())
+    pad = 0.06 * max(top - bottom, 1.0)
+    return max(bottom - pad, ADAPTATION_FLOOR_J), top + pad
