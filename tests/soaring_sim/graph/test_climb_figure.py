@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 
+from figure_checks import check_figure
 from soaring_sim.graph.climb_figure import plot_climb
 
 
@@ -27,6 +28,7 @@ def test_the_3d_path_has_one_scale_on_every_axis(drift_m: float, tmp_path: Path,
     png = path.read_bytes()
     assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 10_000
     (fig,) = kept_figures
+    check_figure(fig)
     ax3d = next(ax for ax in fig.axes if ax.name == '3d')
     scale = _metres_per_box_unit(ax3d)
     assert scale == pytest.approx(np.full(3, scale[0]), rel=1e-9)

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from figure_checks import check_figure
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.studies.robustness.command import main
 from soaring_sim.studies.robustness.study import (
@@ -148,6 +149,7 @@ def test_the_figure_does_not_zoom_into_a_negligible_effect(tmp_path: Path,
                            mode='in-process')
     assert path.stat().st_size > 10_000
     (fig,) = kept_figures
+    check_figure(fig)
     low, high = fig.axes[0].get_ylim()
     assert high - low >= MIN_SPAN_FRACTION * 95.36 - 1e-9
     assert low < 93.14 and high > 95.36
