@@ -73,7 +73,10 @@ EXIT_BROKEN_PIPE = 141
     ['-m', 'soaring_sim.bags.command', 'info', TALKER],
     ['-m', 'soaring_sim.bags.command', 'recover', TALKER, '--out', '{tmp}/recovered'],
     ['-m', 'bio_compare.run_table', str(FIXTURES / 'soaring' / 'split_run')],
-], ids=['soaring bag info', 'soaring bag recover', 'run_table'])
+    ['-m', 'soaring_sim.command', '--help'],
+    ['-m', 'soaring_sim.command', '--version'],
+], ids=['soaring bag info', 'soaring bag recover', 'run_table', 'soaring --help',
+        'soaring --version'])
 def test_a_reader_that_has_left_ends_the_command_quietly(argv: list[str],
                                                           tmp_path: Path) -> None:
     """``CMD | head -1`` with the reader already gone: exit 141 and nothing on stderr (no

@@ -17,6 +17,8 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+from soaring_common.cli import quiet_broken_pipe
+
 VERBS: dict[str, tuple[str, str]] = {
     'demo': ('soaring_sim.graph.command', 'fly one windward climb through the ROS 2 graph, '
              'record it to a bag and summarise it'),
@@ -55,6 +57,7 @@ def usage() -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    quiet_broken_pipe()  # its own usage and version, too, end quietly when the reader leaves
     args = list(sys.argv[1:] if argv is None else argv)
     if not args or args[0] in ('-h', '--help'):
         print(usage())
