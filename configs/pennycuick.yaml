@@ -15,8 +15,8 @@ axes:
 fixed:                  # any other ClimbConfig setting; unset ones keep their defaults
   z_ref_m: 31.5
   h0_m: 1.0e-3
-  gamma0_deg: 0.0       # level flight: the paper lists no initial flight path angle (README, "Reading the paper")
-  dt_s: 0.005           # chosen by the step study (README, "Paper-scale ESC dataset")
+  gamma0_deg: 0.0       # level flight: the paper lists no initial flight path angle (docs/paper-reading.md)
+  dt_s: 0.005           # chosen by the step study (docs/dataset.md, "Integration step")
 selection:
   complete_only: true   # only climbs ending at the top of the climb (climb_end):
                         # "(iv) For each complete trajectory, select one random instant"

@@ -347,3 +347,17 @@ def _group_alive(pgid: int) -> bool:
     except ProcessLookupError:
         return False
     return True
+
+
+def test_the_help_says_what_a_worker_is_and_its_examples_are_command_lines() -> None:
+    """docs/dataset.md: the vector engine's local workers are threads of the sweep's process;
+    each example of the help is a whole command line (with ``soaring``) that its parser takes."""
+    from soaring_sim.sweep.command import build_parser
+
+    parser = build_parser()
+    text = ' '.join(parser.format_help().split())
+    assert 'threads of this process on the vector engine' in text
+    examples = parser.epilog.split('examples:\n', 1)[1].split('\n\n', 1)[0].splitlines()
+    assert examples and all(line.startswith('  soaring sweep ') for line in examples)
+    for line in examples:
+        parser.parse_args(line.split()[2:])

@@ -78,11 +78,11 @@ DESCRIPTION = ('Fly every combination of a sweep config (supplement Table 2) wit
                'sampled instants of the kept ones to the rosbag2 bag DIR/bag.')
 EPILOG = """\
 examples:
-  sweep configs/pennycuick.yaml --out runs/pennycuick
-  sweep configs/richardson.yaml --out runs/richardson --workers 2
-  sweep configs/richardson.yaml --out runs/quick --sample 2000 --no-dask
-  sweep configs/pennycuick.yaml --out runs/pennycuick --scheduler tcp://10.0.0.5:8786
-  sweep configs/pennycuick.yaml --out runs/pennycuick --with-sweep runs/richardson
+  soaring sweep configs/pennycuick.yaml --out runs/pennycuick
+  soaring sweep configs/richardson.yaml --out runs/richardson --workers 2
+  soaring sweep configs/richardson.yaml --out runs/quick --sample 2000 --no-dask
+  soaring sweep configs/pennycuick.yaml --out runs/pennycuick --scheduler tcp://10.0.0.5:8786
+  soaring sweep configs/pennycuick.yaml --out runs/pennycuick --with-sweep runs/richardson
 
 run the same command again to resume a sweep that was stopped (Ctrl-C, --max-chunks, a
 crash): finished chunks are kept and not flown again; the bag is rebuilt from the chunks.
@@ -103,8 +103,9 @@ def build_parser() -> argparse.ArgumentParser:
     where.add_argument('--no-dask', action='store_true',
                        help='fly the chunks one after another in this process')
     parser.add_argument('--workers', type=whole_number(1), default=None, metavar='N',
-                        help=f'worker processes of the local cluster (default: cores, here '
-                             f'{os.cpu_count()})')
+                        help=f'workers of the local cluster (default: cores, here '
+                             f'{os.cpu_count()}): threads of this process on the vector '
+                             'engine, worker processes on the others (docs/dataset.md)')
     parser.add_argument('--engine', choices=ENGINES, default=DEFAULT_ENGINE,
                         help='batch engine: vector (numba, climbs in lanes, the default), '
                              'compiled (numba, a climb at a time) or numpy (the reference; '
