@@ -276,21 +276,27 @@ def test_a_bad_field_file_gets_one_line_naming_the_column(sweep_bag: Path,
 def test_fig3_histograms_are_outlines_and_name_each_mean(sweep_bag: Path, tmp_path: Path,
                                                          kept_figures: list) -> None:
     """Each histogram panel: the reference filled pale, every dataset an outline in its own
-    line style, and a mean line per dataset whose legend entry gives its value."""
+    line style, and a mean line per dataset whose value the panel's title gives (one legend
+    for the three, below the figure); on its canvas, nothing outside its axes unmarked."""
     from bio_compare.plots import plot_fig3
     from bio_compare.richardson import HISTOGRAM_BIN_MPS
     by_name = {d.name: d for d in sweep_datasets(sweep_bag)}
     datasets = [by_name['J_Wdot'], by_name['J_edot']]
     assert plot_fig3(datasets, tmp_path / 'fig3.png').stat().st_size > 10_000
     (fig,) = kept_figures
+    check_figure(fig)
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        'J_Wdot (reference, filled)', 'J_Wdot', 'J_edot', 'mean (dotted)']
     for ax, name in zip(fig.axes[1:], HISTOGRAM_BIN_MPS, strict=True):
         outlines = [p for p in ax.patches if not p.get_fill()]
         assert len(outlines) == 2 and len({p.get_linestyle() for p in outlines}) == 2
         assert len([p for p in ax.patches if p.get_fill()]) >= 1  # the reference's bars
-        legend = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert ax.get_legend() is None
+        title = ' '.join(ax.get_title().split())
         for d in datasets:
             mean = np.mean([np.mean(d.resample(r)[name]) for r in d.resamples])
-            assert f'{d.name} mean {mean:.2f} m/s' in legend
+            assert f'{d.name} {mean:.2f}' in title
 
 
 def test_a_regression_on_too_few_distinct_x_names_the_dataset_and_the_count() -> None:
