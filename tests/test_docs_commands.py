@@ -139,8 +139,6 @@ DATE = re.compile(r'\b20\d\d-\d\d-\d\d\b')
 MACHINE = re.compile(r'2-core|2 cores')
 NOT_WALL_TIMES = {('fig2g.md', 'may reach about 2 s')}
 """Matches that are no wall time (a climb's final time), by page and the words around them."""
-OWNED_BY_ISSUE_31 = {'seeking.md'}
-"""A page another change keeps (the seeking study's, issue 31), whose misses are expected."""
 
 
 def _blocks(page: Path) -> list[str]:
@@ -171,10 +169,7 @@ def undated_timings(page: Path) -> list[str]:
     return missing
 
 
-@pytest.mark.parametrize('page', [
-    pytest.param(p, marks=pytest.mark.xfail(reason='issue 31 keeps this page', strict=False))
-    if p.name in OWNED_BY_ISSUE_31 else p for p in PAGES],
-    ids=[p.relative_to(ROOT).as_posix() for p in PAGES])
+@pytest.mark.parametrize('page', PAGES, ids=[p.relative_to(ROOT).as_posix() for p in PAGES])
 def test_every_timing_carries_its_date_and_machine(page: Path) -> None:
     missing = undated_timings(page)
     assert not missing, f'{page.relative_to(ROOT)}: ' + '; '.join(missing)

@@ -71,8 +71,8 @@ ESC_REGIMES: dict[str, EscRegime] = {r.name: r for r in (
                 'criteria it seeks at no phase, docs/seeking.md); meets the Fig. 2 numbers from '
                 'these states, but its feedback costs energy there'),
 )}
-"""The ESC regimes one switch away (``soaring fig2 --regime``, ``soaring demo --regime``): README,
-"What the ESC's feedback does"."""
+"""The ESC regimes one switch away (``soaring fig2 --regime``, ``soaring demo --regime``):
+docs/seeking.md."""
 DEFAULT_REGIME = 'dither-dominated'
 REGIME_ALIASES = {'wdot-seeking': 'wdot-level'}
 """Former names, still accepted: ``wdot-level`` was ``wdot-seeking`` until the seeking study
