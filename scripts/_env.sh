@@ -11,7 +11,7 @@ _soaring_env() {
   venv="$root/.venv"
   (
     set -euo pipefail
-    PACKAGES=(soaring_common esc_controller wind_sensor soaring_sim bio_compare)
+    PACKAGES=(soaring_common esc_controller wind_sensor soaring_guidance soaring_sim bio_compare)
     stamp() {
       cat "$root/requirements.lock" "$root"/src/*/setup.py "$root"/src/*/package.xml \
         | sha256sum | cut -d' ' -f1

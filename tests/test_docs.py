@@ -33,7 +33,8 @@ README = ROOT / 'README.md'
 PAGES = [README, *sorted((ROOT / 'docs').glob('*.md'))]
 MAX_README_LINES = 400
 ROOT_PREFIXES = ('src/', 'scripts/', 'configs/', 'tests/', 'docs/', '.ci/')
-PACKAGES = ('soaring_sim', 'soaring_common', 'esc_controller', 'wind_sensor', 'bio_compare')
+PACKAGES = ('soaring_sim', 'soaring_common', 'esc_controller', 'wind_sensor', 'soaring_guidance',
+            'bio_compare')
 PLACEHOLDERS = ('...', '<', '*', '{', '$')
 
 FENCE = re.compile(r'^```.*?\n(.*?)^```', re.S | re.M)
@@ -126,8 +127,9 @@ def test_the_readme_links_every_docs_page_and_every_verb() -> None:
     for page in PAGES[1:]:
         assert f'](docs/{page.name})' in readme, page.name
     # the verbs of `soaring --help`, typed here from src/soaring_sim/soaring_sim/command.py
-    verbs = ('demo fig2 fig2g seeking calibrate robustness sweep compare compare_vehicles bag '
-             'run_table bench_graph bench_realtime bench_sweep bench_optimal').split()
+    verbs = ('demo soar least_wind cycle_esc fig2 fig2g seeking calibrate robustness sweep compare '
+             'compare_vehicles bag run_table bench_graph bench_realtime bench_sweep '
+             'bench_optimal').split()
     assert sorted(verbs) == sorted(VERBS), 'a verb was added or removed: give it a README row'
     for verb in verbs:
         row = next((line for line in readme.splitlines()

@@ -19,8 +19,9 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
     'soaring_sim.core': ('soaring_sim.nodes', 'soaring_sim.graph', 'soaring_sim.jsbsim',
                          'soaring_sim.bags', 'soaring_sim.sweep', 'soaring_sim.studies',
                          'soaring_sim.vehicles', 'rclpy'),
-    'esc_controller': ('wind_sensor',),
-    'wind_sensor': ('esc_controller',),
+    'esc_controller': ('wind_sensor', 'soaring_guidance'),
+    'wind_sensor': ('esc_controller', 'soaring_guidance'),
+    'soaring_guidance': ('esc_controller', 'wind_sensor', 'soaring_sim'),
     'bio_compare': ('rclpy', 'soaring_sim.nodes', 'soaring_sim.graph'),
 }
 """Layer -> what it must never reach, directly or through other project modules (typed here

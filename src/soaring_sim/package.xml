@@ -9,6 +9,7 @@
 
   <exec_depend>wind_sensor</exec_depend>
   <exec_depend>esc_controller</exec_depend>
+  <exec_depend>soaring_guidance</exec_depend>
   <exec_depend>soaring_common</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

@@ -12,7 +12,7 @@ setup(
     ],
     install_requires=['numpy', 'PyYAML', 'matplotlib', 'tqdm', 'scipy', 'casadi',
                       'dask[distributed]', 'rosbags>=0.11', 'mcap', 'zstandard',
-                      'soaring_common', 'wind_sensor', 'esc_controller'],
+                      'soaring_common', 'wind_sensor', 'esc_controller', 'soaring_guidance'],
     zip_safe=True,
     maintainer='soaring developers',
     maintainer_email='dev@soaring.local',

@@ -31,6 +31,9 @@ VERB_ARGS: dict[str, list[str]] = {
     'bag esc-loop': ['bag', 'esc-loop', str(RUN_BAG)],
     'bench_realtime': ['bench_realtime'],
     'bench_sweep --keep': ['bench_sweep', '--no-cold-compile'],
+    'soar': ['soar', '--in-process', '--set', 't_max_s=1'],
+    'least_wind': ['least_wind', '--quick'],
+    'cycle_esc': ['cycle_esc', '--quick'],
 }
 """How each verb is run, short of its output folder (appended as --out, or --keep)."""
 

@@ -37,10 +37,12 @@ NODES = [
     ('soaring_sim', 'recorder_node'),
     ('wind_sensor', 'sensor_node'),
     ('esc_controller', 'esc_node'),
+    ('soaring_guidance', 'guidance_node'),
 ]
 BAD_PARAMETERS = [
     ('soaring_sim', 'dynamics_node', 'species:=DODO', 'DODO'),
     ('esc_controller', 'esc_node', 'a1:=-1.0', 'a1'),
+    ('soaring_guidance', 'guidance_node', 'shape:=spiral', 'shape'),
 ]
 
 

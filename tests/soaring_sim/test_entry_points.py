@@ -21,7 +21,8 @@ SCRIPTS = sorted(p for p in (ROOT / 'scripts').iterdir() if p.name not in ('_env
 NODES = {'dynamics_node': 'soaring_sim.nodes.dynamics_node',
          'recorder_node': 'soaring_sim.nodes.recorder_node',
          'sensor_node': 'wind_sensor.sensor_node',
-         'esc_node': 'esc_controller.esc_node'}
+         'esc_node': 'esc_controller.esc_node',
+         'guidance_node': 'soaring_guidance.guidance_node'}
 SOARING = [sys.executable, '-m', 'soaring_sim.command']
 
 
@@ -37,7 +38,7 @@ def _run(argv: list[str]) -> subprocess.CompletedProcess[str]:
     return subprocess.run(argv, capture_output=True, text=True, timeout=120)
 
 
-def test_path_holds_one_command_and_the_four_nodes() -> None:
+def test_path_holds_one_command_and_the_five_nodes() -> None:
     assert _console_scripts() == {'soaring': 'soaring_sim.command', **NODES}
 
 

@@ -1,4 +1,5 @@
-"""``run_table``: one row per run bag (settings and climb summary), as CSV or Markdown.
+"""``run_table``: one row per run bag (settings and climb summary), as CSV or Markdown; with
+``--cycles``, one row per cycle of each bag of a flight of cycles (``soaring soar``'s).
 
 The settings are those the run's nodes reported (``soaring_sim.bags.run_meta``): a setting no
 node reported shows as ``unknown``, never as a default. ``end_reason`` is the vehicle's report
@@ -40,27 +41,48 @@ def run_row(bag: Path) -> dict[str, Any]:
             | summary)
 
 
-def write_markdown(rows: list[dict[str, Any]], stream: Any) -> None:
+def cycle_rows(bag: Path) -> list[dict[str, Any]]:
+    """One row per cycle of a bag of a flight of cycles (core.cycles' columns, the bag's path
+    first); BagError, one line, for a bag of a climb."""
+    from soaring_sim.soar.record import from_bag_record
+
+    try:
+        flight = from_bag_record(read_run(bag))
+    except ValueError as exc:
+        raise BagError(f'{bag}: {exc}') from None
+    return [{'bag': str(bag)} | row for row in flight.rows()]
+
+
+def write_markdown(rows: list[dict[str, Any]], stream: Any,
+                   columns: tuple[str, ...] = COLUMNS) -> None:
     """A GitHub-style table of ``rows``."""
-    stream.write(markdown_table(rows, COLUMNS))
+    stream.write(markdown_table(rows, columns))
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = OneLineParser(prog='soaring run_table', description=__doc__.replace('``', '`'))
     parser.add_argument('bags', nargs='+', type=Path, help='rosbag2 directories of graph runs')
     parser.add_argument('--format', choices=('csv', 'markdown'), default='markdown')
+    parser.add_argument('--cycles', action='store_true',
+                        help='a row per cycle of each bag (bags of soaring soar\'s flights)')
     args = parser.parse_args(argv)
-    return run_command('soaring run_table', lambda: _table(args.bags, args.format))
+    return run_command('soaring run_table', lambda: _table(args.bags, args.format,
+                                                           cycles=args.cycles))
 
 
-def _table(bags: list[Path], form: str) -> int:
-    """Print the table of ``bags`` as ``form`` ('csv' or 'markdown'); a bad bag is refused."""
+def _table(bags: list[Path], form: str, *, cycles: bool = False) -> int:
+    """Print the table of ``bags`` as ``form`` ('csv' or 'markdown'), a row per run or per
+    cycle; a bad bag is refused."""
+    from soaring_sim.core.cycles import CYCLE_COLUMNS
+
     with refusing(BagError):
-        rows = [run_row(bag) for bag in bags]
+        rows = ([row for bag in bags for row in cycle_rows(bag)] if cycles
+                else [run_row(bag) for bag in bags])
+    columns = ('bag', *CYCLE_COLUMNS) if cycles else COLUMNS
     if form == 'csv':
-        write_csv_rows(rows, sys.stdout, COLUMNS)
+        write_csv_rows(rows, sys.stdout, columns)
     else:
-        write_markdown(rows, sys.stdout)
+        write_markdown(rows, sys.stdout, columns)
     return 0
 
 

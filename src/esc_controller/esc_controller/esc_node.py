@@ -24,12 +24,13 @@ from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
 from soaring_common.hop import InputMessage
 from soaring_common.relay import RelayNode, run_relay
 
-from .law import GAIN_SETTINGS, EscGains, LiftRateController
+from .law import GAIN_SETTINGS, ROLL_GAIN_SETTINGS, EscGains, LiftRateController
 from .messages import CommandWire, measured_value, measurement_time_s
 
 NODE_NAME = 'esc_controller'
-SETTINGS = tuple(GAIN_SETTINGS.values())
-SUMMARY = 'answers each /sensor/measurement with one dC_L/dt command on /esc/command'
+SETTINGS = (*GAIN_SETTINGS.values(), *ROLL_GAIN_SETTINGS.values())
+SUMMARY = ('answers each /sensor/measurement with one dC_L/dt command on /esc/command (and '
+           'the roll ESC\'s roll rate, when it flies)')
 
 
 class EscNode(RelayNode):
@@ -40,11 +41,16 @@ class EscNode(RelayNode):
                          settings=SETTINGS, role='esc')
         gains = EscGains(**{name: self.parameters[name] for name in GAIN_SETTINGS})
         self.law = LiftRateController(gains)
-        self.wire = CommandWire()
+        roll = EscGains(**{name: self.parameters[f'roll_{name}'] for name in GAIN_SETTINGS})
+        self.roll_law = LiftRateController(roll) if roll.acts else None
+        self.wire = CommandWire(roll=self.roll_law is not None)
 
     def respond(self, measurement: InputMessage) -> bytes:
-        u = self.law.command(measurement_time_s(measurement), measured_value(measurement))
-        return self.wire.command_bytes(measurement, u)
+        t_s, J = measurement_time_s(measurement), measured_value(measurement)
+        u = self.law.command(t_s, J)
+        if self.roll_law is None:
+            return self.wire.command_bytes(measurement, u)
+        return self.wire.command_bytes(measurement, u, self.roll_law.command(t_s, J))
 
     def farewell(self) -> str:
         held_count = self.law.non_finite_count

@@ -12,6 +12,7 @@ a1 = a2 = 0 holds C_L (no ESC).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -35,6 +36,13 @@ GAIN_SETTINGS: dict[str, Setting] = {s.name: s for s in (
             high=360.0, doc='phase of both dithers at t = 0 (180: C_L first swings down)'),
 )}
 """The ESC's tuning; the defaults are the one universal tuning (DEFAULT_GAINS)."""
+ROLL_GAIN_SETTINGS: dict[str, Setting] = {f'roll_{name}': dataclasses.replace(
+    s, name=f'roll_{name}', default=0.0 if name in ('a1', 'a2') else s.default,
+    doc=f'roll channel (the roll-angle ESC, added to the guidance\'s roll rate): {s.doc}'
+    + ('; 0 with roll_a2 = 0: no roll ESC' if name == 'a1' else ''))
+    for name, s in GAIN_SETTINGS.items()}
+"""The same law on the roll channel (Pokhrel & Eisa 2023's roll-angle ESC): dphi/dt = J sqrt(omega)
+a1 sin(omega t + theta) + sqrt(omega) a2 cos(omega t + theta), off by default (a1 = a2 = 0)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -61,12 +69,22 @@ class EscGains:
                 raise ValueError(f'ESC gain {name} must be finite and {setting.range_text()}, '
                                  f'got {getattr(self, name)!r}')
 
-
     @classmethod
     def of(cls, settings: Any) -> EscGains:
         """The tuning held by an object with one attribute per GAIN_SETTINGS name (a
         ClimbConfig)."""
         return cls(**{name: getattr(settings, name) for name in GAIN_SETTINGS})
+
+    @classmethod
+    def roll_of(cls, settings: Any) -> EscGains:
+        """The roll channel's tuning held by an object with one attribute per
+        ROLL_GAIN_SETTINGS name."""
+        return cls(**{name: getattr(settings, f'roll_{name}') for name in GAIN_SETTINGS})
+
+    @property
+    def acts(self) -> bool:
+        """Whether the law commands anything (a1 or a2 not 0)."""
+        return bool(np.any(np.asarray(self.a1) != 0.0) or np.any(np.asarray(self.a2) != 0.0))
 
 
 DEFAULT_GAINS = EscGains(**{name: s.default for name, s in GAIN_SETTINGS.items()})

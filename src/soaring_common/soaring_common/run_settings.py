@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 SETTINGS_MSGTYPE = 'std_msgs/msg/String'
-ROLES = ('vehicle', 'sensor', 'esc')
+ROLES = ('vehicle', 'sensor', 'esc', 'guidance')
 
 
 def report_text(node: str, role: str, settings: Mapping[str, Any]) -> str:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -282,3 +283,68 @@ class JointStateReader:
             return None
         return JointStateView(Header(Stamp(sec, nanosec), frame_id), names, position,
                               velocity, effort)
+
+
+@dataclass(frozen=True, kw_only=True)
+class JointStateColumns:
+    """A stream of JointState messages of one layout as arrays: stamps (ns), the names, and
+    the position and velocity rows."""
+
+    stamp_ns: np.ndarray
+    names: tuple[str, ...]
+    position: np.ndarray
+    velocity: np.ndarray
+
+
+def joint_state_columns(messages: Sequence[bytes]) -> JointStateColumns | None:
+    """The serialized JointStates ``messages`` as arrays, read at once where every message has
+    the first one's layout (its length, frame, names and array sizes: a stream a node wrote),
+    None otherwise (the caller reads them one by one). A stream of a million messages reads in
+    a fraction of a second this way."""
+    if not messages:
+        return None
+    first = JointStateReader().read(messages[0])
+    if first is None:
+        return None
+    length = len(messages[0])
+    if any(len(m) != length for m in messages):
+        return None
+    layout = _layout(messages[0], len(first.position), len(first.velocity))
+    if layout is None:
+        return None
+    position_at, velocity_at = layout
+    block = np.frombuffer(b''.join(messages), dtype=np.uint8).reshape(len(messages), length)
+    # everything between the stamp and the first position is the layout: it must not vary
+    if not (block[:, 12:position_at] == block[0, 12:position_at]).all():
+        return None
+    stamps = np.ascontiguousarray(block[:, 4:12]).view('<i4').reshape(-1, 2)
+    stamp_ns = stamps[:, 0].astype(np.int64) * 1_000_000_000 + stamps[:, 1].view('<u4')
+
+    def doubles(at: int, count: int) -> np.ndarray:
+        if not count:
+            return np.zeros((len(messages), 0))
+        return np.ascontiguousarray(block[:, at:at + 8 * count]).view('<f8').reshape(-1, count)
+    return JointStateColumns(stamp_ns=stamp_ns, names=first.name,
+                             position=doubles(position_at, len(first.position)),
+                             velocity=doubles(velocity_at, len(first.velocity)))
+
+
+def _layout(data: bytes, n_position: int, n_velocity: int) -> tuple[int, int] | None:
+    """(where the positions and the velocities start) in a JointState's CDR bytes."""
+    try:
+        _, pos = _cdr_string(data, 12)
+        pos = _aligned(pos, 4)
+        (count,) = _U32.unpack_from(data, pos)
+        pos += 4
+        for _ in range(count):
+            _, pos = _cdr_string(data, pos)
+        starts = []
+        for size in (n_position, n_velocity):
+            pos = _aligned(pos, 4) + 4
+            if size:
+                pos = _aligned(pos, 8)
+            starts.append(pos)
+            pos += 8 * size
+        return starts[0], starts[1]
+    except (struct.error, UnicodeDecodeError, ValueError):
+        return None

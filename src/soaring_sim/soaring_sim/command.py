@@ -22,6 +22,12 @@ from soaring_common.cli import quiet_broken_pipe
 VERBS: dict[str, tuple[str, str]] = {
     'demo': ('soaring_sim.graph.command', 'fly one windward climb through the ROS 2 graph, '
              'record it to a bag and summarise it'),
+    'soar': ('soaring_sim.soar.command', 'dynamic soaring cycle after cycle through the ROS 2 '
+             'graph (guidance node too), recorded, a row per cycle'),
+    'least_wind': ('soaring_sim.studies.least_wind.command', 'the least wind that sustains '
+                   'soaring, per species and controller, against the periodic optimum'),
+    'cycle_esc': ('soaring_sim.studies.cycle_esc.command', 'the cycle-scale ESC: C_L and the '
+                  'top bank seeked once per cycle, from poor starts, at every phase'),
     'fig2': ('soaring_sim.studies.fig2.command', 'the paper\'s Fig. 2: WAN, BBA, GHA at fixed '
              'roll angles, three ways and from five C_L0'),
     'fig2g': ('soaring_sim.optimal.command', 'the optimal-control baseline of Fig. 2g beside '

@@ -163,7 +163,8 @@ def test_across_the_wind_the_shear_turns_the_heading() -> None:
 
 
 def test_log_wind_law_at_random_heights() -> None:
-    """W and Wdot of eq. (4) at random heights above h0; below h0 the law is held at z = h0."""
+    """W and Wdot of eq. (4) at random heights above h0; at and below h0 W is held at 0 and its
+    rate is 0 (the two agree: the lower turn of a cycle skims the sea)."""
     rng = np.random.default_rng(2)
     for VW_ref, z_ref, h0 in WINDS.values():
         wind = LogWind(VW_ref_mps=VW_ref, z_ref_m=z_ref, h0_m=h0)
@@ -178,8 +179,12 @@ def test_log_wind_law_at_random_heights() -> None:
         assert wind.speed_mps(h0 / 4, SCALAR_MATH) == 0.0  # one state: math's own maximum
         assert wind.speed_mps(2 * h0, SCALAR_MATH) == pytest.approx(
             VW_ref * math.log(2.0) / math.log(z_ref / h0), rel=1e-13)
-        assert float(wind.rate_mps2(h0 / 4, 2.0)) == pytest.approx(VW_ref * 2.0 / (
-            h0 * math.log(z_ref / h0)), rel=1e-13)
+        # below h0 W is held at 0, so the wind a body meets there does not change: Wdot = 0,
+        # W's own time derivative (a finite difference of speed_mps along the motion)
+        assert float(wind.rate_mps2(h0 / 4, 2.0)) == 0.0
+        assert float(wind.rate_mps2(h0, 2.0)) == 0.0
+        dt = 1e-7
+        assert float(wind.speed_mps(h0 / 4 + 2.0 * dt) - wind.speed_mps(h0 / 4)) / dt == 0.0
 
 
 def test_energy_of_eq6_by_hand() -> None:

@@ -72,9 +72,10 @@ def test_the_hand_run_bag_records_what_each_node_flew(tmp_path: Path, ros_domain
                           capture_output=True, text=True, timeout=180)
     assert loop.returncode == 0, loop.stdout + loop.stderr
     assert 'commands identical' in loop.stdout
-    comparison = compare_commands(bag, out / 'bag')
-    assert comparison.matched == comparison.original_count > 100
-    assert comparison.max_abs_difference <= 1e-12
+    (esc,) = compare_commands(bag, out / 'bag').streams  # a climb: the ESC's stream only
+    assert esc.topic == '/esc/command'
+    assert esc.matched == esc.original_count > 100
+    assert esc.max_abs_difference <= 1e-12
     replayed = read_run(out / 'bag')
     # only the replayed measurements, the new commands and the ESC's settings report crossed
     # the graph (the player makes no report)

@@ -6,12 +6,15 @@ from __future__ import annotations
 import dataclasses
 
 from conftest import ROOT
+from soaring_guidance.cycle_esc import CYCLE_ESC_SETTINGS
+from soaring_guidance.law import GUIDANCE_SETTINGS
 from soaring_sim.core.config import CLIMB_SETTINGS, ClimbConfig
 from soaring_sim.graph.parameter_tables import blocks_in, tables
 
 DOCS = ROOT / 'docs'
 TABLES = {'climb': 'nodes.md', 'dynamics': 'nodes.md', 'recorder': 'nodes.md',
-          'sensor': 'faults.md', 'esc': 'nodes.md', 'floors': 'seeking.md', 'sweep': 'dataset.md'}
+          'sensor': 'faults.md', 'esc': 'nodes.md', 'floors': 'seeking.md', 'sweep': 'dataset.md',
+          'guidance': 'cycles.md', 'cycle_esc': 'cycle-esc.md'}
 """The tables the docs promise and the page of each, written here, not taken from the code."""
 
 
@@ -38,7 +41,12 @@ def test_every_climb_field_is_declared_once_with_its_default() -> None:
 
 def test_the_climb_table_has_a_row_per_setting_with_its_unit() -> None:
     rows = [line for line in tables()['climb'].splitlines() if line.startswith('| `')]
-    assert len(rows) == len(dataclasses.fields(ClimbConfig)) == 32
+    # every ClimbConfig field but the guidance's and the cycle ESC's, which docs/cycles.md's
+    # and docs/cycle-esc.md's tables hold (40 of the climb, and the wind change's 3)
+    assert len(rows) == len(dataclasses.fields(ClimbConfig)) - len(GUIDANCE_SETTINGS) - len(
+        CYCLE_ESC_SETTINGS) == 43
+    guidance = [line for line in tables()['guidance'].splitlines() if line.startswith('| `')]
+    assert {row.split('`')[1] for row in guidance} >= set(GUIDANCE_SETTINGS)
     by_name = {row.split('`')[1]: row for row in rows}
     # a few rows as docs/nodes.md must read them (units and ranges typed from its text)
     assert by_name['dt_s'].startswith('| `dt_s` | s | `0.00125` | > 0 |')

@@ -8,10 +8,11 @@ import pytest
 
 from soaring_sim.bench.realtime import report_lines
 from soaring_sim.core.config import ClimbConfig
+from soaring_sim.nodes.messages import Command
 from soaring_sim.nodes.realtime_clock import (
     MAX_PENDING,
     CommandLatency,
-    HeldCommand,
+    HeldCommands,
     TickSchedule,
     realtime_report,
     stepping_config,
@@ -39,12 +40,24 @@ def test_schedule_does_not_drift_over_many_ticks() -> None:
 
 
 def test_held_command_is_the_newest_by_stamp_and_zero_before_any() -> None:
-    held = HeldCommand()
-    assert held.u_CL_per_s == 0.0 and not held.answers(0)
-    assert held.offer(5, 0.3)
-    assert not held.offer(4, -1.0)  # an older answer never replaces a newer one
-    assert held.u_CL_per_s == 0.3
+    held = HeldCommands(1)
+    assert held.joined == Command(0.0, 0.0) and not held.answers(0)
+    assert held.offer(0, 5, Command(0.3, 0.0))
+    assert not held.offer(0, 4, Command(-1.0, 0.0))  # an older answer never replaces a newer one
+    assert held.joined == Command(0.3, 0.0)
     assert held.answers(5) and not held.answers(6)
+
+
+def test_held_commands_of_two_topics_join_and_answer_only_together() -> None:
+    """The ESC's lift rate (with a roll ESC's 0.1 rad/s) and the guidance's roll rate: summed
+    channel by channel; a state is answered once both topics hold its stamp."""
+    held = HeldCommands(2)
+    held.offer(0, 7, Command(0.3, 0.1))
+    assert not held.answers(7)
+    held.offer(1, 7, Command(0.0, -0.5))
+    assert held.answers(7) and held.joined == pytest.approx(Command(0.3, -0.4))
+    held.offer(1, 8, Command(0.0, 0.2))
+    assert not held.answers(8) and held.joined == pytest.approx(Command(0.3, 0.3))
 
 
 def test_latency_is_timed_per_stamp_once() -> None:

@@ -1,5 +1,6 @@
-"""Bag in the loop: replay a run's recorded measurements into a fresh ESC node (and nothing
-else), record what it commands, and compare with the commands of the original run."""
+"""Bag in the loop: replay a run's recorded measurements into a fresh ESC node (and, for a
+flight of cycles, its recorded states into a fresh guidance node), record what they command,
+and compare with the commands of the original run, stream by stream."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC
+from soaring_common.contract import COMMAND_TOPIC, GUIDANCE_TOPIC, MEASUREMENT_TOPIC, STATE_TOPIC
 from soaring_common.exit_codes import EXIT_BAD_INPUT
 from soaring_sim.bags.run_bag import BagError, read_custom_run, read_run
 from soaring_sim.bags.run_meta import GAIN_NAMES, require, unknown_settings
@@ -24,12 +25,16 @@ from soaring_sim.graph.launcher import (
 )
 from soaring_sim.graph.supervisor import Supervisor
 
+REPLAYED = {COMMAND_TOPIC: ('esc_controller', MEASUREMENT_TOPIC),
+            GUIDANCE_TOPIC: ('guidance', STATE_TOPIC)}
+"""Each command stream a replay regenerates: the node that answers, and the topic it answers."""
+
 
 @dataclass(frozen=True, kw_only=True)
-class LoopComparison:
-    """Commands of the replayed ESC against the original run's."""
+class StreamComparison:
+    """One command stream of the replayed nodes against the original run's."""
 
-    bag: Path
+    topic: str
     original_count: int
     replayed_count: int
     matched: int
@@ -40,11 +45,24 @@ class LoopComparison:
         return (self.matched == self.original_count == self.replayed_count
                 and self.max_abs_difference <= 1e-12)
 
+
+@dataclass(frozen=True, kw_only=True)
+class LoopComparison:
+    """Commands of the replayed nodes against the original run's, per command stream."""
+
+    bag: Path
+    streams: tuple[StreamComparison, ...]
+
+    @property
+    def identical(self) -> bool:
+        return all(s.identical for s in self.streams)
+
     def line(self) -> str:
         verdict = 'identical' if self.identical else 'DIFFERENT'
-        return (f'commands {verdict}: {self.replayed_count} replayed against '
-                f'{self.original_count} recorded, {self.matched} matched by stamp, largest '
-                f'|d(dC_L/dt)| = {self.max_abs_difference:.3g} 1/s')
+        parts = [f'{s.topic} {s.replayed_count} replayed against {s.original_count} recorded, '
+                 f'{s.matched} matched by stamp, largest difference {s.max_abs_difference:.3g}'
+                 for s in self.streams]
+        return f'commands {verdict}: ' + '; '.join(parts)
 
 
 def run_config(bag: Path) -> ClimbConfig:
@@ -66,8 +84,10 @@ def run_config(bag: Path) -> ClimbConfig:
 
 def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
                     timeout_s: float = 300.0) -> Path:
-    """Replay ``bag``'s measurements into a new ESC node; return the new bag's path."""
+    """Replay ``bag``'s measurements into a new ESC node (a flight of cycles: its states into a
+    new guidance node too); return the new bag's path."""
     config = run_config(bag)
+    replayed = [COMMAND_TOPIC] + ([GUIDANCE_TOPIC] if config.flight == 'cycles' else [])
     out_dir.mkdir(parents=True, exist_ok=True)
     new_bag = out_dir / 'bag'
     if new_bag.exists():
@@ -78,11 +98,13 @@ def replay_into_esc(bag: Path, out_dir: Path, *, rate: float = 1.0,
     try:
         sup.start('recorder', node_command('recorder', params), niceness=RECORDER_NICENESS)
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
-        sup.start('esc_controller', node_command('esc_controller', params))
-        sup.wait_for_line('recorder', f'publisher seen on {COMMAND_TOPIC}', READY_TIMEOUT_S)
+        for topic in replayed:
+            node = REPLAYED[topic][0]
+            sup.start(node, node_command(node, params))
+            sup.wait_for_line('recorder', f'publisher seen on {topic}', READY_TIMEOUT_S)
         sup.start('player', [sys.executable, '-m', 'soaring_sim.bags.play', str(bag),
-                             '--topics', MEASUREMENT_TOPIC, '--rate', str(rate),
-                             '--wait-for-subscribers', '2'])
+                             '--topics', *(REPLAYED[t][1] for t in replayed), '--rate',
+                             str(rate), '--wait-for-subscribers', '2'])
         sup.wait_all(timeout_s, what='replay', refusal=_player_refusal)
     except BaseException:
         sup.stop(list(sup.procs))
@@ -98,15 +120,25 @@ def _player_refusal(name: str, code: int, last_line: str) -> BagError | None:
 
 
 def compare_commands(original_bag: Path, replayed_bag: Path) -> LoopComparison:
-    """Match the two command streams by stamp and take the largest difference."""
-    original = read_run(original_bag).streams.get(COMMAND_TOPIC)
-    replayed = read_run(replayed_bag).streams.get(COMMAND_TOPIC)
-    if original is None:
+    """Match each command stream of the original run (the ESC's, and the guidance's when it
+    has one) with the replay's by stamp, and take the largest difference of any of its
+    values (velocities and positions)."""
+    original_run, replayed_run = read_run(original_bag), read_run(replayed_bag)
+    if COMMAND_TOPIC not in original_run.streams:
         raise BagError(f'{original_bag} has no {COMMAND_TOPIC} messages')
-    if replayed is None:
-        raise BagError(f'{replayed_bag} has no {COMMAND_TOPIC} messages')
-    common, i, j = np.intersect1d(original.stamp_ns, replayed.stamp_ns, return_indices=True)
-    diff = np.abs(original.velocity[i, 0] - replayed.velocity[j, 0]) if len(common) else []
-    return LoopComparison(bag=replayed_bag, original_count=len(original),
-                          replayed_count=len(replayed), matched=len(common),
-                          max_abs_difference=float(np.max(diff)) if len(common) else float('inf'))
+    streams = []
+    for topic in (t for t in REPLAYED if t in original_run.streams):
+        original, replayed = original_run.streams[topic], replayed_run.streams.get(topic)
+        if replayed is None:
+            raise BagError(f'{replayed_bag} has no {topic} messages')
+        common, i, j = np.intersect1d(original.stamp_ns, replayed.stamp_ns,
+                                      return_indices=True)
+        largest = float('inf')
+        if len(common):
+            a = np.hstack([original.velocity[i], original.position[i]])
+            b = np.hstack([replayed.velocity[j], replayed.position[j]])
+            largest = float(np.max(np.abs(a - b))) if a.size else 0.0
+        streams.append(StreamComparison(topic=topic, original_count=len(original),
+                                        replayed_count=len(replayed), matched=len(common),
+                                        max_abs_difference=largest))
+    return LoopComparison(bag=replayed_bag, streams=tuple(streams))

@@ -34,6 +34,7 @@ from rosbags.typesys import Stores, get_typestore
 from soaring_common.run_settings import SETTINGS_MSGTYPE, parse_report
 from soaring_common.simtime import NS_PER_S, stamp_ns_of
 from soaring_common.topics import END_TOPIC, SETTINGS_TOPIC
+from soaring_common.wire import joint_state_columns
 from soaring_sim.bags.errors import BagError, error_line, one_line  # noqa: F401 (re-exported)
 from soaring_sim.bags.rosbags_private import (
     McapFileWriter,
@@ -296,7 +297,9 @@ def read_custom_run(bag: Path) -> dict[str, Any]:
 
 
 def read_run(bag: Path) -> RunRecord:
-    """Read a run bag; JointState topics become JointStream arrays."""
+    """Read a run bag; JointState topics become JointStream arrays (a stream of one layout
+    read at once from its bytes: soaring_common.wire.joint_state_columns; any other message by
+    message)."""
     with _open_reader(bag) as reader:
         record = RunRecord(run=_run_from_reader(reader))
         rows: dict[str, list[Any]] = {}
@@ -310,21 +313,31 @@ def read_run(bag: Path) -> RunRecord:
             for connection, _, raw in reader.messages(connections=reader.connections):
                 record.counts[connection.topic] += 1
                 if connection in joint:
-                    msg = reader.deserialize(raw, connection.msgtype)
-                    rows.setdefault(connection.topic, []).append(msg)
+                    rows.setdefault(connection.topic, []).append(bytes(raw))
                 elif connection.id in texts:
                     _take_report(record, connection.topic,
                                  reader.deserialize(raw, connection.msgtype).data)
         except Exception as exc:  # a damaged chunk or message, whatever rosbags calls it
             raise BagError(f'cannot read bag {bag}: {one_line(exc)}') from None
-        for topic, msgs in rows.items():
-            record.streams[topic] = JointStream(
-                stamp_ns=np.array([stamp_ns_of(m.header.stamp) for m in msgs], dtype=np.int64),
-                names=list(msgs[0].name),
-                position=_rows(m.position for m in msgs),
-                velocity=_rows(m.velocity for m in msgs),
-            )
+        for topic, raws in rows.items():
+            record.streams[topic] = _joint_stream(reader, raws, bag)
         return record
+
+
+def _joint_stream(reader: AnyReader, raws: list[bytes], bag: Path) -> JointStream:
+    """One JointState topic's messages as arrays."""
+    columns = joint_state_columns(raws)
+    if columns is not None:
+        return JointStream(stamp_ns=columns.stamp_ns, names=list(columns.names),
+                           position=columns.position, velocity=columns.velocity)
+    try:
+        msgs = [reader.deserialize(raw, 'sensor_msgs/msg/JointState') for raw in raws]
+    except Exception as exc:  # a damaged message, whatever rosbags calls it
+        raise BagError(f'cannot read bag {bag}: {one_line(exc)}') from None
+    return JointStream(
+        stamp_ns=np.array([stamp_ns_of(m.header.stamp) for m in msgs], dtype=np.int64),
+        names=list(msgs[0].name), position=_rows(m.position for m in msgs),
+        velocity=_rows(m.velocity for m in msgs))
 
 
 def _take_report(record: RunRecord, topic: str, text: str) -> None:

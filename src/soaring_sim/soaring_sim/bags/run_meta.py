@@ -13,8 +13,11 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-from esc_controller.law import GAIN_SETTINGS
+from esc_controller.law import GAIN_SETTINGS, ROLL_GAIN_SETTINGS
+from soaring_common.node_set import nodes_of
 from soaring_common.run_settings import RunSettings, merge_reports
+from soaring_guidance.cycle_esc import CYCLE_ESC_SETTINGS
+from soaring_guidance.law import GUIDANCE_SETTINGS
 from soaring_sim.core.config import CLIMB_SETTINGS
 from soaring_sim.core.species import get_airframe
 from soaring_sim.core.version import code_version
@@ -25,13 +28,24 @@ UNKNOWN = 'unknown'
 """What a table shows for a setting no node reported."""
 GAIN_NAMES = tuple(GAIN_SETTINGS)
 SENSOR_NAMES = (OBJECTIVE_SETTING.name, *FAULT_SETTINGS, SEED_SETTING.name)
+ESC_NAMES = (*GAIN_NAMES, *ROLL_GAIN_SETTINGS)
+GUIDANCE_NAMES = (*GUIDANCE_SETTINGS, *CYCLE_ESC_SETTINGS)
 ROLE_SETTINGS: dict[str, tuple[str, ...]] = {
-    'vehicle': tuple(n for n in CLIMB_SETTINGS if n not in (*GAIN_NAMES, *SENSOR_NAMES)),
+    'vehicle': tuple(n for n in CLIMB_SETTINGS
+                     if n not in (*ESC_NAMES, *SENSOR_NAMES, *GUIDANCE_NAMES)),
     'sensor': SENSOR_NAMES,
-    'esc': GAIN_NAMES,
+    'esc': ESC_NAMES,
+    'guidance': GUIDANCE_NAMES,
 }
-"""Which node reports which climb setting (each node reads its own)."""
-ROLE_NODES = {'vehicle': '/dynamics', 'sensor': '/wind_sensor', 'esc': '/esc_controller'}
+"""Which node reports which setting of a flight (each node reads its own)."""
+ROLE_NODES = {'vehicle': '/dynamics', 'sensor': '/wind_sensor', 'esc': '/esc_controller',
+              'guidance': '/guidance'}
+
+
+def flight_settings(flight: str) -> tuple[str, ...]:
+    """The settings a ``flight``'s nodes report (a climb has no guidance to report its)."""
+    roles = {n.role for n in nodes_of(flight) if n.role is not None}
+    return tuple(n for role, names in ROLE_SETTINGS.items() if role in roles for n in names)
 
 
 def run_metadata(reports: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
@@ -52,16 +66,19 @@ def run_metadata(reports: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
             meta[alias] = known[name]
     if all(name in known for name in GAIN_NAMES[:3]):
         meta['esc_gains'] = {name: known[name] for name in GAIN_NAMES if name in known}
+    flight = str(known.get('flight', 'climb'))
     return meta | {'settings_reported_by': run.nodes,
-                   'settings_unknown': run.unknown(CLIMB_SETTINGS),
+                   'settings_unknown': run.unknown(flight_settings(flight)),
                    'settings_conflicts': run.conflicts, 'code_version': code_version()}
 
 
 def node_reports(values: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """The reports the graph's three nodes make of a run whose settings are ``values`` (a
+    """The reports the graph's nodes make of a run whose settings are ``values`` (a
     ClimbConfig's as_dict): for bags written without a graph."""
+    roles = {n.role for n in nodes_of(str(values.get('flight', 'climb')))}
     return [{'node': ROLE_NODES[role], 'role': role,
-             'settings': {n: values[n] for n in names}} for role, names in ROLE_SETTINGS.items()]
+             'settings': {n: values[n] for n in names}} for role, names in ROLE_SETTINGS.items()
+            if role in roles]
 
 
 def unknown_settings(run: Mapping[str, Any]) -> list[str]:

@@ -57,7 +57,7 @@ BATCH_FAULTS = ('bias',)
 UNBATCHED_FAULTS = tuple(name for name in FAULT_NAMES if name not in BATCH_FAULTS)
 """The sensor faults only the one-climb loop flies (noise, delay, dropout, quantisation)."""
 SHARED_FIELDS = ('objective', 'dt_s', 't_max_s', 'V_min_mps', 'CL_min', 'CL_max', 'z_ref_m',
-                 'h0_m', *UNBATCHED_FAULTS)
+                 'h0_m', 'z_floor_m', 'flight', *UNBATCHED_FAULTS)
 """Settings every climb of one batch must share (the rest, the ESC gains and the bias
 included, may differ per climb)."""
 GAIN_FIELDS = tuple(GAIN_SETTINGS)
@@ -191,6 +191,16 @@ def shared_settings(configs: Sequence[ClimbConfig]) -> ClimbConfig:
     return first
 
 
+def climbs_only(first: ClimbConfig) -> None:
+    """Refuse a batch of flights of cycles where climbs are flown (core.flights flies those)."""
+    if first.flight != 'climb':
+        raise ValueError('fly_batch flies climbs; flights of cycles fly on '
+                         'soaring_sim.core.flights.fly_flights')
+    if first.wind_changes:
+        raise ValueError('the climb engines fly a constant wind; a wind change (VW_change_s) '
+                         'is flown by flights of cycles on numpy (core.flights)')
+
+
 def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = None,
               samples: SampleSpec | None = None,
               sample_floor_mps: FloatArray | None = None) -> BatchResult:
@@ -202,6 +212,7 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
     if not configs:
         raise ValueError('no climbs to fly')
     shared = shared_settings(configs)
+    climbs_only(shared)
     count = len(configs)
     ids = np.arange(count, dtype=np.uint64) if climb_ids is None else np.asarray(
         climb_ids, dtype=np.uint64)
@@ -209,6 +220,7 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
     per_climb = {
         'm_kg': np.array([a.m_kg for a in frames]), 'S_m2': np.array([a.S_m2 for a in frames]),
         'AR': np.array([a.AR for a in frames]),
+        **roll_limit_columns(configs),
         'VW_ref_mps': np.array([c.VW_ref_mps for c in configs]),
         **{name: np.array([getattr(c, name) for c in configs]) for name in GAIN_FIELDS},
         'bias': np.array([c.bias for c in configs], dtype=np.float64),
@@ -264,13 +276,23 @@ def fly_batch(configs: Sequence[ClimbConfig], *, climb_ids: np.ndarray | None = 
         k += 1
 
 
+def roll_limit_columns(configs: Sequence[ClimbConfig]) -> dict[str, np.ndarray]:
+    """Each config's largest bank (rad) and roll rate (rad/s), as per-climb columns."""
+    limits = np.radians(np.array([c.roll_limits() for c in configs], dtype=np.float64))
+    return {'phi_max_rad': limits[:, 0], 'roll_rate_max_radps': limits[:, 1]}
+
+
 def _plant(shared: ClimbConfig, per_climb: dict[str, np.ndarray], active: np.ndarray) -> Plant:
     airframe = Airframe(name='batch', m_kg=per_climb['m_kg'][active],
                         S_m2=per_climb['S_m2'][active], AR=per_climb['AR'][active])
     wind = LogWind(VW_ref_mps=per_climb['VW_ref_mps'][active], z_ref_m=shared.z_ref_m,
                    h0_m=shared.h0_m)
     return Plant(airframe=airframe, wind=wind, dt_s=shared.dt_s, CL_min=shared.CL_min,
-                 CL_max=shared.CL_max, V_min_mps=shared.V_min_mps, t_max_s=shared.t_max_s)
+                 CL_max=shared.CL_max, V_min_mps=shared.V_min_mps, t_max_s=shared.t_max_s,
+                 phi_max_rad=per_climb['phi_max_rad'][active],
+                 roll_rate_max_radps=per_climb['roll_rate_max_radps'][active],
+                 stops_at_top=1.0 if shared.flight == 'climb' else 0.0,
+                 z_floor_m=shared.z_floor_m)
 
 
 def _gains(per_climb: dict[str, np.ndarray], active: np.ndarray) -> EscGains:

@@ -36,13 +36,18 @@ from soaring_sim.core.model import (
 
 END_REASONS = ('climb_end', 'stall', 'ground_strike', 'time_limit', 'diverged')
 """climb_end: the flight path angle has come back down to 0 after climbing (the top of the
-windward climb); stall: V_a fell to V_min_mps; ground_strike: z fell to h0; time_limit: t_max_s
-reached; diverged: a state became non-finite."""
+windward climb: the end of a ``climb`` flight, a phase event the guidance senses in a
+``cycles`` flight); stall: V_a fell to V_min_mps; ground_strike: z fell to h0; time_limit: t_max_s
+reached (the horizon of a flight of cycles); diverged: a state became non-finite. All but
+climb_end are terminal in every flight."""
 
 
 @dataclass(frozen=True, kw_only=True)
 class Plant:
-    """Everything the vehicle step needs, precomputed once from a config."""
+    """Everything the vehicle step needs, precomputed once from a config: the airframe and
+    wind, the step, the C_L and roll limits (rad, rad/s), the stall and time limits, and
+    whether the top of the climb ends the flight (``stops_at_top``: 1.0 for a ``climb``
+    flight, 0.0 for ``cycles``)."""
 
     airframe: Airframe
     wind: LogWind
@@ -51,9 +56,14 @@ class Plant:
     CL_max: float
     V_min_mps: float
     t_max_s: float
+    phi_max_rad: float = math.pi / 2.0
+    roll_rate_max_radps: float = math.inf
+    stops_at_top: float = 1.0
+    z_floor_m: float = 0.0
 
     @classmethod
     def from_config(cls, config: ClimbConfig) -> Plant:
+        phi_max_deg, roll_rate_max_degps = config.roll_limits()
         return cls(
             airframe=config.airframe(),
             wind=config.wind(),
@@ -62,6 +72,10 @@ class Plant:
             CL_max=config.CL_max,
             V_min_mps=config.V_min_mps,
             t_max_s=config.t_max_s,
+            phi_max_rad=math.radians(phi_max_deg),
+            roll_rate_max_radps=math.radians(roll_rate_max_degps),
+            stops_at_top=1.0 if config.flight == 'climb' else 0.0,
+            z_floor_m=config.z_floor_m,
         )
 
 
@@ -97,26 +111,44 @@ def lift_rate_within_limits(C_L: FloatArray | float, u_CL_per_s: FloatArray | fl
     return np.where(blocked, 0.0, u)
 
 
-def advance(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant) -> FloatArray:
-    """x_{k+1} from x_k under a held lift-rate command (roll rate 0, as in the paper).
+def limited_roll_rate(x: FloatArray, u_phi_radps: FloatArray | float,
+                      plant: Plant) -> FloatArray:
+    """The commanded roll rate within the plant's roll-rate limit, zeroed where the bank sits
+    on its limit and the command pushes past it."""
+    u = np.minimum(np.maximum(np.asarray(u_phi_radps, dtype=np.float64),
+                              -plant.roll_rate_max_radps), plant.roll_rate_max_radps)
+    blocked = ((x[PHI] >= plant.phi_max_rad) & (u > 0.0)) | \
+        ((x[PHI] <= -plant.phi_max_rad) & (u < 0.0))
+    return np.where(blocked, 0.0, u)
 
-    The command is limited once, at x_k, and held over the step; C_L is then clipped to its
-    limits, so a command that would carry C_L past a limit stops it there. One state (8,) is
-    stepped on Python floats (SCALAR_MATH, the same arithmetic), a batch (8, N) with numpy.
+
+def advance(x: FloatArray, u_CL_per_s: FloatArray | float, plant: Plant,
+            u_phi_radps: FloatArray | float = 0.0) -> FloatArray:
+    """x_{k+1} from x_k under the held commands: the lift rate and the roll rate (0 in the
+    paper's climbs).
+
+    Each command is limited once, at x_k, and held over the step; C_L and the bank are then
+    clipped to their limits, so a command that would carry them past a limit stops them there
+    (with the roll rate 0 the bank stays exactly where it was). One state (8,) is stepped on
+    Python floats (SCALAR_MATH, the same arithmetic), a batch (8, N) with numpy.
     """
     u_CL = limited_lift_rate(x, u_CL_per_s, plant)
+    u_phi = limited_roll_rate(x, u_phi_radps, plant)
     if np.ndim(x) == 1:
-        u_CL = float(u_CL)
+        held = (float(u_phi), float(u_CL))
 
-        def rhs(xs: FloatArray, u: float) -> FloatArray:  # NaN where math raises: diverged
-            return on_one_state(state_derivative, xs, N_STATES, 0.0, u, plant.airframe,
+        def rhs(xs: FloatArray, u: tuple) -> FloatArray:  # NaN where math raises: diverged
+            return on_one_state(state_derivative, xs, N_STATES, u[0], u[1], plant.airframe,
                                 plant.wind)
     else:
-        def rhs(xs: FloatArray, u: FloatArray) -> FloatArray:
-            return state_derivative(xs, 0.0, u, plant.airframe, plant.wind)
+        held = (u_phi, u_CL)
 
-    x_next = rk4_step(rhs, x, plant.dt_s, u_CL)
+        def rhs(xs: FloatArray, u: tuple) -> FloatArray:
+            return state_derivative(xs, u[0], u[1], plant.airframe, plant.wind)
+
+    x_next = rk4_step(rhs, x, plant.dt_s, held)
     x_next[CL] = np.minimum(np.maximum(x_next[CL], plant.CL_min), plant.CL_max)  # np.clip, faster
+    x_next[PHI] = np.minimum(np.maximum(x_next[PHI], -plant.phi_max_rad), plant.phi_max_rad)
     return x_next
 
 
@@ -130,9 +162,9 @@ def end_checks(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> t
     one state ``(8,)`` and a boolean array for a batch ``(8, N)``."""
     return (
         t_s >= plant.t_max_s - 1e-9 * plant.dt_s,
-        (x_prev[GAMMA] > 0.0) & (x[GAMMA] <= 0.0),
+        (x_prev[GAMMA] > 0.0) & (x[GAMMA] <= 0.0) & (plant.stops_at_top > 0.5),
         x[VA] <= plant.V_min_mps,
-        x[Z] <= plant.wind.h0_m,
+        (x[Z] <= plant.wind.h0_m) | (x[Z] <= plant.z_floor_m),
         ~all_finite(x),
     )
 
@@ -162,11 +194,11 @@ def end_reason(x_prev: FloatArray, x: FloatArray, t_s: float, plant: Plant) -> s
     return None
 
 
-def step_vehicle(x: FloatArray, u_CL_per_s: float, k: int,
-                 plant: Plant) -> tuple[FloatArray, str | None]:
-    """Step k -> k+1 of a lockstep run: (x_{k+1}, why the climb ends there or None).
+def step_vehicle(x: FloatArray, u_CL_per_s: float, k: int, plant: Plant,
+                 u_phi_radps: float = 0.0) -> tuple[FloatArray, str | None]:
+    """Step k -> k+1 of a lockstep run: (x_{k+1}, why the flight ends there or None).
 
     The dynamics node and the in-process loop both step the vehicle through this one function.
     """
-    x_next = advance(x, u_CL_per_s, plant)
+    x_next = advance(x, u_CL_per_s, plant, u_phi_radps)
     return x_next, end_reason(x, x_next, step_time_s(k + 1, plant.dt_s), plant)

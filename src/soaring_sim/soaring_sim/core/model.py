@@ -129,8 +129,10 @@ class LogWind:
 
     def rate_mps2(self, z_m: FloatArray | float, zdot_mps: FloatArray | float,
                   xp: MathNamespace = NUMPY_MATH) -> FloatArray:
-        """Wind rate Wdot = VW_ref zdot / (z ln(z_ref/h0)) seen by a body moving at zdot."""
-        return self.shear_scale_mps * xp.asarray(zdot_mps) / xp.maximum(z_m, self.h0_m)
+        """Wind rate Wdot = VW_ref zdot / (z ln(z_ref/h0)) seen by a body moving at zdot; 0 at
+        and below h0, where ``speed_mps`` holds W at 0 (the rate of the wind the body meets)."""
+        z = xp.maximum(z_m, self.h0_m)
+        return self.shear_scale_mps * xp.asarray(zdot_mps) / z * ((z - self.h0_m) > 0.0)
 
 
 def lift_drag_N(

@@ -19,6 +19,16 @@ AIRCRAFT: dict[str, Airframe] = {
 }
 """Point-mass entries of the JSBSim aircraft, so a climb can be flown by both vehicles."""
 
+ROLL_LIMITS: dict[str, tuple[float, float]] = {
+    'WAN_a': (75.0, 90.0), 'WAN_b': (75.0, 80.0), 'BBA': (75.0, 120.0), 'GHA': (75.0, 120.0),
+    'minisgs': (60.0, 60.0),
+}
+"""Largest bank (deg) and roll rate (deg/s) of each airframe: the roll command's limits (the
+paper gives none; its climbs hold the bank). Albatrosses bank to 70-80 deg in the optimal
+dynamic-soaring cycles of Sachs (2005) and Zhao (2004); the larger the span the slower the
+roll (WAN's 3 m against the mollymawks' 2.1-2.2 m); minisgs, a model glider, keeps to 60 deg and
+60 deg/s. The JSBSim birds share their species' limits."""
+
 ALIASES = {'WAN': 'WAN_a', 'WAN(a)': 'WAN_a', 'WAN(b)': 'WAN_b'}
 """The other names of a species (the paper's WAN, WAN (a), WAN (b)), to its one name."""
 
@@ -29,6 +39,11 @@ def species_name(name: str) -> str:
     names goes through it, so that a line for WAN meets the sweep's WAN_a."""
     text = str(name).strip()
     return ALIASES.get(text.replace(' ', ''), text)
+
+
+def roll_limits(name: str) -> tuple[float, float]:
+    """(largest bank in deg, largest roll rate in deg/s) of species or aircraft ``name``."""
+    return ROLL_LIMITS[get_airframe(name).name]
 
 
 def get_airframe(name: str) -> Airframe:

@@ -1,9 +1,10 @@
-"""Start the four nodes of a run as separate OS processes, supervise them, and stop them cleanly.
+"""Start the nodes of a run as separate OS processes, supervise them, and stop them cleanly.
 
-There is no ``ros2 launch`` in a pip install, so this module is the launcher: the recorder first,
-then sensor, ESC and dynamics, all given one parameters file. If a node dies, the others are
-stopped within seconds and the failure names it; on Ctrl-C every node is interrupted, and the
-recorder closes its bag.
+There is no ``ros2 launch`` in a pip install, so this module is the launcher. Which nodes a run
+needs is data (soaring_common.node_set: the paper's four for a climb; the guidance too for a
+flight of cycles): the recorder first, then the controllers, the vehicle last, all given one
+parameters file. If a node dies, the others are stopped within seconds and the failure names
+it; on Ctrl-C every node is interrupted, and the recorder closes its bag.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import json
 import os
 import signal
 import sys
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,19 +21,14 @@ from typing import Any
 
 import yaml
 
-from soaring_common.contract import COMMAND_TOPIC, MEASUREMENT_TOPIC, STATE_TOPIC
+from soaring_common.contract import MEASUREMENT_TOPIC, STATE_TOPIC
+from soaring_common.node_set import NODES, RECORDER, VEHICLE, nodes_of, readers_of
 from soaring_sim.core.config import ClimbConfig
 from soaring_sim.graph.cpus import CpuPlacement, split_cpus
 from soaring_sim.graph.supervisor import GraphError, Supervisor
 
-NODE_MODULES = {
-    'recorder': 'soaring_sim.nodes.recorder_node',
-    'wind_sensor': 'wind_sensor.sensor_node',
-    'esc_controller': 'esc_controller.esc_node',
-    'dynamics': 'soaring_sim.nodes.dynamics_node',
-}
-"""Start order: the recorder must be listening before the vehicle starts."""
 DONE_PREFIX = 'dynamics: done '
+PROGRESS_PREFIX = 'dynamics: progress '
 READY_TIMEOUT_S = 20.0
 RECORDER_NICENESS = 5
 RECORDER_NICENESS_REALTIME = 19
@@ -74,8 +71,11 @@ def ros_environment(base: dict[str, str] | None = None) -> dict[str, str]:
 
 
 def write_params_file(config: ClimbConfig, path: Path, extra: dict[str, Any]) -> Path:
-    """One ROS parameters file for every node (``/**`` matches them all)."""
-    params = config.as_dict() | extra
+    """One ROS parameters file for every node (``/**`` matches them all), the vehicle's roll
+    limits resolved (the guidance flies within the vehicle's own)."""
+    phi_max_deg, roll_rate_max_degps = config.roll_limits()
+    params = config.as_dict() | {'phi_max_deg': phi_max_deg,
+                                 'roll_rate_max_degps': roll_rate_max_degps} | extra
     path.write_text(yaml.safe_dump({'/**': {'ros__parameters': params}}, sort_keys=False))
     return path
 
@@ -83,7 +83,7 @@ def write_params_file(config: ClimbConfig, path: Path, extra: dict[str, Any]) ->
 def node_command(name: str, params_file: Path, remaps: list[str] | None = None) -> list[str]:
     """argv that starts node ``name`` in this interpreter with the parameters file."""
     ros_args = ['--ros-args', '--params-file', str(params_file), *(remaps or [])]
-    return [sys.executable, '-m', NODE_MODULES[name], *ros_args]
+    return [sys.executable, '-m', NODES[name].module, *ros_args]
 
 
 def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
@@ -112,9 +112,11 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
     bag = out_dir / 'bag'
     if bag.exists():
         raise GraphError(f'{bag} already exists; choose another --out')
+    nodes = nodes_of(config.flight)
+    controllers = [n for n in nodes if n.name not in (RECORDER, VEHICLE)]
     params = write_params_file(config, out_dir / 'params.yaml',
-                               {'bag_path': str(bag), 'required_state_subscribers': 2}
-                               | (node_params or {}))
+                               {'bag_path': str(bag), 'required_state_subscribers':
+                                readers_of(STATE_TOPIC, config.flight)} | (node_params or {}))
     sup = Supervisor(log_dir, ros_environment())
     say = _sayer(progress)
     try:
@@ -125,14 +127,14 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         sup.start('recorder', node_command('recorder', params), niceness=niceness,
                   cpus=cpus_of('recorder'))
         sup.wait_for_line('recorder', 'recorder: ready', READY_TIMEOUT_S)
-        say('waiting for the sensor and the ESC (until the recorder sees them) ...')
-        for name in ('wind_sensor', 'esc_controller'):
-            sup.start(name, node_command(name, params), cpus=cpus_of(name))
-        # The vehicle starts only once the recorder has discovered the sensor and the ESC, so
-        # that no stream of the run can be missing from the bag however short the run is.
-        for topic in (MEASUREMENT_TOPIC, COMMAND_TOPIC):
+        say(f'waiting for {_listing(controllers)} (until the recorder sees them) ...')
+        for node in controllers:
+            sup.start(node.name, node_command(node.name, params), cpus=cpus_of(node.name))
+        # The vehicle starts only once the recorder has discovered the controllers, so that no
+        # stream of the run can be missing from the bag however short the run is.
+        for topic in (t for n in controllers for t in n.publishes):
             sup.wait_for_line('recorder', f'publisher seen on {topic}', READY_TIMEOUT_S)
-        sup.start('dynamics', node_command('dynamics', params), cpus=cpus_of('dynamics'))
+        sup.start(VEHICLE, node_command(VEHICLE, params), cpus=cpus_of(VEHICLE))
         partial = log_dir / 'pids.json.part'  # renamed into place, so readers never see half
         partial.write_text(json.dumps({n: p.pid for n, p in sup.procs.items()}))
         partial.replace(log_dir / 'pids.json')
@@ -145,7 +147,8 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         def lead_done() -> None:
             closing.append(_flown(sup.log_text('dynamics')))
             say(f'{closing[0]}; closing the bag ...')
-        sup.wait_all(timeout_s, lead='dynamics', lead_done=lead_done)
+        sup.wait_all(timeout_s, lead='dynamics', lead_done=lead_done,
+                     while_waiting=_progress_reporter(sup, config, say))
         if not closing:  # the recorder had closed the bag by the time the vehicle was seen done
             say(_flown(sup.log_text('dynamics')))
     except KeyboardInterrupt:
@@ -160,11 +163,54 @@ def run_graph(config: ClimbConfig, out_dir: Path, *, timeout_s: float = 600.0,
         return GraphRun(bag=bag, exit_codes=sup.codes(), interrupted=True, placement=placement,
                         done=_done(sup.log_text('dynamics')) if 'dynamics' in sup.procs else {})
     except GraphError:
-        sup.stop([n for n in ('dynamics', 'wind_sensor', 'esc_controller', 'recorder')
+        sup.stop([n for n in (VEHICLE, *(c.name for c in controllers), RECORDER)
                   if n in sup.procs])
         raise
     return GraphRun(bag=bag, exit_codes=sup.codes(), done=_done(sup.log_text('dynamics')),
                     placement=placement)
+
+
+ROLE_WORDS = {'sensor': 'the sensor', 'esc': 'the ESC', 'guidance': 'the guidance'}
+
+
+def _listing(nodes: list[Any]) -> str:
+    """'the sensor and the ESC', 'the sensor, the ESC and the guidance'."""
+    words = [ROLE_WORDS.get(n.role, n.name) for n in nodes]
+    return words[0] if len(words) == 1 else ', '.join(words[:-1]) + ' and ' + words[-1]
+
+
+PROGRESS_EVERY_S = 30.0
+"""A long flight's progress is said at most this often (wall time)."""
+
+
+def _progress_reporter(sup: Supervisor, config: ClimbConfig,
+                       say: Callable[[str], None]) -> Callable[[], None]:
+    """What the launcher does while the vehicle flies: every PROGRESS_EVERY_S, the vehicle's
+    last progress line as 'flying: 120 of 600 s simulated (20%), real-time factor 0.6, about 8
+    min left'."""
+    began = time.monotonic()
+    last = [began]
+
+    def report() -> None:
+        now = time.monotonic()
+        if now - last[0] < PROGRESS_EVERY_S:
+            return
+        last[0] = now
+        lines = [ln for ln in sup.log_text(VEHICLE).splitlines()
+                 if ln.startswith(PROGRESS_PREFIX)]
+        if not lines:
+            return
+        t_s = float(json.loads(lines[-1][len(PROGRESS_PREFIX):])['t_s'])
+        rtf = t_s / max(now - began, 1e-9)
+        left = (config.t_max_s - t_s) / rtf if rtf > 0 else float('inf')
+        say(f'flying: {t_s:.0f} of {config.t_max_s:g} s simulated '
+            f'({t_s / config.t_max_s:.0%}), real-time factor {rtf:.2f}, about '
+            f'{_duration(left)} left')
+    return report
+
+
+def _duration(seconds: float) -> str:
+    return f'{seconds / 60:.0f} min' if seconds >= 90 else f'{seconds:.0f} s'
 
 
 def _sayer(progress: bool) -> Callable[[str], None]:

@@ -16,6 +16,9 @@ from esc_controller.esc_node import SETTINGS as ESC_SETTINGS
 from soaring_common.cli import OneLineParser
 from soaring_common.relay import RELAY_SETTINGS
 from soaring_common.settings import markdown_table
+from soaring_guidance.cycle_esc import CYCLE_ESC_SETTINGS
+from soaring_guidance.guidance_node import LIMIT_SETTINGS
+from soaring_guidance.law import GUIDANCE_SETTINGS
 from soaring_sim.core.config import CLIMB_SETTINGS
 from soaring_sim.core.seeking_criteria import FLOOR_SETTINGS
 from soaring_sim.nodes.dynamics_node import NODE_SETTINGS, PLANT_FIELDS
@@ -33,7 +36,9 @@ def _readers() -> str:
     names = {'dynamics_node': PLANT_FIELDS,
              'sensor_node': [s.name for s in SENSOR_SETTINGS],
              'esc_node': [s.name for s in ESC_SETTINGS],
-             'recorder_node': 'none of them: it records what the three nodes report on '
+             'guidance_node': 'the guidance\'s and the cycle ESC\'s (docs/cycles.md, '
+                              'docs/cycle-esc.md), in a flight of cycles',
+             'recorder_node': 'none of them: it records what the other nodes report on '
                               '/run/settings and writes that into the bag\'s custom_data'}
     lines = ['Which node reads which (ROS parameters of the same names):', '']
     for node, read in names.items():
@@ -55,7 +60,12 @@ def tables() -> dict[str, str]:
         *_prefixed('paper.', markdown_table(PAPER_SETTINGS.values())).splitlines()[2:],
     ])
     return {
-        'climb': markdown_table(CLIMB_SETTINGS.values()) + '\n\n' + _readers(),
+        'climb': markdown_table(s for n, s in CLIMB_SETTINGS.items()
+                                if n not in GUIDANCE_SETTINGS and n not in CYCLE_ESC_SETTINGS)
+        + '\n\n' + _readers(),
+        'guidance': markdown_table([*GUIDANCE_SETTINGS.values(), *LIMIT_SETTINGS,
+                                    *RELAY_SETTINGS]),
+        'cycle_esc': markdown_table(CYCLE_ESC_SETTINGS.values()),
         'dynamics': markdown_table(NODE_SETTINGS.values()),
         'recorder': markdown_table(BAG_SETTINGS.values()),
         'sensor': markdown_table([*SENSOR_SETTINGS, *RELAY_SETTINGS]),

@@ -88,14 +88,16 @@ class Supervisor:
 
     def wait_all(self, timeout_s: float, *, lead: str | None = None, what: str = 'run',
                  refusal: Refusal | None = None,
-                 lead_done: Callable[[], None] | None = None) -> None:
+                 lead_done: Callable[[], None] | None = None,
+                 while_waiting: Callable[[], None] | None = None) -> None:
         """Return when every process has exited cleanly; raise GraphError naming one that
         failed (or ``refusal``'s error for it), or when ``timeout_s`` has passed.
 
         With a ``lead`` process (the vehicle), the others may exit only after it: they get
         STOP_GRACE_S to finish by themselves once it is done, and are then stopped; one that
         exits first is a failure. ``lead_done`` is called once, when the lead has exited
-        cleanly and others are still running.
+        cleanly and others are still running; ``while_waiting`` at every look (a progress
+        report, say).
         """
         deadline = time.monotonic() + timeout_s
         drain_deadline: float | None = None
@@ -123,4 +125,6 @@ class Supervisor:
                 return
             if time.monotonic() > deadline:
                 raise GraphError(f'{what} did not finish within {timeout_s:g} s')
+            if while_waiting is not None:
+                while_waiting()
             time.sleep(0.05)

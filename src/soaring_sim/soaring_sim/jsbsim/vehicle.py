@@ -96,6 +96,9 @@ class JSBSimVehicle:
         self.m_kg = ac.mass_kg(self.fdm)
         self.tracker = ElevatorTracker(self.gains, self.dt_s, self.profile.elevator_travel_rad)
         self.CL_target = self.config.CL0
+        self.phi_target_rad = math.radians(self.config.phi_deg)
+        """The bank the aileron loop holds: the roll-rate commands integrated (the model's
+        sign: positive banks to the left, psi growing)."""
         self.k = 0
         self._start()
         self._x = self._state()
@@ -117,12 +120,15 @@ class JSBSimVehicle:
         ])
         return VehicleReport(x=x.copy(), derived=derived, ground_velocity_mps=np.array(vg))
 
-    def step(self, u_CL_per_s: float) -> str | None:
-        fdm, cfg = self.fdm, self.config
-        u = float(lift_rate_within_limits(self.CL_target, u_CL_per_s, self.plant))
+    def step(self, u_CL_per_s: float, u_phi_radps: float = 0.0) -> str | None:
+        fdm, cfg, plant = self.fdm, self.config, self.plant
+        u = float(lift_rate_within_limits(self.CL_target, u_CL_per_s, plant))
+        p = min(plant.roll_rate_max_radps, max(-plant.roll_rate_max_radps, float(u_phi_radps)))
         self._set_surfaces(u)
         fdm.run()
         self.CL_target = min(cfg.CL_max, max(cfg.CL_min, self.CL_target + u * self.dt_s))
+        self.phi_target_rad = min(plant.phi_max_rad, max(-plant.phi_max_rad,
+                                                         self.phi_target_rad + p * self.dt_s))
         self._refresh()
         self.k += 1
         x_prev, self._x = self._x, self._state()
@@ -171,7 +177,7 @@ class JSBSimVehicle:
         elevator = self.tracker.command(self.CL_target, u_CL_per_s,
                                         ac.wing_body_lift_coefficient(fdm),
                                         fdm['velocities/q-rad_sec'])
-        aileron = aileron_command(gains, -math.radians(self.config.phi_deg),
+        aileron = aileron_command(gains, -self.phi_target_rad,
                                   fdm['attitude/phi-rad'], fdm['velocities/p-rad_sec'],
                                   profile.aileron_travel_rad)
         fdm['fcs/elevator-cmd-norm'] = to_norm(elevator, profile.elevator_travel_rad)

@@ -1,6 +1,8 @@
 """The vehicle node: flies a Vehicle (soaring_sim.core.vehicle: the point-mass bird or a JSBSim
 aircraft, setting ``vehicle``) and publishes /clock, /bird/state and /bird/odom (and
-/bird/inner_loop for a vehicle with inner loops), answering /esc/command.
+/bird/inner_loop for a vehicle with inner loops), answering the commands of its flight's
+command topics (soaring_common.node_set: /esc/command, and /guidance/command in a flight of
+cycles), joined per stamp: the lift rate and the roll rates summed.
 
 How it steps is its driver's job, chosen by the ``mode`` setting: lockstep
 (soaring_sim.nodes.lockstep_driver, the default: each step waits for the command answering the
@@ -40,7 +42,6 @@ from std_msgs.msg import String
 
 from soaring_common.contract import (
     CLOCK_TOPIC,
-    COMMAND_TOPIC,
     END_TOPIC,
     INNER_LOOP_TOPIC,
     LINK_QOS,
@@ -49,6 +50,7 @@ from soaring_common.contract import (
     stamp_ns_of,
 )
 from soaring_common.hop import HOP_SETTINGS, InputMessage, input_callback, input_qos
+from soaring_common.node_set import command_topics
 from soaring_common.params import (
     EXIT_INTERRUPTED,
     EXIT_PEER_LOST,
@@ -64,7 +66,7 @@ from soaring_common.spin import spin_hop
 from soaring_sim.core.config import CLIMB_SETTINGS, config_from_mapping
 from soaring_sim.core.vehicle import Vehicle
 from soaring_sim.nodes.lockstep_driver import LockstepDriver
-from soaring_sim.nodes.messages import ValuesWire, VehicleWire, command_from_msg
+from soaring_sim.nodes.messages import Command, ValuesWire, VehicleWire, command_part
 from soaring_sim.nodes.realtime_clock import stepping_config
 from soaring_sim.nodes.realtime_driver import RealtimeDriver
 from soaring_sim.nodes.stepping import NextState, Outgoing
@@ -76,7 +78,8 @@ SUMMARY = ('integrates the vehicle and publishes /clock, /bird/state and /bird/o
 PLANT_FIELDS = (
     'species', 'vehicle', 'm_kg', 'S_m2', 'AR', 'VW_ref_mps', 'z_ref_m', 'h0_m', 'z0_m', 'V0_mps',
     'gamma0_deg', 'psi0_deg', 'phi_deg', 'CL0', 'CL_min', 'CL_max', 'dt_s', 't_max_s',
-    'V_min_mps', 'mode', 'rate_hz',
+    'V_min_mps', 'mode', 'rate_hz', 'flight', 'phi_max_deg', 'roll_rate_max_degps', 'z_floor_m',
+    'VW_change_s', 'VW_after_mps', 'VW_ramp_s',
 )
 """The climb settings the vehicle uses (soaring_sim.core.config.CLIMB_SETTINGS)."""
 NODE_SETTINGS: dict[str, Setting] = {s.name: s for s in (
@@ -92,6 +95,11 @@ SETTINGS = (*(CLIMB_SETTINGS[name] for name in PLANT_FIELDS), *NODE_SETTINGS.val
 RUN_FOR_REASON = 'run_for_s'
 """End reason of a run cut at run_for_s in the middle of a climb."""
 STOPPED_PREFIX = f'{NODE_NAME}: stopped '
+PROGRESS_PREFIX = f'{NODE_NAME}: progress '
+PROGRESS_EVERY_S = 10.0
+"""A long flight (over LONG_FLIGHT_S of simulated time) says how far it has flown this often
+(wall time), for the launcher's progress lines."""
+LONG_FLIGHT_S = 60.0
 
 DRIVERS = {'lockstep': LockstepDriver, 'realtime': RealtimeDriver}
 """The driver of each ``mode`` (soaring_sim.core.config.MODES)."""
@@ -130,28 +138,43 @@ class DynamicsNode(Node):
                           if loops is not None else None)
         self.inner_wire = ValuesWire(loops.names) if loops is not None else None
         self.hop_executor = str(node_values['hop_executor'])
-        callback, raw = input_callback(node_values['hop_input'], self.on_command)
-        self.command_sub = self.create_subscription(
-            JointState, COMMAND_TOPIC, callback, input_qos(node_values['hop_qos'], LINK_QOS),
-            raw=raw)
+        self.command_subs = []
+        for index, topic in enumerate(command_topics(self.config.flight)):
+            callback, raw = input_callback(node_values['hop_input'],
+                                           lambda msg, index=index: self.on_command(index, msg))
+            self.command_subs.append(self.create_subscription(
+                JointState, topic, callback, input_qos(node_values['hop_qos'], LINK_QOS),
+                raw=raw))
         self.driver = DRIVERS[self.config.mode](self)
         self.create_timer(0.05, self.supervise)
+        if self.config.t_max_s > LONG_FLIGHT_S:
+            self.create_timer(PROGRESS_EVERY_S, self.say_progress)
+
+    def say_progress(self) -> None:
+        """One line of how far the flight has flown (simulated s, steps)."""
+        if self.started:
+            print(PROGRESS_PREFIX + json.dumps({'t_s': stamp_seconds(self.stamp_ns),
+                                                'steps': self.k}), flush=True)
 
     def supervise(self) -> None:
         """Start once the graph is connected; abandon the run if commands stop coming."""
         now = time.monotonic()
         if not self.started:
             if (self.count_subscribers(self.state_pub.topic_name) >= self.required_subscribers
-                    and self.count_publishers(self.command_sub.topic_name) >= 1):
+                    and all(self.count_publishers(sub.topic_name) >= 1
+                            for sub in self.command_subs)):
                 self.started = True
                 self.last_progress = now
                 self.publish_state()
             elif now - self.last_progress > self.command_timeout_s:
-                self.error = 'no sensor/ESC found on /bird/state and /esc/command'
+                topics = ' and '.join(sub.topic_name for sub in self.command_subs)
+                self.error = f'no controllers found on /bird/state and {topics}'
             return
         if now - self.last_progress > self.command_timeout_s:
-            esc_present = self.count_publishers(self.command_sub.topic_name) > 0
-            missing = 'sensor or ESC node silent' if esc_present else 'ESC node gone'
+            gone = [sub.topic_name for sub in self.command_subs
+                    if self.count_publishers(sub.topic_name) == 0]
+            missing = (f'nothing publishes {", ".join(gone)}' if gone
+                       else 'a controller is silent')
             self.error = (f'no command for state {self.k} within {self.command_timeout_s:g} s '
                           f'({missing})')
 
@@ -201,8 +224,13 @@ class DynamicsNode(Node):
 
     @property
     def hot_subscriptions(self) -> list[Any]:
-        """/esc/command."""
-        return [self.command_sub]
+        """The command topics' subscriptions."""
+        return list(self.command_subs)
+
+    @property
+    def command_count(self) -> int:
+        """How many command topics answer each state."""
+        return len(self.command_subs)
 
     def next_outgoing(self) -> Outgoing:
         """The messages of the vehicle's present state as state k+1."""
@@ -219,13 +247,14 @@ class DynamicsNode(Node):
         for pub, msg in outgoing:
             pub.publish(msg)
 
-    def prepare_next(self, u_CL_per_s: float) -> NextState:
+    def prepare_next(self, command: Command) -> NextState:
         """Take the vehicle to state k+1: one step with the command held, or back to its
         initial state for a new lap when the climb ended at state k."""
         if self.reason is not None:
             self.vehicle.reset()
             return NextState(reason=None, new_lap=True)
-        return NextState(reason=self.vehicle.step(u_CL_per_s), new_lap=False)
+        return NextState(reason=self.vehicle.step(command.u_CL_per_s, command.u_phi_radps),
+                         new_lap=False)
 
     def publish_next(self, nxt: NextState,
                      outgoing: Iterable[tuple[Publisher, Any]] | None = None) -> None:
@@ -235,24 +264,26 @@ class DynamicsNode(Node):
         self.k += 1
         self.publish_state(outgoing)
 
-    def on_command(self, msg: InputMessage) -> None:
-        """Hand a command to the driver (lockstep answers only the state last published)."""
+    def on_command(self, index: int, msg: InputMessage) -> None:
+        """Hand command topic ``index``'s message to the driver (lockstep answers only the
+        state last published)."""
         if not self.started or self.driver.finished:
             return
         stamp_ns = stamp_ns_of(msg.header.stamp)
         now = time.monotonic()
-        if self.driver.on_command(stamp_ns, msg, now):  # the command counts as progress
+        if self.driver.on_command(stamp_ns, index, msg, now):  # it counts as progress
             self.last_progress = now
             if math.isnan(self.first_command_at):
                 self.first_command_at = now
 
-    def finite_command(self, msg: InputMessage) -> float:
-        """dC_L/dt of a command, 0 (C_L held) when it is not finite."""
-        u = command_from_msg(msg)
-        if not math.isfinite(u):
-            self.get_logger().warning(f'non-finite command at step {self.k}; holding C_L')
-            u = 0.0
-        return u
+    def finite_part(self, msg: InputMessage) -> Command:
+        """A command message's part of the command; a channel that is not finite is 0 (C_L
+        or the bank held)."""
+        part = command_part(msg)
+        if not all(math.isfinite(u) for u in part):
+            self.get_logger().warning(f'non-finite command at step {self.k}; holding it')
+            part = Command(*(u if math.isfinite(u) else 0.0 for u in part))
+        return part
 
     def report(self) -> dict[str, Any]:
         """Mode, step and laps, with the driver's figures."""
@@ -285,7 +316,7 @@ def main(argv: list[str] | None = None) -> None:
     except ValueError as exc:
         fail(NODE_NAME, f'bad parameter: {exc}')
     gc.freeze()  # what was set up stays out of the collector's full passes (soaring_common.spin)
-    spin_hop(node.hop_executor, node, [node.command_sub],
+    spin_hop(node.hop_executor, node, node.hot_subscriptions,
              lambda: node.started or node.error is not None or stop.requested)
     started = time.monotonic()
     if node.started and not stop.requested:

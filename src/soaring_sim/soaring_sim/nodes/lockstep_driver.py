@@ -1,8 +1,9 @@
-"""Lockstep: state k is published, and step k is integrated only once the command stamped with
-state k's time arrives on /esc/command, so a run is deterministic.
+"""Lockstep: state k is published, and step k is integrated only once the commands stamped with
+state k's time have arrived on every command topic of the flight (/esc/command, and
+/guidance/command in a flight of cycles), joined into one command, so a run is deterministic.
 
-The vehicle exits when the climb ends (after the command answering the last state), or with a
-one-line reason when its controller goes silent for ``command_timeout_s``.
+The vehicle exits when the flight ends (after the commands answering the last state), or with a
+one-line reason when its controllers go silent for ``command_timeout_s``.
 """
 
 from __future__ import annotations
@@ -12,26 +13,36 @@ from collections.abc import Callable
 from soaring_common.hop import InputMessage
 from soaring_common.signals import StopRequest
 from soaring_common.spin import spin_hop
+from soaring_sim.nodes.messages import Command
 from soaring_sim.nodes.stepping import Stepping
 
 
 class LockstepDriver:
-    """Integrates step k when the command answering state k arrives; ignores other stamps."""
+    """Integrates step k when every command topic has answered state k; ignores other stamps."""
 
     def __init__(self, node: Stepping) -> None:
         self.node = node
         self.finished = False
-        """The command answering the last state is in: the run is over."""
+        """The commands answering the last state are in: the run is over."""
+        self.parts: dict[int, Command] = {}
+        """The answers to the state last published, by command topic."""
 
-    def on_command(self, stamp_ns: int, msg: InputMessage, now_s: float) -> bool:
-        """Step on the command answering the state last published; whether it did answer it."""
+    def on_command(self, stamp_ns: int, index: int, msg: InputMessage, now_s: float) -> bool:
+        """Take command topic ``index``'s answer; step once every topic has answered the state
+        last published. Whether the message answered it."""
         node = self.node
         if stamp_ns != node.stamp_ns:
             return False
+        self.parts[index] = node.finite_part(msg)
+        if len(self.parts) < node.command_count:
+            return True
+        joined = Command(sum(p.u_CL_per_s for p in self.parts.values()),
+                         sum(p.u_phi_radps for p in self.parts.values()))
+        self.parts = {}
         if node.final:
             self.finished = True
             return True
-        node.publish_next(node.prepare_next(node.finite_command(msg)))
+        node.publish_next(node.prepare_next(joined))
         return True
 
     def run(self, stop: StopRequest, failed: Callable[[], bool]) -> None:

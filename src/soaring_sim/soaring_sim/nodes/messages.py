@@ -12,13 +12,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from soaring_common.contract import BODY_FRAME, COMMAND_NAME, WORLD_FRAME, time_msg
+from soaring_common.contract import BODY_FRAME, COMMAND_NAME, ROLL_NAME, WORLD_FRAME, time_msg
 from soaring_common.hop import InputMessage
 from soaring_common.wire import CdrTemplate
 from soaring_sim.core.derived import PUBLISHED_NAMES
@@ -141,9 +142,29 @@ class ValuesWire:
         return self.template.serialize(stamp_ns, [float(v) for v in values])
 
 
+class Command(NamedTuple):
+    """A command to the vehicle, or a node's part of it: the lift rate (1/s) and the roll rate
+    (rad/s)."""
+
+    u_CL_per_s: float
+    u_phi_radps: float
+
+
 def command_from_msg(msg: InputMessage) -> float:
     """dC_L/dt from an /esc/command message (name C_L, velocity); NaN if absent."""
+    return _velocity(msg, COMMAND_NAME)
+
+
+def command_part(msg: InputMessage) -> Command:
+    """What one command message (/esc/command, /guidance/command) gives the vehicle: its C_L
+    and phi velocities, 0 for a channel it does not name (NaN where named but unreadable)."""
+    names = list(msg.name)
+    return Command(_velocity(msg, COMMAND_NAME) if COMMAND_NAME in names else 0.0,
+                   _velocity(msg, ROLL_NAME) if ROLL_NAME in names else 0.0)
+
+
+def _velocity(msg: InputMessage, name: str) -> float:
     try:
-        return float(msg.velocity[list(msg.name).index(COMMAND_NAME)])
+        return float(msg.velocity[list(msg.name).index(name)])
     except (ValueError, IndexError):
         return math.nan

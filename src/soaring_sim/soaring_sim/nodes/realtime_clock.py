@@ -24,6 +24,7 @@ import numpy as np
 
 from soaring_common.settings import Setting
 from soaring_sim.core.config import ClimbConfig, validate
+from soaring_sim.nodes.messages import Command
 
 REALTIME_TARGET_SETTINGS: dict[str, Setting] = {s.name: s for s in (
     Setting(name='max_missed_pct', kind=float, default=0.1, unit='%', low=0.0,
@@ -88,22 +89,34 @@ class TickSchedule:
 
 
 @dataclass
-class HeldCommand:
-    """Zero-order hold on the newest command (by stamp); 0 before any."""
+class HeldCommands:
+    """Zero-order hold on the newest command of each command topic (by stamp), joined: the
+    topics' lift rates and roll rates summed (soaring_sim.nodes.messages.Command); 0 before
+    any."""
 
-    u_CL_per_s: float = 0.0
-    stamp_ns: int | None = None
+    topics: int = 1
+    held: list[tuple[int | None, Command]] = field(default_factory=list)
 
-    def offer(self, stamp_ns: int, u_CL_per_s: float) -> bool:
-        """Hold this command if it is newer than the one held; True when held."""
-        if self.stamp_ns is not None and stamp_ns <= self.stamp_ns:
+    def __post_init__(self) -> None:
+        self.held = [(None, Command(0.0, 0.0))] * self.topics
+
+    def offer(self, index: int, stamp_ns: int, command: Command) -> bool:
+        """Hold topic ``index``'s command if it is newer than the one held; True when held."""
+        stamp, _ = self.held[index]
+        if stamp is not None and stamp_ns <= stamp:
             return False
-        self.stamp_ns, self.u_CL_per_s = stamp_ns, u_CL_per_s
+        self.held[index] = (stamp_ns, command)
         return True
 
+    @property
+    def joined(self) -> Command:
+        """The held commands, summed channel by channel."""
+        return Command(sum(c.u_CL_per_s for _, c in self.held),
+                       sum(c.u_phi_radps for _, c in self.held))
+
     def answers(self, stamp_ns: int) -> bool:
-        """Whether the held command answers the state stamped ``stamp_ns``."""
-        return self.stamp_ns == stamp_ns
+        """Whether every topic's held command answers the state stamped ``stamp_ns``."""
+        return all(stamp == stamp_ns for stamp, _ in self.held)
 
 
 @dataclass

@@ -31,7 +31,7 @@ from soaring_common.signals import StopRequest
 from soaring_common.spin import Deadline, spin_events, spin_wait_set
 from soaring_sim.nodes.realtime_clock import (
     CommandLatency,
-    HeldCommand,
+    HeldCommands,
     TickSchedule,
     realtime_report,
 )
@@ -49,7 +49,7 @@ class RealtimeDriver:
         self.node = node
         self.finished = False
         """The last state is answered (or its wait is over): the run is over."""
-        self.held = HeldCommand()
+        self.held = HeldCommands(node.command_count)
         self.latency = CommandLatency()
         self.schedule: TickSchedule | None = None
         self.stale_steps = 0
@@ -62,16 +62,16 @@ class RealtimeDriver:
         """Clock and odometry of state k, published once its command is in (or after the
         next state), so that they do not compete with the loop's messages."""
 
-    def on_command(self, stamp_ns: int, msg: InputMessage, now_s: float) -> bool:
-        """Count and time a command and hold it if it is the newest; once state k is answered,
-        publish its clock and odometry and work out state k+1. Every command counts as
-        progress (True)."""
+    def on_command(self, stamp_ns: int, index: int, msg: InputMessage, now_s: float) -> bool:
+        """Count and time a command of command topic ``index`` and hold it if it is that
+        topic's newest; once every topic has answered state k, publish its clock and odometry
+        and work out state k+1. Every command counts as progress (True)."""
         node = self.node
         self.commands_received += 1
         self.latency.received(stamp_ns, now_s)
         if stamp_ns <= node.stamp_ns:  # a state of this run
-            self.held.offer(stamp_ns, node.finite_command(msg))
-        if stamp_ns != node.stamp_ns:
+            self.held.offer(index, stamp_ns, node.finite_part(msg))
+        if stamp_ns != node.stamp_ns or not self.held.answers(stamp_ns):
             return True
         self.publish_trailing()
         if self.finish_by is not None:  # the last state answered
@@ -86,7 +86,7 @@ class RealtimeDriver:
     def prepare_tick(self) -> tuple[NextState, Outgoing]:
         """State k+1 with the held command and its messages, ready to publish at the tick."""
         node = self.node
-        nxt = node.prepare_next(self.held.u_CL_per_s)
+        nxt = node.prepare_next(self.held.joined)
         return nxt, node.next_outgoing()
 
     def wake_at(self) -> float:

@@ -34,6 +34,7 @@ from soaring_common.contract import (
     CLOCK_TOPIC,
     COMMAND_TOPIC,
     END_TOPIC,
+    GUIDANCE_TOPIC,
     INNER_LOOP_TOPIC,
     LINK_DEPTH,
     LINK_QOS,
@@ -42,6 +43,7 @@ from soaring_common.contract import (
     SETTINGS_TOPIC,
     STATE_TOPIC,
 )
+from soaring_common.node_set import loop_topics
 from soaring_common.params import EXIT_INTERRUPTED, declare_settings, exit_on_help, fail
 from soaring_common.run_settings import parse_report
 from soaring_common.settings import Setting
@@ -56,16 +58,26 @@ from soaring_sim.bags.run_bag import (
     reliable_qos,
 )
 from soaring_sim.bags.run_meta import run_metadata
+from soaring_sim.core.config import CLIMB_SETTINGS
 
 NODE_NAME = 'recorder'
-TOPICS = {
+TOPIC_TYPES = {
     CLOCK_TOPIC: (Clock, 'rosgraph_msgs/msg/Clock'),
     STATE_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
     ODOM_TOPIC: (Odometry, 'nav_msgs/msg/Odometry'),
     MEASUREMENT_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
     COMMAND_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
+    GUIDANCE_TOPIC: (JointState, 'sensor_msgs/msg/JointState'),
 }
-"""The run's links, each in the bag from the start."""
+"""The message type of every loop topic."""
+
+
+def loop_topic_types(flight: str) -> dict[str, tuple[Any, str]]:
+    """The links of a ``flight`` (soaring_common.node_set.loop_topics), each in the bag from
+    the start, in the order the contract lists them."""
+    wanted = set(loop_topics(flight))
+    return {topic: kind for topic, kind in TOPIC_TYPES.items() if topic in wanted}
+
 REPORT_TOPICS = {SETTINGS_TOPIC: (String, 'std_msgs/msg/String'),
                  END_TOPIC: (String, 'std_msgs/msg/String')}
 """The nodes' reports: what they fly with, and how the run ended."""
@@ -96,10 +108,12 @@ BAG_SETTINGS: dict[str, Setting] = {s.name: s for s in (
     Setting(name='max_bag_duration', kind=float, default=0.0, unit='s', low=0.0,
             doc='start a new MCAP file once the current one spans this much log (simulation) '
                 'time, as ros2 bag record --max-bag-duration (0: no limit)'),
+    CLIMB_SETTINGS['flight'],
 )}
 SETTINGS = tuple(BAG_SETTINGS.values())
-SUMMARY = ('records the run\'s five topics and its nodes\' /run/settings and /run/end reports, '
-           'raw, to a rosbag2 MCAP bag; the run\'s settings come from those reports')
+SUMMARY = ('records the run\'s loop topics (five for a climb, six for a flight of cycles) and '
+           'its nodes\' /run/settings and /run/end reports, raw, to a rosbag2 MCAP bag; the '
+           'run\'s settings come from those reports')
 
 
 def bag_options(values: dict[str, object]) -> dict[str, object]:
@@ -113,13 +127,14 @@ def bag_options(values: dict[str, object]) -> dict[str, object]:
 
 
 class RecorderNode(Node):
-    """Writes every message of TOPICS (and /bird/inner_loop for a JSBSim vehicle) to the bag at
-    ``bag_path``."""
+    """Writes every message of its flight's loop topics (and /bird/inner_loop for a JSBSim
+    vehicle) to the bag at ``bag_path``."""
 
     def __init__(self, stop: StopRequest) -> None:
         super().__init__(NODE_NAME)
         self.stop = stop
-        storage = bag_options(declare_settings(self, SETTINGS))
+        values = declare_settings(self, SETTINGS)
+        storage = bag_options(values)
         self.reports: list[dict[str, Any]] = []
         try:
             self.bag = BagRecorder(Path(str(self.get_parameter('bag_path').value)),
@@ -127,7 +142,7 @@ class RecorderNode(Node):
         except BagError as exc:
             raise ValueError(str(exc)) from None
         self.subs = []
-        self.topics = dict(TOPICS)
+        self.topics = loop_topic_types(str(values['flight']))
         self.latest_stamp_ns = 0
         link = reliable_qos(depth=LINK_DEPTH, transient_local=True)
         for topic, (msg_type, type_name) in self.topics.items():

@@ -16,6 +16,7 @@ from rclpy.node import Node
 from rclpy.publisher import Publisher
 
 from soaring_common.hop import InputMessage
+from soaring_sim.nodes.messages import Command
 
 Outgoing = list[tuple[Publisher, Any]]
 """Messages to publish in order, each with its publisher."""
@@ -60,16 +61,21 @@ class Stepping(Protocol):
 
     @property
     def hot_subscriptions(self) -> list[Any]:
-        """The subscriptions on the loop's critical path (/esc/command)."""
+        """The subscriptions on the loop's critical path (the command topics)."""
 
     @property
     def hop_executor(self) -> str:
         """How to wait for them (soaring_common.hop: 'events' or 'wait_set')."""
 
-    def finite_command(self, msg: InputMessage) -> float:
-        """dC_L/dt of a command, 0 when it is not finite."""
+    @property
+    def command_count(self) -> int:
+        """How many command topics answer each state (the ESC's, and the guidance's in a
+        flight of cycles)."""
 
-    def prepare_next(self, u_CL_per_s: float) -> NextState:
+    def finite_part(self, msg: InputMessage) -> Command:
+        """A command message's part of the command, each channel 0 where it is not finite."""
+
+    def prepare_next(self, command: Command) -> NextState:
         """Take the vehicle to state k+1 (a step with the command held, or a new lap)."""
 
     def next_outgoing(self) -> Outgoing:

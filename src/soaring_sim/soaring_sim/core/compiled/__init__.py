@@ -7,6 +7,8 @@ functions, a climb at a time (the scalar kernel) or a lane per climb (the vector
 - ``kernel``: the scalar kernel: one climb's loop and the parallel loop over climbs;
 - ``vector_math``, ``lanes``: the vector kernel: branch-free sin, cos and log, and the climbs
   stepped together in lanes;
+- ``flight_kernel``, ``flight_lanes``, ``flight_engine``: the same for guided flights of many
+  cycles (``core.flights``), a flight at a time or a lane per flight;
 - ``engine``: the API (``fly_batch_compiled``, ``fly_batch_with``, ``warm_up`` ...);
 - ``equality``: whether its results equal the numpy engine's bit for bit on this host.
 

@@ -154,7 +154,7 @@ def _compiled_for(dispatcher: Any, which: str, signature: tuple) -> None:
     """Compile or load kernel ``which`` for ``signature`` unless it is there (see _run)."""
     if signature in dispatcher.overloads:
         return
-    if which != 'vector':
+    if not which.endswith('vector'):  # the scalar kernels (climbs, flights)
         with _llvm_inline_threshold(INLINE_THRESHOLD):
             dispatcher.compile(signature)
         return
@@ -173,8 +173,12 @@ def _in_cache(dispatcher: Any, signature: tuple) -> bool:
 
 
 def _compile_in_child(which: str) -> None:
-    """Compile kernel ``which`` into numba's cache in a child process (its warm_up)."""
-    code = f'from soaring_sim.core.compiled import engine; engine.warm_up({which!r})'
+    """Compile kernel ``which`` into numba's cache in a child process (its warm_up; flight
+    kernel ``flights_<kernel>``: flight_engine's). The child names it as this process does:
+    a kernel's name hashes sources, not what a process has imported (kernel.source_digest)."""
+    module, kernel = (('flight_engine', which.removeprefix('flights_'))
+                      if which.startswith('flights_') else ('engine', which))
+    code = f'from soaring_sim.core.compiled import {module}; {module}.warm_up({kernel!r})'
     done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                           env=os.environ | {COMPILE_HERE: '1'}, check=False)
     if done.returncode != 0:
@@ -186,14 +190,16 @@ RANGE_CLIMBS = 512
 """Climbs per task when the vector kernel runs on several threads."""
 
 
-def _run_ranges(run: Any, count: int, threads: int | None, *records: Any) -> None:
-    """The vector kernel over climbs 0..count-1: in one call, or in ranges of RANGE_CLIMBS on
-    ``threads`` threads (default: the cores) at once (it runs without the GIL)."""
+def _run_ranges(run: Any, count: int, threads: int | None, *records: Any,
+                which: str = 'vector') -> None:
+    """Vector kernel ``which`` (the climbs', or 'flights_vector') over climbs 0..count-1: in
+    one call, or in ranges of RANGE_CLIMBS on ``threads`` threads (default: the cores) at once
+    (it runs without the GIL)."""
     threads = threads or os.cpu_count() or 1
     if threads == 1 or count <= RANGE_CLIMBS:
-        _run(run, 'vector', 0, count, *records)
+        _run(run, which, 0, count, *records)
         return
-    _run(run, 'vector', 0, 1, *records)  # compiled or loaded before the threads start
+    _run(run, which, 0, 1, *records)  # compiled or loaded before the threads start
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(max_workers=threads) as pool:
@@ -293,6 +299,7 @@ def _fly_columns(which: str, shared: ClimbConfig, columns: dict[str, np.ndarray]
         z_ref_m=float(shared.z_ref_m), h0_m=float(shared.h0_m), dt_s=float(shared.dt_s),
         CL_min=float(shared.CL_min), CL_max=float(shared.CL_max),
         V_min_mps=float(shared.V_min_mps), t_max_s=float(shared.t_max_s),
+        z_floor_m=float(shared.z_floor_m),
         source=DERIVED_NAMES.index(SOURCE_QUANTITY[shared.objective]),
         filter_code=FILTER_CODES[samples.keep] if samples else 0,
         resamples=samples.resamples if samples else 0,

@@ -34,15 +34,18 @@ def agrees_elementwise(vector: Callable[[np.ndarray], np.ndarray],
 
 
 def numpy_math_is_libm(count: int = 20_000, seed: int = 0) -> bool:
-    """Whether numpy's float64 sin, cos and log give math's (libm's) results on ``count``
-    values drawn over the climbs' ranges (angles in +-4 pi rad; log's arguments 1e-3 to 1e4),
-    on a contiguous array, the way the numpy engine calls them."""
+    """Whether numpy's float64 sin, cos, log and arccos give math's (libm's) results on
+    ``count`` values drawn over the climbs' and flights' ranges (angles in +-4 pi rad; log's
+    arguments 1e-3 to 1e4; arccos's -1 to 1, the guidance's), on a contiguous array, the way
+    the numpy engine calls them."""
     rng = np.random.default_rng(seed)
     angles = rng.uniform(-4.0 * np.pi, 4.0 * np.pi, count)
     positives = 10.0 ** rng.uniform(-3.0, 4.0, count)
+    cosines = rng.uniform(-1.0, 1.0, count)
     return (agrees_elementwise(np.sin, math.sin, angles)
             and agrees_elementwise(np.cos, math.cos, angles)
-            and agrees_elementwise(np.log, math.log, positives))
+            and agrees_elementwise(np.log, math.log, positives)
+            and agrees_elementwise(np.arccos, math.acos, cosines))
 
 
 VECTOR_RTOL = 1e-6

@@ -25,16 +25,17 @@ so an edit of the physics compiles afresh (about 20 s; loading the cache about 0
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import inspect
-import sys
+import math
 import types as pytypes
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numba
 import numpy as np
 from numba.extending import overload
 
-import soaring_sim.core.compiled.numba_types as numba_types  # not via the package: no cycle
 import soaring_sim.core.compiled.twins as twins
 from esc_controller.averaging import demodulated_in_phase, demodulation_step
 from esc_controller.law import EscGains, lift_rate_command
@@ -55,7 +56,7 @@ from soaring_sim.core.climb import (
     on_lift_limit,
 )
 from soaring_sim.core.compiled.numba_types import choose, inline, make_state, njit, with_cl
-from soaring_sim.core.compiled.twins import TWINNED_SOURCES, twin, twin_type
+from soaring_sim.core.compiled.twins import twin, twin_type
 from soaring_sim.core.derived import DERIVED_NAMES, derived_rows
 from soaring_sim.core.integrator import rk4_step
 from soaring_sim.core.model import CL, Airframe, LogWind, state_derivative
@@ -93,6 +94,7 @@ class Settings(NamedTuple):
     CL_max: float
     V_min_mps: float
     t_max_s: float
+    z_floor_m: float
     source: int
     filter_code: int
     resamples: int
@@ -119,6 +121,9 @@ class Results(NamedTuple):
     J_in_phase: np.ndarray
 
 
+CLIMB_ROLL = (math.pi / 2.0, math.inf, 1.0)
+"""A climb's Plant beyond the Plant a climb's settings make: the roll limits (a climb holds its
+bank: unused) and the top of the climb as its end (stops_at_top); the floor is the settings'."""
 ALL, UPWIND, FLOOR = range(3)
 FILTER_CODES = {all_instants: ALL, upwind_instants: UPWIND, airspeed_floor_instants: FLOOR}
 """The sample filters the kernel knows (all_instants is every instant: no call)."""
@@ -192,7 +197,8 @@ def fly_one_climb(i, climbs, s, out):  # noqa: ANN001, ANN201
     airframe = AirframeTwin(climbs.m_kg[i], climbs.S_m2[i], climbs.AR[i], climbs.CD0[i],
                             climbs.oswald_e[i])
     wind = LogWindTwin(climbs.VW_ref_mps[i], s.z_ref_m, s.h0_m, climbs.shear_scale_mps[i])
-    plant = PlantTwin(airframe, wind, s.dt_s, s.CL_min, s.CL_max, s.V_min_mps, s.t_max_s)
+    plant = PlantTwin(airframe, wind, s.dt_s, s.CL_min, s.CL_max, s.V_min_mps, s.t_max_s,
+                      *CLIMB_ROLL, s.z_floor_m)
     gains = GainsTwin(climbs.omega_radps[i], climbs.a1[i], climbs.a2[i],
                       climbs.dither_phase_deg[i])
     x0 = climbs.x0
@@ -258,12 +264,25 @@ def _fly_climbs(climbs, s, out):  # noqa: ANN001, ANN202
         fly_one_climb(i, climbs, s, out)
 
 
+def twinnable_sources() -> list[str]:
+    """The source of every module a twin may be compiled from, in a fixed order: soaring_sim's
+    core and every module of the other packages of twins.OWN_PACKAGES but their nodes. This is
+    what a kernel's name hashes, whatever its process has imported or twinned so far (a hash of
+    the twins built so far named a kernel after its process's history, and a child compiling it
+    named it otherwise)."""
+    sources = []
+    for package in twins.OWN_PACKAGES:
+        root = Path(next(iter(importlib.util.find_spec(package).submodule_search_locations)))
+        paths = sorted((root / 'core').rglob('*.py')) if package == 'soaring_sim' else [
+            p for p in sorted(root.rglob('*.py')) if not p.name.endswith('_node.py')]
+        sources += [f'{p.relative_to(root.parent).as_posix()}\n{p.read_text()}' for p in paths]
+    return sources
+
+
 def source_digest(*modules: pytypes.ModuleType) -> str:
-    """A hash of every source a kernel is compiled from: the twinned functions, the modules
-    of this package that shape the code, and ``modules``."""
-    sources = [TWINNED_SOURCES[name] for name in sorted(TWINNED_SOURCES)]
-    sources += [inspect.getsource(module)
-                for module in (numba_types, twins, sys.modules[__name__], *modules)]
+    """A hash of every source a kernel may be compiled from (``twinnable_sources``: the
+    modules of this package that shape the code among them) and of ``modules``."""
+    sources = twinnable_sources() + [inspect.getsource(module) for module in modules]
     return hashlib.sha256('\n'.join(sources).encode()).hexdigest()[:16]
 
 

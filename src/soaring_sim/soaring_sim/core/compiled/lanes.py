@@ -46,6 +46,7 @@ from soaring_sim.core.batch import airspeed_floor_instants, upwind_instants
 from soaring_sim.core.climb import end_checks, limited_lift_rate, on_lift_limit
 from soaring_sim.core.compiled.kernel import (
     ALL,
+    CLIMB_ROLL,
     DRAWN_INDEX,
     E_ROW,
     N_ROW,
@@ -150,7 +151,7 @@ def _wind(F, i, s):  # noqa: ANN001, ANN202
 @inline
 def _plant(F, i, s):  # noqa: ANN001, ANN202
     return PlantTwin(_airframe(F, i), _wind(F, i, s), s.dt_s, s.CL_min, s.CL_max, s.V_min_mps,
-                     s.t_max_s)
+                     s.t_max_s, *CLIMB_ROLL, s.z_floor_m)
 
 
 @inline

@@ -39,7 +39,7 @@ from numba.extending import (
 )
 
 from soaring_sim.core import model
-from soaring_sim.core.model import CL, N_STATES
+from soaring_sim.core.model import CL, N_STATES, PHI
 
 
 def njit(func: Any = None, **options: Any) -> Any:
@@ -138,17 +138,24 @@ def _scale(typingctx, a, s):  # noqa: ANN001, ANN202
     return STATE(a, s), codegen
 
 
-@intrinsic
-def with_cl(typingctx, s, value):  # noqa: ANN001, ANN201
-    """State ``s`` with its C_L replaced by ``value``."""
-    if not (s is STATE and isinstance(value, nbtypes.Float)):
-        return None
+def _with_row(row: int) -> Any:
+    """An intrinsic: State ``s`` with its row ``row`` replaced by ``value``."""
+    def typer(typingctx, s, value):  # noqa: ANN001, ANN202
+        if not (s is STATE and isinstance(value, nbtypes.Float)):
+            return None
 
-    def codegen(context, builder, sig, args):  # noqa: ANN001, ANN202
-        cast = context.cast(builder, args[1], value, nbtypes.float64)
-        rows = builder.insert_value(_rows_of(context, builder, args[0]), cast, CL)
-        return _state_of(context, builder, rows)
-    return STATE(s, value), codegen
+        def codegen(context, builder, sig, args):  # noqa: ANN001, ANN202
+            cast = context.cast(builder, args[1], value, nbtypes.float64)
+            rows = builder.insert_value(_rows_of(context, builder, args[0]), cast, row)
+            return _state_of(context, builder, rows)
+        return STATE(s, value), codegen
+    return intrinsic(typer)
+
+
+with_cl = _with_row(CL)
+"""State ``s`` with its C_L replaced by ``value``."""
+with_phi = _with_row(PHI)
+"""State ``s`` with its bank replaced by ``value``."""
 
 
 @overload(operator.add, inline='always')

@@ -32,7 +32,8 @@ from soaring_sim.core import climb, model
 from soaring_sim.core.compiled.numba_types import COMPILED_MATH, all_finite, inline, njit
 from soaring_sim.core.integrator import rk4_step
 
-OWN_PACKAGES = ('soaring_sim', 'soaring_common', 'esc_controller', 'wind_sensor')
+OWN_PACKAGES = ('soaring_sim', 'soaring_common', 'esc_controller', 'wind_sensor',
+                'soaring_guidance')
 
 
 def one_climb_numpy(name: str, **functions: Any) -> pytypes.ModuleType:
@@ -68,7 +69,8 @@ ONE_CLIMB_NUMPY = LIBM.numpy
 
 _TWINS: dict[tuple[Callable, str], Any] = {}
 TWINNED_SOURCES: dict[str, str] = {}
-"""The source of every function twinned so far, by qualified name (the kernels' cache key)."""
+"""The source of every function twinned so far, by qualified name (what this process has
+twinned; the kernels' names hash kernel.twinnable_sources instead, the same in every process)."""
 
 
 def _code_names(code: pytypes.CodeType) -> set[str]:

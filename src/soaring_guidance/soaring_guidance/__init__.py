@@ -1,0 +1,1 @@
+"""Dynamic-soaring guidance: the phases of a cycle turned into roll-rate commands."""
