@@ -85,6 +85,10 @@ def _missing_paths(page: Path) -> list[str]:
     return sorted({w for w in _words(page.read_text()) if _exists(w) is False})
 
 
+GENERATED_REPORT = 'report/report.md'
+"""The report the README's "What we found" links into: not in a clone until it is written."""
+
+
 def _broken_links(page: Path) -> list[str]:
     broken = []
     for target in LINK.findall(FENCE.sub('', page.read_text())):
@@ -92,6 +96,8 @@ def _broken_links(page: Path) -> list[str]:
             continue
         path, _, anchor = target.partition('#')
         linked = (page.parent / path).resolve() if path else page
+        if page == README and path == GENERATED_REPORT:
+            continue  # written by ./scripts/report; its anchors: tests/soaring_sim/report
         if not linked.exists():
             broken.append(target)
         elif anchor and linked.suffix == '.md' and anchor not in _anchors(linked):
@@ -127,9 +133,9 @@ def test_the_readme_links_every_docs_page_and_every_verb() -> None:
     for page in PAGES[1:]:
         assert f'](docs/{page.name})' in readme, page.name
     # the verbs of `soaring --help`, typed here from src/soaring_sim/soaring_sim/command.py
-    verbs = ('demo soar least_wind cycle_esc fig2 fig2g seeking calibrate robustness sweep compare '
-             'compare_vehicles bag run_table bench_graph bench_realtime bench_sweep '
-             'bench_optimal').split()
+    verbs = ('demo soar least_wind cycle_esc report fig2 fig2g seeking calibrate robustness '
+             'sweep compare compare_vehicles bag run_table bench_graph bench_realtime '
+             'bench_sweep bench_optimal').split()
     assert sorted(verbs) == sorted(VERBS), 'a verb was added or removed: give it a README row'
     for verb in verbs:
         row = next((line for line in readme.splitlines()

@@ -85,6 +85,12 @@ def test_a_folder_without_write_permission_is_refused(open_tree: Path) -> None:
                                 capture_output=True, text=True, timeout=60)
         return result.returncode, result.stderr
 
+    probe = subprocess.run(as_another_user([sys.executable, '-c', 'import soaring_common.cli']),
+                           capture_output=True, text=True, timeout=60)
+    if probe.returncode != 0:  # e.g. a clone in a folder of mode 700 (mktemp -d)
+        pytest.skip('the other user cannot import this checkout: '
+                    + (probe.stderr.strip().splitlines() or ['?'])[-1])
+
     for out in (open_tree / 'read-only', open_tree / 'read-only' / 'sub'):
         assert run(out) == (2, f'soaring test: cannot use --out {out}: Permission denied\n')
     assert run(open_tree / 'open' / 'sub') == (0, '')

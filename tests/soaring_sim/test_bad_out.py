@@ -34,6 +34,7 @@ VERB_ARGS: dict[str, list[str]] = {
     'soar': ['soar', '--in-process', '--set', 't_max_s=1'],
     'least_wind': ['least_wind', '--quick'],
     'cycle_esc': ['cycle_esc', '--quick'],
+    'report': ['report', '--quick'],
 }
 """How each verb is run, short of its output folder (appended as --out, or --keep)."""
 

@@ -28,6 +28,8 @@ VERBS: dict[str, tuple[str, str]] = {
                    'soaring, per species and controller, against the periodic optimum'),
     'cycle_esc': ('soaring_sim.studies.cycle_esc.command', 'the cycle-scale ESC: C_L and the '
                   'top bank seeked once per cycle, from poor starts, at every phase'),
+    'report': ('soaring_sim.report.command', 'the reproduction report: every claim of the '
+               'paper, its evidence and a verdict computed from the runs'),
     'fig2': ('soaring_sim.studies.fig2.command', 'the paper\'s Fig. 2: WAN, BBA, GHA at fixed '
              'roll angles, three ways and from five C_L0'),
     'fig2g': ('soaring_sim.optimal.command', 'the optimal-control baseline of Fig. 2g beside '

@@ -1,0 +1,1 @@
+"""The reproduction report: every claim of the paper, its evidence and a computed verdict."""
