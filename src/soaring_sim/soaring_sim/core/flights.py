@@ -194,11 +194,13 @@ def fly_flights(configs: Sequence[ClimbConfig]) -> FlightResult:
         u_phi = u_phi + lift_rate_command(t_s, J, EscGains(**{k_: v[active]
                                                             for k_, v in roll.items()}))
         # the cycle ESC: at a new cycle its estimates step and the cycle's parameters are set
-        seeks = _take(seek, active)
-        seeker = cycle_esc_step(seeker, specific_energy(x[Z], x[VA]), t_s, new_cycle, seeks)
-        guide.top_bank[active] = np.where(seeks.seek_bank > 0.5, seeker[_BANK], guide.top_bank[
-            active])
+        # (a batch with no cycle ESC skips it: its parameters would stay the starts' anyway)
         if seeking:
+            seeks = _take(seek, active)
+            seeker = cycle_esc_step(seeker, specific_energy(x[Z], x[VA]), t_s, new_cycle,
+                                    seeks)
+            guide.top_bank[active] = np.where(seeks.seek_bank > 0.5, seeker[_BANK],
+                                              guide.top_bank[active])
             u_CL = u_CL + np.where(seeks.seek_CL > 0.5, lift_rate_to_target(
                 seeker[_CL], x[CL], seeks), 0.0)
         begun = new_cycle > 0.5

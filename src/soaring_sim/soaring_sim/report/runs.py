@@ -88,14 +88,11 @@ def ensure_run(study: Study, root: Path, *, quick: bool,
     stamp_path.unlink(missing_ok=True)
     log = folder.parent / f'{study.name}.log'
     tail_args = [study.out_flag, str(folder)] if study.out_flag else []
-    if study.out_flag is None or study.out_flag == '--keep':
-        folder.mkdir(parents=True, exist_ok=True)
-    with log.open('w') as stream, (folder.parent / f'{study.name}.stdout').open('w') as out:
+    folder.mkdir(parents=True, exist_ok=True)  # every verb takes an existing --out folder
+    with log.open('w') as stream, (folder / 'stdout.txt').open('w') as out:
         result = subprocess.run([sys.executable, '-m', 'soaring_sim.command', *argv,
                                  *tail_args], stdout=out, stderr=stream,
                                 env=os.environ.copy(), check=False)
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / 'stdout.txt').write_text((folder.parent / f'{study.name}.stdout').read_text())
     wall_s = time.perf_counter() - started
     if result.returncode != 0 or not (folder / study.reads).is_file():
         tail = log.read_text().strip().splitlines()[-1:] or ['(no message)']
